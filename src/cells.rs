@@ -1,0 +1,151 @@
+//! Linked cells: a grid of at least 3×3 cells no smaller than the largest contact
+//! distance, each a fixed-capacity array of particle indices (swap-remove).
+
+/// The cell grid.
+#[derive(Clone, Debug)]
+pub struct Cells {
+    /// Cells per direction.
+    pub nc: [usize; 2],
+    /// Cell side per direction.
+    pub w: [f64; 2],
+    /// Box sides.
+    pub l: [f64; 2],
+    cap: usize,
+    members: Vec<u32>,
+    count: Vec<u32>,
+    /// Cell of each particle.
+    pub cell: Vec<u32>,
+    slot: Vec<u32>,
+}
+
+impl Cells {
+    /// A grid for a box `l`, contact distances up to `sigma_max`, smallest radius `rmin`,
+    /// with at most about `max_cells` cells (but at least 3 per direction).
+    pub fn new(l: [f64; 2], sigma_max: f64, rmin: f64, n: usize, max_cells: usize) -> Self {
+        // A tiny margin keeps two disks in contact in neighbouring cells even when a
+        // position is off by round-off.
+        let side = sigma_max * (1.0 + 1e-9);
+        let mut nc = [
+            ((l[0] / side).floor() as usize).max(3),
+            ((l[1] / side).floor() as usize).max(3),
+        ];
+        while nc[0] * nc[1] > max_cells.max(9) && (nc[0] > 3 || nc[1] > 3) {
+            if nc[0] >= nc[1] && nc[0] > 3 {
+                nc[0] -= (nc[0] / 16).max(1);
+                nc[0] = nc[0].max(3);
+            } else {
+                nc[1] -= (nc[1] / 16).max(1);
+                nc[1] = nc[1].max(3);
+            }
+        }
+        let w = [l[0] / nc[0] as f64, l[1] / nc[1] as f64];
+        // Area bound on the disks whose centres fit in a cell.
+        let cap = (((w[0] + 2.0 * rmin) * (w[1] + 2.0 * rmin))
+            / (std::f64::consts::PI * rmin * rmin))
+            .floor() as usize
+            + 2;
+        let cap = cap.min(n.max(1));
+        let ncell = nc[0] * nc[1];
+        Cells {
+            nc,
+            w,
+            l,
+            cap,
+            members: vec![u32::MAX; ncell * cap],
+            count: vec![0; ncell],
+            cell: vec![u32::MAX; n],
+            slot: vec![0; n],
+        }
+    }
+
+    /// Cell index of a position inside the box.
+    #[inline]
+    pub fn cell_of(&self, x: [f64; 2]) -> usize {
+        let cx = ((x[0] / self.w[0]) as usize).min(self.nc[0] - 1);
+        let cy = ((x[1] / self.w[1]) as usize).min(self.nc[1] - 1);
+        cy * self.nc[0] + cx
+    }
+
+    /// Lower and upper bound of cell column (axis 0) or row (axis 1) `k`.
+    #[inline(always)]
+    pub fn bounds(&self, axis: usize, k: usize) -> (f64, f64) {
+        let lo = k as f64 * self.w[axis];
+        let hi = if k + 1 == self.nc[axis] {
+            self.l[axis]
+        } else {
+            (k + 1) as f64 * self.w[axis]
+        };
+        (lo, hi)
+    }
+
+    /// Puts particle `i` into cell `c`.
+    #[inline]
+    pub fn insert(&mut self, i: usize, c: usize) {
+        if self.count[c] as usize == self.cap {
+            self.grow();
+        }
+        let s = self.count[c] as usize;
+        self.members[c * self.cap + s] = i as u32;
+        self.count[c] += 1;
+        self.cell[i] = c as u32;
+        self.slot[i] = s as u32;
+    }
+
+    /// Removes particle `i` from its cell.
+    #[inline]
+    pub fn remove(&mut self, i: usize) {
+        let c = self.cell[i] as usize;
+        let s = self.slot[i] as usize;
+        let last = self.count[c] as usize - 1;
+        let moved = self.members[c * self.cap + last];
+        self.members[c * self.cap + s] = moved;
+        self.slot[moved as usize] = s as u32;
+        self.count[c] -= 1;
+    }
+
+    fn grow(&mut self) {
+        let ncell = self.count.len();
+        let cap2 = self.cap * 2;
+        let mut m = vec![u32::MAX; ncell * cap2];
+        for c in 0..ncell {
+            let k = self.count[c] as usize;
+            m[c * cap2..c * cap2 + k]
+                .copy_from_slice(&self.members[c * self.cap..c * self.cap + k]);
+        }
+        self.members = m;
+        self.cap = cap2;
+    }
+
+    /// Members of cell `c`.
+    #[inline(always)]
+    pub fn members(&self, c: usize) -> &[u32] {
+        let k = self.count[c] as usize;
+        &self.members[c * self.cap..c * self.cap + k]
+    }
+
+    /// Cell at column `cx + dx`, row `cy + dy` (periodic), for `dx, dy ∈ {−1, 0, 1}`.
+    #[inline(always)]
+    pub fn neighbour(&self, c: usize, dx: isize, dy: isize) -> usize {
+        let (nx, ny) = (self.nc[0], self.nc[1]);
+        let cx = c % nx;
+        let cy = c / nx;
+        let x = (cx + nx).wrapping_add_signed(dx) % nx;
+        let y = (cy + ny).wrapping_add_signed(dy) % ny;
+        y * nx + x
+    }
+
+    /// Bytes used.
+    pub fn bytes(&self) -> usize {
+        self.members.len() * 4 + self.count.len() * 4 + self.cell.len() * 4 + self.slot.len() * 4
+    }
+
+    /// Total number of cells.
+    pub fn len(&self) -> usize {
+        self.count.len()
+    }
+
+    /// Whether the grid has no cells (never, by construction).
+    pub fn is_empty(&self) -> bool {
+        self.count.is_empty()
+    }
+}

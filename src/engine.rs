@@ -1,0 +1,573 @@
+//! The event-driven engine (Lubachevsky, J. Comput. Phys. 94, 255 (1991)).
+//!
+//! Particles fly freely between events and are moved only when an event involves
+//! them. Each particle keeps one earliest event, the minimum of three candidates: a pair
+//! collision (partner and the partner's collision counter at prediction time), a cell
+//! crossing, and a bath-line crossing. A popped collision whose partner has changed
+//! velocity since is stale and is re-predicted. Cell crossings change no state; after
+//! one, only the newly entered row of cells is scanned, unless the stored collision
+//! candidate has gone stale, in which case all nine cells are.
+
+use crate::cells::Cells;
+use crate::error::RunError;
+use crate::physics::{Baths, PairRule};
+use crate::queue::Tree;
+use crate::scene::Checker;
+use crate::system::System;
+use crate::watchdog::Watchdog;
+use serde::Serialize;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+const KIND_COLLISION: u8 = 0;
+const KIND_LINE: u8 = 1;
+const KIND_CELL: u8 = 2;
+
+/// What a physical event was (for observers and the event log).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Physical {
+    /// Pair collision of `i < j` at `t`.
+    Collision {
+        /// Lower index.
+        i: usize,
+        /// Higher index.
+        j: usize,
+        /// Time.
+        t: f64,
+    },
+    /// Bath-line crossing of `i` at `t`.
+    Line {
+        /// Particle.
+        i: usize,
+        /// Time.
+        t: f64,
+    },
+}
+
+/// Observers see the state at sampling times and every physical event. All methods
+/// default to nothing, so an observer pays only for what it implements.
+pub trait Observer {
+    /// Time of the next sample (infinite: never).
+    #[inline(always)]
+    fn next_due(&self) -> f64 {
+        f64::INFINITY
+    }
+    /// Takes the sample due at time `t` (positions are virtual: `x + v (t − t_i)`).
+    fn sample(&mut self, _p: &[crate::system::Particle], _t: f64) {}
+    /// Called after each physical event.
+    #[inline(always)]
+    fn on_physical(&mut self, _e: Physical) {}
+    /// Shift stored times by `-offset`.
+    fn rebase(&mut self, _offset: f64) {}
+}
+
+/// An observer that observes nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoObserver;
+impl Observer for NoObserver {}
+
+/// Event counts by kind.
+#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
+pub struct EventCounts {
+    /// All events popped from the queue.
+    pub events: u64,
+    /// Pair collisions (valid).
+    pub collisions: u64,
+    /// Cell crossings.
+    pub cell_crossings: u64,
+    /// Bath-line crossings.
+    pub line_crossings: u64,
+    /// Stale collision events (partner changed velocity), re-predicted.
+    pub stale: u64,
+    /// Time rebasings.
+    pub rebases: u64,
+}
+
+/// When a run stops.
+#[derive(Clone, Copy, Debug)]
+pub struct Stop {
+    /// Stop when the total collision count reaches this.
+    pub collisions: u64,
+    /// Stop at this (rebased-frame-independent) absolute time, if set.
+    pub time: Option<f64>,
+}
+
+/// Why a run stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The collision target was reached.
+    Collisions,
+    /// The time limit was reached.
+    Time,
+    /// No event left (nothing moves).
+    NoEvents,
+    /// Many events without any collision (e.g. all velocities equal).
+    NoCollisions,
+    /// Interrupted (Ctrl-C).
+    Interrupted,
+}
+
+/// Run controls: interrupt flag and a progress callback every `2^16` events.
+pub struct Control<'a> {
+    /// Set (e.g. by a Ctrl-C handler) to stop the run cleanly.
+    pub interrupt: Option<&'a AtomicBool>,
+    /// Called with the collision count now and then.
+    pub progress: Option<&'a mut dyn FnMut(u64)>,
+}
+
+impl Control<'_> {
+    /// No interrupt, no progress.
+    pub fn none() -> Control<'static> {
+        Control {
+            interrupt: None,
+            progress: None,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Slot {
+    cand_t: f64,
+    cross_t: f64,
+    line_t: f64,
+    cand_j: u32,
+    cand_cj: u32,
+    cross_to: u32,
+    cross_axis: u8,
+    cross_dir: i8,
+    kind: u8,
+}
+
+const EMPTY: Slot = Slot {
+    cand_t: f64::INFINITY,
+    cross_t: f64::INFINITY,
+    line_t: f64::INFINITY,
+    cand_j: u32::MAX,
+    cand_cj: 0,
+    cross_to: 0,
+    cross_axis: 0,
+    cross_dir: 0,
+    kind: KIND_CELL,
+};
+
+/// The fast engine, generic over the pair rule `P` and the baths `B`.
+pub struct Engine<P, B> {
+    /// Particles and physics.
+    pub sys: System<P, B>,
+    cells: Cells,
+    tree: Tree,
+    ev: Vec<Slot>,
+    /// Current time (in the rebased frame).
+    pub now: f64,
+    /// Event counts.
+    pub counts: EventCounts,
+    checker: Checker,
+    /// Relative overlap tolerated by the checker.
+    pub overlap_tol: f64,
+    watchdog: Watchdog,
+    /// Physical events between time rebasings (0: never).
+    pub rebase_every: u64,
+    since_rebase: u64,
+    since_collision: u64,
+}
+
+impl<P: PairRule, B: Baths> Engine<P, B> {
+    /// Builds the engine around a system, fills the cells and predicts every event.
+    pub fn new(sys: System<P, B>, checker: Checker) -> Self {
+        let n = sys.n();
+        let sigma_max = 2.0 * sys.p.iter().map(|q| q.radius).fold(0.0, f64::max);
+        let rmin = sys.p.iter().map(|q| q.radius).fold(f64::INFINITY, f64::min);
+        let cells = Cells::new(sys.l, sigma_max, rmin, n, 2 * n);
+        let mut e = Engine {
+            watchdog: Watchdog::new(n),
+            sys,
+            cells,
+            tree: Tree::new(n),
+            ev: vec![EMPTY; n],
+            now: 0.0,
+            counts: EventCounts::default(),
+            checker,
+            overlap_tol: 1e-10,
+            rebase_every: 200 * n.max(64) as u64,
+            since_rebase: 0,
+            since_collision: 0,
+        };
+        for i in 0..n {
+            let c = e.cells.cell_of(e.sys.p[i].x);
+            e.cells.insert(i, c);
+        }
+        e.predict_all();
+        e
+    }
+
+    /// Absolute simulation time.
+    pub fn time(&self) -> f64 {
+        self.sys.time_offset + self.now
+    }
+
+    /// Cells per direction.
+    pub fn cell_grid(&self) -> [usize; 2] {
+        self.cells.nc
+    }
+
+    /// Approximate bytes of engine state per particle.
+    pub fn bytes_per_particle(&self) -> f64 {
+        let n = self.sys.n().max(1) as f64;
+        let b = self.sys.p.len() * std::mem::size_of::<crate::system::Particle>()
+            + self.ev.len() * std::mem::size_of::<Slot>()
+            + self.tree.bytes()
+            + self.cells.bytes();
+        b as f64 / n
+    }
+
+    fn predict_all(&mut self) {
+        for i in 0..self.sys.n() {
+            self.ev[i] = EMPTY;
+            self.predict_full(i);
+        }
+    }
+
+    /// Scans the cells `cs` for the earliest collision of `i`, starting from `best`.
+    #[inline(always)]
+    fn scan(&self, i: usize, cells: &[usize], best: &mut (f64, u32)) {
+        for &c in cells {
+            for &j in self.cells.members(c) {
+                let j = j as usize;
+                if j == i {
+                    continue;
+                }
+                let t = self.sys.pair_time(i, j, self.now, best.0);
+                if t < best.0 {
+                    *best = (t, j as u32);
+                }
+            }
+        }
+    }
+
+    fn nine(&self, c: usize) -> [usize; 9] {
+        let mut out = [0; 9];
+        let mut k = 0;
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                out[k] = self.cells.neighbour(c, dx, dy);
+                k += 1;
+            }
+        }
+        out
+    }
+
+    /// Full prediction after `i` changed velocity: all nine cells, cell and line crossing.
+    fn predict_full(&mut self, i: usize) {
+        let c = self.cells.cell[i] as usize;
+        let cs = self.nine(c);
+        let mut best = (f64::INFINITY, u32::MAX);
+        self.scan(i, &cs, &mut best);
+        self.set_candidate(i, best);
+        self.predict_cross(i);
+        self.ev[i].line_t = self.sys.line_time(i).max(self.now);
+        self.schedule(i);
+    }
+
+    /// Re-scans all nine cells for a collision candidate only (trajectory unchanged).
+    fn predict_candidate(&mut self, i: usize) {
+        let c = self.cells.cell[i] as usize;
+        let cs = self.nine(c);
+        let mut best = (f64::INFINITY, u32::MAX);
+        self.scan(i, &cs, &mut best);
+        self.set_candidate(i, best);
+        self.schedule(i);
+    }
+
+    #[inline(always)]
+    fn set_candidate(&mut self, i: usize, best: (f64, u32)) {
+        let s = &mut self.ev[i];
+        if best.1 == u32::MAX {
+            s.cand_t = f64::INFINITY;
+            s.cand_j = u32::MAX;
+        } else {
+            s.cand_t = best.0.max(self.now);
+            s.cand_j = best.1;
+            s.cand_cj = self.sys.p[best.1 as usize].count;
+        }
+    }
+
+    /// Next cell crossing of `i` from its virtual position now.
+    fn predict_cross(&mut self, i: usize) {
+        let c = self.cells.cell[i] as usize;
+        let cxy = [c % self.cells.nc[0], c / self.cells.nc[0]];
+        let pos = self.sys.position_at(i, self.now);
+        let v = self.sys.p[i].v;
+        let mut best = (f64::INFINITY, 0u8, 0i8);
+        for axis in 0..2 {
+            let (lo, hi) = self.cells.bounds(axis, cxy[axis]);
+            let l = self.sys.l[axis];
+            let w = hi - lo;
+            // Offset from the lower bound, taken at the image nearest the cell centre.
+            let mut d = pos[axis] - lo;
+            d -= l * ((d - 0.5 * w) / l).round();
+            let (dt, dir) = if v[axis] > 0.0 {
+                ((w - d).max(0.0) / v[axis], 1i8)
+            } else if v[axis] < 0.0 {
+                (d.max(0.0) / -v[axis], -1i8)
+            } else {
+                (f64::INFINITY, 0)
+            };
+            if dt < best.0 {
+                best = (dt, axis as u8, dir);
+            }
+        }
+        let s = &mut self.ev[i];
+        if best.0.is_finite() {
+            s.cross_t = self.now + best.0;
+            s.cross_axis = best.1;
+            s.cross_dir = best.2;
+            let (dx, dy) = if best.1 == 0 {
+                (best.2 as isize, 0)
+            } else {
+                (0, best.2 as isize)
+            };
+            s.cross_to = self.cells.neighbour(c, dx, dy) as u32;
+        } else {
+            s.cross_t = f64::INFINITY;
+        }
+    }
+
+    #[inline(always)]
+    fn schedule(&mut self, i: usize) {
+        let s = &mut self.ev[i];
+        let (t, k) = if s.cand_t <= s.line_t && s.cand_t <= s.cross_t {
+            (s.cand_t, KIND_COLLISION)
+        } else if s.line_t <= s.cross_t {
+            (s.line_t, KIND_LINE)
+        } else {
+            (s.cross_t, KIND_CELL)
+        };
+        s.kind = k;
+        self.tree.update(i, t);
+    }
+
+    /// Processes one event. Returns the physical event, if it was one, or `Ok(None)` for
+    /// bookkeeping events; `Err` from the checker or the watchdog.
+    #[inline]
+    pub fn step<O: Observer>(&mut self, obs: &mut O) -> Result<Option<Physical>, RunError> {
+        let (i, t) = self.tree.top();
+        while obs.next_due() <= t {
+            let due = obs.next_due();
+            obs.sample(&self.sys.p, due);
+        }
+        self.counts.events += 1;
+        self.now = t;
+        let s = self.ev[i];
+        match s.kind {
+            KIND_COLLISION => {
+                let j = s.cand_j as usize;
+                if self.sys.p[j].count != s.cand_cj {
+                    self.counts.stale += 1;
+                    self.predict_candidate(i);
+                    return Ok(None);
+                }
+                self.sys.collide(i, j, t);
+                self.counts.collisions += 1;
+                self.since_collision = 0;
+                self.predict_full(i);
+                self.predict_full(j);
+                let (a, b) = if i < j { (i, j) } else { (j, i) };
+                let e = Physical::Collision { i: a, j: b, t };
+                self.after_physical(e, obs)?;
+                Ok(Some(e))
+            }
+            KIND_LINE => {
+                self.sys.line_cross(i, t);
+                self.counts.line_crossings += 1;
+                self.predict_full(i);
+                let e = Physical::Line { i, t };
+                self.after_physical(e, obs)?;
+                Ok(Some(e))
+            }
+            _ => {
+                self.counts.cell_crossings += 1;
+                self.since_collision += 1;
+                let to = s.cross_to as usize;
+                self.cells.remove(i);
+                self.cells.insert(i, to);
+                let cand_valid =
+                    s.cand_j != u32::MAX && self.sys.p[s.cand_j as usize].count == s.cand_cj;
+                let mut best = if cand_valid {
+                    (s.cand_t, s.cand_j)
+                } else {
+                    (f64::INFINITY, u32::MAX)
+                };
+                if cand_valid || s.cand_j == u32::MAX {
+                    // Only the newly entered row of three cells is new.
+                    let d = s.cross_dir as isize;
+                    let row: [usize; 3] = if s.cross_axis == 0 {
+                        [
+                            self.cells.neighbour(to, d, -1),
+                            self.cells.neighbour(to, d, 0),
+                            self.cells.neighbour(to, d, 1),
+                        ]
+                    } else {
+                        [
+                            self.cells.neighbour(to, -1, d),
+                            self.cells.neighbour(to, 0, d),
+                            self.cells.neighbour(to, 1, d),
+                        ]
+                    };
+                    self.scan(i, &row, &mut best);
+                } else {
+                    let cs = self.nine(to);
+                    self.scan(i, &cs, &mut best);
+                }
+                if best.1 != s.cand_j || !cand_valid {
+                    self.set_candidate(i, best);
+                }
+                self.predict_cross(i);
+                self.schedule(i);
+                Ok(None)
+            }
+        }
+    }
+
+    fn after_physical<O: Observer>(&mut self, e: Physical, obs: &mut O) -> Result<(), RunError> {
+        obs.on_physical(e);
+        if let Physical::Collision { i, j, t } = e {
+            self.watchdog
+                .collision(i, j, self.sys.time_offset + t, self.counts.events)?;
+        }
+        if self.checker != Checker::Off {
+            match e {
+                Physical::Collision { i, j, .. } => {
+                    self.check_local(i)?;
+                    self.check_local(j)?;
+                }
+                Physical::Line { i, .. } => self.check_local(i)?,
+            }
+            if self.checker == Checker::Full {
+                self.check_all()?;
+            }
+        }
+        self.since_rebase += 1;
+        if self.rebase_every > 0 && self.since_rebase >= self.rebase_every {
+            let off = self.now;
+            self.rebase();
+            obs.rebase(off);
+        }
+        Ok(())
+    }
+
+    /// Shifts all times so that now is zero, and re-predicts every event.
+    pub fn rebase(&mut self) {
+        let off = self.now;
+        self.sys.rebase(off);
+        self.now = 0.0;
+        self.since_rebase = 0;
+        self.counts.rebases += 1;
+        self.predict_all();
+    }
+
+    fn state_error(&self, what: String) -> RunError {
+        RunError::State {
+            event: self.counts.events,
+            time: self.time(),
+            what,
+        }
+    }
+
+    /// Checks particle `i` against its neighbours and its cell.
+    pub fn check_local(&self, i: usize) -> Result<(), RunError> {
+        if let Some(w) = self.sys.check_particle(i) {
+            return Err(self.state_error(w));
+        }
+        let c = self.cells.cell[i] as usize;
+        // The particle's virtual position now must lie in its cell (up to round-off).
+        let pos = self.sys.position_at(i, self.now);
+        let cxy = [c % self.cells.nc[0], c / self.cells.nc[0]];
+        for axis in 0..2 {
+            let (lo, hi) = self.cells.bounds(axis, cxy[axis]);
+            let l = self.sys.l[axis];
+            let mut d = pos[axis] - lo;
+            d -= l * ((d - 0.5 * (hi - lo)) / l).round();
+            let tol = 1e-9 * l;
+            if d < -tol || d > hi - lo + tol {
+                return Err(self.state_error(format!(
+                    "particle {i} at {pos:?} is outside its cell {c} along axis {axis} by {:.3e}",
+                    if d < 0.0 { -d } else { d - (hi - lo) }
+                )));
+            }
+        }
+        for nb in self.nine(c) {
+            for &j in self.cells.members(nb) {
+                let j = j as usize;
+                if j != i {
+                    if let Some(w) = self.sys.overlap(i, j, self.now, self.overlap_tol) {
+                        return Err(self.state_error(w));
+                    }
+                }
+            }
+        }
+        if self.tree.get(i) < self.now {
+            return Err(self.state_error(format!(
+                "particle {i} has an event in the past ({} < now {})",
+                self.tree.get(i),
+                self.now
+            )));
+        }
+        Ok(())
+    }
+
+    /// Checks every particle.
+    pub fn check_all(&self) -> Result<(), RunError> {
+        for i in 0..self.sys.n() {
+            self.check_local(i)?;
+        }
+        Ok(())
+    }
+
+    /// Runs until `stop`, feeding `obs`.
+    pub fn run<O: Observer>(
+        &mut self,
+        stop: Stop,
+        obs: &mut O,
+        ctl: &mut Control,
+    ) -> Result<StopReason, RunError> {
+        let n = self.sys.n() as u64;
+        let idle_limit = 1_000_000u64.max(1000 * n);
+        let mut countdown: u32 = 1 << 16;
+        loop {
+            if self.sys.tally.collisions >= stop.collisions {
+                return Ok(StopReason::Collisions);
+            }
+            let (_, t) = self.tree.top();
+            if t == f64::INFINITY {
+                return Ok(StopReason::NoEvents);
+            }
+            if let Some(tmax) = stop.time {
+                if self.sys.time_offset + t > tmax {
+                    // Bring observers up to the end time.
+                    let tl = tmax - self.sys.time_offset;
+                    while obs.next_due() <= tl {
+                        let due = obs.next_due();
+                        obs.sample(&self.sys.p, due);
+                    }
+                    return Ok(StopReason::Time);
+                }
+            }
+            self.step(obs)?;
+            if self.since_collision > idle_limit {
+                return Ok(StopReason::NoCollisions);
+            }
+            countdown -= 1;
+            if countdown == 0 {
+                countdown = 1 << 16;
+                if let Some(flag) = ctl.interrupt {
+                    if flag.load(Ordering::Relaxed) {
+                        return Ok(StopReason::Interrupted);
+                    }
+                }
+                if let Some(p) = ctl.progress.as_mut() {
+                    p(self.sys.tally.collisions);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,197 @@
+//! Initial states: non-overlapping placement and Maxwellian velocities, from the
+//! scene seed's ChaCha8 stream 0.
+
+use crate::error::RunError;
+use crate::scene::{Placement, Scene};
+use crate::system::Particle;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn uniform(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+    // Box–Muller on (0, 1]: portable, no rejection.
+    let u1 = 1.0 - uniform(rng);
+    let u2 = uniform(rng);
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// Builds the initial particles of a scene.
+///
+/// Positions: random sequential placement (largest disks first) with at most
+/// `2000` attempts per disk, or a triangular lattice. Velocities: Maxwellian at
+/// `init.temperature` per species; with `zero_momentum` (and `N > 1`) the total momentum
+/// is removed; then all velocities are scaled so that the kinetic energy is exactly
+/// `(d.o.f./2)·T`, with `2N − 2` degrees of freedom when momentum is removed, else `2N`.
+///
+/// # Errors
+/// [`RunError::Init`] when the packing cannot be placed, naming the species and the
+/// area fraction.
+pub fn initial_particles(scene: &Scene) -> Result<Vec<Particle>, RunError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(scene.seed);
+    rng.set_stream(0);
+    let mut particles: Vec<Particle> = Vec::with_capacity(scene.n());
+    let positions = match scene.placement {
+        Placement::Random => random_placement(scene, &mut rng)?,
+        Placement::Lattice => lattice_placement(scene, &mut rng)?,
+    };
+    for (x, s) in positions {
+        particles.push(Particle {
+            x,
+            v: [0.0, 0.0],
+            t: 0.0,
+            radius: scene.species[s].radius,
+            count: 0,
+            species: s as u32,
+        });
+    }
+    // Velocities in particle order.
+    let t0 = scene.init_temperature;
+    for q in &mut particles {
+        let m = scene.species[q.species as usize].mass;
+        let sd = (t0 / m).sqrt();
+        q.v = [sd * gaussian(&mut rng), sd * gaussian(&mut rng)];
+    }
+    let n = particles.len();
+    let zero_p = scene.zero_momentum && n > 1;
+    if zero_p {
+        let (mut px, mut py, mut mt) = (0.0, 0.0, 0.0);
+        for q in &particles {
+            let m = scene.species[q.species as usize].mass;
+            px += m * q.v[0];
+            py += m * q.v[1];
+            mt += m;
+        }
+        for q in &mut particles {
+            q.v[0] -= px / mt;
+            q.v[1] -= py / mt;
+        }
+    }
+    let e: f64 = particles
+        .iter()
+        .map(|q| 0.5 * scene.species[q.species as usize].mass * (q.v[0] * q.v[0] + q.v[1] * q.v[1]))
+        .sum();
+    let dof = if zero_p { 2 * n - 2 } else { 2 * n };
+    let target = 0.5 * dof as f64 * t0;
+    if e > 0.0 {
+        let s = (target / e).sqrt();
+        for q in &mut particles {
+            q.v[0] *= s;
+            q.v[1] *= s;
+        }
+    }
+    Ok(particles)
+}
+
+/// Species indices in placement order: largest radius first, then scene order.
+fn placement_order(scene: &Scene) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..scene.species.len()).collect();
+    order.sort_by(|&a, &b| scene.species[b].radius.total_cmp(&scene.species[a].radius));
+    let mut out = Vec::with_capacity(scene.n());
+    for s in order {
+        out.extend(std::iter::repeat_n(s, scene.species[s].count));
+    }
+    out
+}
+
+fn random_placement(
+    scene: &Scene,
+    rng: &mut ChaCha8Rng,
+) -> Result<Vec<([f64; 2], usize)>, RunError> {
+    const ATTEMPTS: usize = 2000;
+    let [lx, ly] = scene.box_l;
+    let rmax = scene.max_radius();
+    let sigma_max = 2.0 * rmax;
+    let ncx = ((lx / sigma_max) as usize).clamp(1, 4096);
+    let ncy = ((ly / sigma_max) as usize).clamp(1, 4096);
+    let (wx, wy) = (lx / ncx as f64, ly / ncy as f64);
+    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); ncx * ncy];
+    let mut placed: Vec<([f64; 2], usize)> = Vec::with_capacity(scene.n());
+    for s in placement_order(scene) {
+        let r = scene.species[s].radius;
+        let mut ok = false;
+        for _ in 0..ATTEMPTS {
+            let x = [uniform(rng) * lx, uniform(rng) * ly];
+            let cx = ((x[0] / wx) as usize).min(ncx - 1);
+            let cy = ((x[1] / wy) as usize).min(ncy - 1);
+            let mut free = true;
+            'scan: for ddy in [ncy - 1, 0, 1] {
+                for ddx in [ncx - 1, 0, 1] {
+                    let c = ((cy + ddy) % ncy) * ncx + (cx + ddx) % ncx;
+                    for &k in &grid[c] {
+                        let (y, sk) = placed[k];
+                        let dx = crate::kinematics::min_image(x[0] - y[0], lx);
+                        let dy = crate::kinematics::min_image(x[1] - y[1], ly);
+                        let sig = r + scene.species[sk].radius;
+                        if dx * dx + dy * dy < sig * sig * (1.0 + 1e-9) {
+                            free = false;
+                            break 'scan;
+                        }
+                    }
+                }
+            }
+            if free {
+                grid[cy * ncx + cx].push(placed.len());
+                placed.push((x, s));
+                ok = true;
+                break;
+            }
+        }
+        if !ok {
+            return Err(RunError::Init(format!(
+                "could not place disk {} of {} (species `{}`) after {ATTEMPTS} random attempts: \
+                 area fraction {:.4} is too dense for random placement; \
+                 use `placement = \"lattice\"` in [init]",
+                placed.len() + 1,
+                scene.n(),
+                scene.species[s].name,
+                scene.area_fraction()
+            )));
+        }
+    }
+    Ok(placed)
+}
+
+fn lattice_placement(
+    scene: &Scene,
+    rng: &mut ChaCha8Rng,
+) -> Result<Vec<([f64; 2], usize)>, RunError> {
+    let [lx, ly] = scene.box_l;
+    let n = scene.n();
+    // Triangular lattice with an even number of rows, as close to regular as the box allows.
+    let mut rows = (((n as f64) * ly / (lx * 3f64.sqrt() / 2.0)).sqrt().round() as usize).max(2);
+    if rows % 2 == 1 {
+        rows += 1;
+    }
+    let cols = n.div_ceil(rows).max(1);
+    let (dx, dy) = (lx / cols as f64, ly / rows as f64);
+    let nearest = dx.min((dx * dx / 4.0 + dy * dy).sqrt()).min(dy * 2.0);
+    let sigma_max = 2.0 * scene.max_radius();
+    if nearest < sigma_max * (1.0 + 1e-9) {
+        return Err(RunError::Init(format!(
+            "a {cols}×{rows} triangular lattice has nearest-neighbour distance {nearest:.4}, \
+             less than the largest contact distance {sigma_max}: the packing (area fraction {:.4}) \
+             cannot be placed on a lattice",
+            scene.area_fraction()
+        )));
+    }
+    let mut sites: Vec<[f64; 2]> = Vec::with_capacity(rows * cols);
+    for r in 0..rows {
+        let shift = if r % 2 == 1 { 0.5 * dx } else { 0.0 };
+        for c in 0..cols {
+            sites.push([(c as f64 + 0.25) * dx + shift, (r as f64 + 0.5) * dy]);
+        }
+    }
+    // Choose n sites and assign species by a seeded Fisher–Yates shuffle.
+    for k in (1..sites.len()).rev() {
+        let j = (rng.next_u64() % (k as u64 + 1)) as usize;
+        sites.swap(k, j);
+    }
+    Ok(sites
+        .into_iter()
+        .zip(placement_order(scene))
+        .map(|(x, s)| ([x[0].rem_euclid(lx), x[1].rem_euclid(ly)], s))
+        .collect())
+}

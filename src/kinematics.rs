@@ -1,0 +1,172 @@
+//! Pure kinematic functions of smooth hard disks in free flight: collision-time
+//! prediction, the inelastic collision rule, minimum images and line crossings.
+//!
+//! Everything here is a pure function of its arguments, so the engines, the tests
+//! and the reports call the same code. Formulas: PHYSICS.md §1.
+
+/// Minimum image of a separation `d` in a periodic box of side `l`
+/// (PHYSICS.md §1.3): `d - l·round(d/l)`, result in `[-l/2, l/2]`.
+#[inline]
+pub fn min_image(d: f64, l: f64) -> f64 {
+    d - l * (d / l).round()
+}
+
+/// Integer image shift `k` with `d + k·l` the minimum image of `d`.
+#[inline]
+pub fn image_shift(d: f64, l: f64) -> f64 {
+    -(d / l).round()
+}
+
+/// Time until two disks with relative position `r = r_i − r_j`, relative velocity
+/// `v = v_i − v_j` and contact distance `sigma` touch, by the numerically stable rule of
+/// Bannerman, Strobl, Formella & Pöschel (Comput. Part. Mech. 1, 191 (2014)):
+///
+/// with `b = r·v`, `a = v·v`, `c = r·r − σ²`, `D = b² − a c`:
+/// - `b ≥ 0` (separating or sliding): no collision (`None`);
+/// - `c ≤ 0` and `b < 0` (overlapping by round-off and approaching): collide now (`Some(0)`);
+/// - `D < 0`: the paths miss (`None`);
+/// - otherwise `t = c / (−b + √D)`, the same root as the textbook `(−b − √D)/a` but free of
+///   cancellation for grazing pairs (PHYSICS.md §1.2 table). The result is never negative.
+#[inline]
+pub fn contact_time(r: [f64; 2], v: [f64; 2], sigma: f64) -> Option<f64> {
+    let b = r[0] * v[0] + r[1] * v[1];
+    if b >= 0.0 {
+        return None;
+    }
+    let c = r[0] * r[0] + r[1] * r[1] - sigma * sigma;
+    if c <= 0.0 {
+        return Some(0.0);
+    }
+    let a = v[0] * v[0] + v[1] * v[1];
+    let d = b * b - a * c;
+    if d < 0.0 {
+        return None;
+    }
+    Some(c / (-b + d.sqrt()))
+}
+
+/// The stable root on its own, from the coefficients `(b, a, c)` of
+/// `f(t) = a t² + 2 b t + c`, for tests that feed exact coefficients (PHYSICS.md §1.2).
+/// Same case analysis as [`contact_time`].
+pub fn contact_time_from_coefficients(b: f64, a: f64, c: f64) -> Option<f64> {
+    if b >= 0.0 {
+        return None;
+    }
+    if c <= 0.0 {
+        return Some(0.0);
+    }
+    let d = b * b - a * c;
+    if d < 0.0 {
+        return None;
+    }
+    Some(c / (-b + d.sqrt()))
+}
+
+/// The textbook root `(−b − √D)/a`, kept only so the tests can show what the stable
+/// root fixes. Do not use it in an engine.
+pub fn contact_time_textbook(b: f64, a: f64, c: f64) -> Option<f64> {
+    if b >= 0.0 {
+        return None;
+    }
+    let d = b * b - a * c;
+    if d < 0.0 {
+        return None;
+    }
+    Some((-b - d.sqrt()) / a)
+}
+
+/// Result of one binary collision.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollisionOutcome {
+    /// Post-collision velocity of particle 1.
+    pub v1: [f64; 2],
+    /// Post-collision velocity of particle 2.
+    pub v2: [f64; 2],
+    /// Normal relative velocity before the collision, `v_n = (v1 − v2)·n` (negative when approaching).
+    pub vn: f64,
+    /// Kinetic energy lost, `ΔE = (1 − r²) μ v_n² / 2` (PHYSICS.md §1.1).
+    pub energy_loss: f64,
+}
+
+/// The inelastic collision rule of the paper, Eq. (1) (PHYSICS.md §1.1):
+///
+/// `v1' = v1 − (1+r)(μ/m1) v_n n`, `v2' = v2 + (1+r)(μ/m2) v_n n`, `μ = m1 m2/(m1+m2)`,
+/// with `n` the unit vector from particle 2 to particle 1 and `v_n = (v1 − v2)·n`.
+///
+/// `n` need not be normalised: it is divided by its length here. If the pair is not
+/// approaching (`v_n ≥ 0`, possible only through round-off at a grazing contact) the
+/// velocities are returned unchanged, so that a collision can never pull two disks together.
+#[inline]
+pub fn collide(
+    v1: [f64; 2],
+    v2: [f64; 2],
+    m1: f64,
+    m2: f64,
+    n: [f64; 2],
+    r: f64,
+) -> CollisionOutcome {
+    let len = (n[0] * n[0] + n[1] * n[1]).sqrt();
+    let n = [n[0] / len, n[1] / len];
+    let vn = (v1[0] - v2[0]) * n[0] + (v1[1] - v2[1]) * n[1];
+    if !(vn < 0.0) {
+        return CollisionOutcome {
+            v1,
+            v2,
+            vn,
+            energy_loss: 0.0,
+        };
+    }
+    let mu = m1 * m2 / (m1 + m2);
+    let j = (1.0 + r) * mu * vn; // impulse along n (negative)
+    let d1 = j / m1;
+    let d2 = j / m2;
+    CollisionOutcome {
+        v1: [v1[0] - d1 * n[0], v1[1] - d1 * n[1]],
+        v2: [v2[0] + d2 * n[0], v2[1] + d2 * n[1]],
+        vn,
+        energy_loss: 0.5 * (1.0 - r * r) * mu * vn * vn,
+    }
+}
+
+/// Kinetic energy `m v²/2`.
+#[inline]
+pub fn kinetic_energy(m: f64, v: [f64; 2]) -> f64 {
+    0.5 * m * (v[0] * v[0] + v[1] * v[1])
+}
+
+/// Time for a point moving with speed `v` along one axis to cover the distance
+/// `d ≥ 0` in its direction of motion; infinite when `v` is zero or points away.
+#[inline]
+pub fn travel_time(d: f64, v: f64) -> f64 {
+    if v > 0.0 {
+        d.max(0.0) / v
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Heat-bath speed draw, the paper's Eqs. (3)–(4): `v = v̄ √(−ln U)`, `v̄ = √(2T/m)`,
+/// `U` uniform on (0, 1]. The speed is Rayleigh distributed with `⟨v²⟩ = 2T/m`, and the
+/// injected kinetic energy has mean `T` (PHYSICS.md §4.2).
+#[inline]
+pub fn bath_speed(temperature: f64, mass: f64, u: f64) -> f64 {
+    (2.0 * temperature / mass).sqrt() * (-u.ln()).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn min_image_example_from_physics_md() {
+        assert_eq!(min_image(150.0, 160.0), -10.0);
+        assert_eq!(min_image(-155.0, 160.0), 5.0);
+    }
+
+    #[test]
+    fn head_on_contact_time() {
+        // Two disks 10 apart along x approaching at relative speed 2, sigma 2: t = 4.
+        let t = contact_time([-10.0, 0.0], [2.0, 0.0], 2.0).unwrap();
+        assert_eq!(t, 4.0);
+    }
+}

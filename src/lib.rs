@@ -1,0 +1,24 @@
+//! granular-edmd: an exact event-driven simulator of smooth inelastic hard disks in a
+//! periodic 2D box driven by heat-bath lines (Luding, Strauss & McNamara 2000), with the
+//! checks that show it is right.
+//!
+//! A small core ([`engine`], [`queue`], [`cells`], [`system`]) with pluggable physics
+//! ([`physics`]: pair rules and bath lines) and observers ([`observe`]); kinematics as
+//! pure functions ([`kinematics`]); scenes as validated TOML ([`scene`]).
+#![warn(missing_docs)]
+
+pub mod cells;
+pub mod engine;
+pub mod error;
+pub mod init;
+pub mod kinematics;
+pub mod observe;
+pub mod output;
+pub mod physics;
+pub mod queue;
+pub mod reference;
+pub mod run;
+pub mod scene;
+pub mod stats;
+pub mod system;
+pub mod watchdog;

@@ -1,0 +1,207 @@
+//! Observers: time-averaged slice profiles per species with block-averaged errors,
+//! and an event log for tests.
+
+use crate::engine::{Observer, Physical};
+use crate::stats::{BlockAccumulator, mean_se};
+use crate::system::{Particle, wrap};
+use serde::Serialize;
+
+/// Density and temperature profiles along `z` (the box's second axis).
+///
+/// At each sampling time every particle is placed at its virtual position and binned:
+/// `ρ_k(Z) = n_k(Z)/N_k` (the fraction of species `k` in slice `Z`, so `Σ_Z ρ_k = 1`) and
+/// `τ_k(Z) = m_k⟨v²⟩/2` over the particles of species `k` in the slice (PHYSICS.md §4.1;
+/// 2D temperature of §0). Samples are grouped into 16–32 equal blocks; the standard
+/// errors are those of the block means.
+#[derive(Clone, Debug)]
+pub struct Profiles {
+    slices: usize,
+    ly: f64,
+    mass: Vec<f64>,
+    counts: Vec<usize>,
+    next: f64,
+    interval: f64,
+    acc: BlockAccumulator,
+    buf: Vec<f64>,
+}
+
+/// One row of a profile table.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ProfileRow {
+    /// Slice centre in the paper's units `Z = z/z_unit`.
+    pub z_paper: f64,
+    /// Species name.
+    pub species: String,
+    /// `n_k(Z)/N_k`, fraction of the species in the slice.
+    pub density: f64,
+    /// Standard error of `density`.
+    pub density_se: f64,
+    /// `density × slices` (1 for a flat profile).
+    pub density_rel: f64,
+    /// `m⟨v²⟩/2` in the slice.
+    pub temperature: f64,
+    /// Standard error of `temperature`.
+    pub temperature_se: f64,
+    /// Mean number of particles of the species in the slice per sample.
+    pub mean_count: f64,
+}
+
+impl Profiles {
+    /// Profiles with `slices` slices over a box of height `ly`, sampled every `interval`
+    /// from time `start` on; `counts[k]` particles of mass `mass[k]` per species.
+    pub fn new(
+        slices: usize,
+        ly: f64,
+        mass: Vec<f64>,
+        counts: Vec<usize>,
+        start: f64,
+        interval: f64,
+    ) -> Self {
+        let dim = mass.len() * slices * 2;
+        Profiles {
+            slices,
+            ly,
+            mass,
+            counts,
+            next: start,
+            interval,
+            acc: BlockAccumulator::new(dim, 16),
+            buf: vec![0.0; dim],
+        }
+    }
+
+    /// Number of samples in complete blocks.
+    pub fn samples(&self) -> usize {
+        self.acc.samples()
+    }
+
+    /// The profile table, slices in `z` order within each species.
+    pub fn table(&self, names: &[String], z_unit: f64) -> Vec<ProfileRow> {
+        let ns = self.mass.len();
+        let blocks = self.acc.blocks();
+        let bs = self.acc.block_size() as f64;
+        let width = self.ly / self.slices as f64;
+        let mut rows = Vec::new();
+        for k in 0..ns {
+            for z in 0..self.slices {
+                let idx = (k * self.slices + z) * 2;
+                let dens: Vec<f64> = blocks
+                    .iter()
+                    .map(|b| b[idx] / (self.counts[k] as f64 * bs))
+                    .collect();
+                let temps: Vec<f64> = blocks
+                    .iter()
+                    .filter(|b| b[idx] > 0.0)
+                    .map(|b| b[idx + 1] / b[idx])
+                    .collect();
+                let (c_tot, e_tot): (f64, f64) = blocks
+                    .iter()
+                    .fold((0.0, 0.0), |a, b| (a.0 + b[idx], a.1 + b[idx + 1]));
+                let d = mean_se(&dens);
+                let t = mean_se(&temps);
+                rows.push(ProfileRow {
+                    z_paper: (z as f64 + 0.5) * width / z_unit,
+                    species: names[k].clone(),
+                    density: d.mean,
+                    density_se: d.se,
+                    density_rel: d.mean * self.slices as f64,
+                    temperature: if c_tot > 0.0 { e_tot / c_tot } else { f64::NAN },
+                    temperature_se: t.se,
+                    mean_count: c_tot / (blocks.len() as f64 * bs),
+                });
+            }
+        }
+        rows
+    }
+
+    /// Time-averaged temperature `m⟨v²⟩/2` of each species over all samples, with its
+    /// block standard error.
+    pub fn species_temperature(&self) -> Vec<crate::stats::MeanSe> {
+        let ns = self.mass.len();
+        (0..ns)
+            .map(|k| {
+                let per_block: Vec<f64> = self
+                    .acc
+                    .blocks()
+                    .iter()
+                    .map(|b| {
+                        let (mut c, mut e) = (0.0, 0.0);
+                        for z in 0..self.slices {
+                            let idx = (k * self.slices + z) * 2;
+                            c += b[idx];
+                            e += b[idx + 1];
+                        }
+                        e / c
+                    })
+                    .collect();
+                mean_se(&per_block)
+            })
+            .collect()
+    }
+}
+
+impl Observer for Profiles {
+    #[inline(always)]
+    fn next_due(&self) -> f64 {
+        self.next
+    }
+
+    fn sample(&mut self, p: &[Particle], t: f64) {
+        self.buf.iter_mut().for_each(|x| *x = 0.0);
+        let width = self.ly / self.slices as f64;
+        for q in p {
+            let y = wrap(q.x[1] + q.v[1] * (t - q.t), self.ly);
+            let z = ((y / width) as usize).min(self.slices - 1);
+            let k = q.species as usize;
+            let idx = (k * self.slices + z) * 2;
+            self.buf[idx] += 1.0;
+            self.buf[idx + 1] += 0.5 * self.mass[k] * (q.v[0] * q.v[0] + q.v[1] * q.v[1]);
+        }
+        self.acc.push(&self.buf);
+        self.next = t + self.interval;
+    }
+
+    fn rebase(&mut self, offset: f64) {
+        self.next -= offset;
+    }
+}
+
+/// Records every physical event (for the reference tests and debugging).
+#[derive(Clone, Debug, Default)]
+pub struct EventLog {
+    /// The events in order, times in the frame they happened in.
+    pub events: Vec<Physical>,
+}
+
+impl Observer for EventLog {
+    fn on_physical(&mut self, e: Physical) {
+        self.events.push(e);
+    }
+}
+
+/// Runs two observers side by side.
+pub struct Both<'a, A, B>(pub &'a mut A, pub &'a mut B);
+
+impl<A: Observer, B: Observer> Observer for Both<'_, A, B> {
+    #[inline(always)]
+    fn next_due(&self) -> f64 {
+        self.0.next_due().min(self.1.next_due())
+    }
+    fn sample(&mut self, p: &[Particle], t: f64) {
+        if self.0.next_due() <= t {
+            self.0.sample(p, t);
+        }
+        if self.1.next_due() <= t {
+            self.1.sample(p, t);
+        }
+    }
+    #[inline(always)]
+    fn on_physical(&mut self, e: Physical) {
+        self.0.on_physical(e);
+        self.1.on_physical(e);
+    }
+    fn rebase(&mut self, offset: f64) {
+        self.0.rebase(offset);
+        self.1.rebase(offset);
+    }
+}

@@ -1,0 +1,118 @@
+//! Output files, each written to a temporary file in the same folder and renamed into
+//! place, so an interrupted run never leaves a half-written file.
+
+use crate::observe::ProfileRow;
+use crate::run::RunOutput;
+use crate::scene::Scene;
+use std::io::Write;
+use std::path::Path;
+
+/// Writes `bytes` to `path` atomically (temporary file + rename).
+///
+/// # Errors
+/// Any I/O error, with the path in the message.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+    let res = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if res.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    res.map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", path.display())))
+}
+
+/// The profile table as CSV (columns as [`ProfileRow`]).
+pub fn profiles_csv(rows: &[ProfileRow]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)
+            .expect("serialising a profile row to memory cannot fail");
+    }
+    w.into_inner().expect("in-memory CSV writer")
+}
+
+/// A snapshot of the disks to scale (like the paper's Fig. 1): small disks dark, larger
+/// species lighter, bath lines marked in red. `z` points up.
+pub fn snapshot_svg(scene: &Scene, out: &RunOutput) -> String {
+    let [lx, ly] = scene.box_l;
+    let scale = 640.0 / lx.max(ly);
+    let (w, h) = (lx * scale, ly * scale);
+    let ns = scene.species.len();
+    let mut order: Vec<usize> = (0..ns).collect();
+    order.sort_by(|&a, &b| scene.species[a].radius.total_cmp(&scene.species[b].radius));
+    let shade = |s: usize| {
+        let rank = order.iter().position(|&k| k == s).unwrap_or(0);
+        if ns == 1 {
+            "#202020".to_string()
+        } else {
+            let g = 32 + (rank * 160) / (ns - 1);
+            format!("#{g:02x}{g:02x}{g:02x}")
+        }
+    };
+    let mut s = String::new();
+    s.push_str(&format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\" viewBox=\"0 0 {w:.2} {h:.2}\">\n"
+    ));
+    s.push_str(&format!(
+        "<!-- scene {} seed {} collisions {} commit {} -->\n",
+        out.summary.scene, out.summary.seed, out.summary.collisions, out.summary.commit
+    ));
+    s.push_str(&format!(
+        "<rect width=\"{w:.2}\" height=\"{h:.2}\" fill=\"white\" stroke=\"black\"/>\n"
+    ));
+    for q in &out.final_particles {
+        let r = q.radius * scale;
+        let fill = shade(q.species as usize);
+        // Periodic images for disks that straddle an edge.
+        for ox in [-lx, 0.0, lx] {
+            for oy in [-ly, 0.0, ly] {
+                let x = q.x[0] + ox;
+                let y = q.x[1] + oy;
+                if x + q.radius < 0.0
+                    || x - q.radius > lx
+                    || y + q.radius < 0.0
+                    || y - q.radius > ly
+                {
+                    continue;
+                }
+                s.push_str(&format!(
+                    "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"{r:.2}\" fill=\"{fill}\" stroke=\"#000\" stroke-width=\"0.4\"/>\n",
+                    x * scale,
+                    (ly - y) * scale
+                ));
+            }
+        }
+    }
+    for l in &scene.lines {
+        let y = (ly - l.z) * scale;
+        s.push_str(&format!(
+            "<line x1=\"0\" y1=\"{y:.2}\" x2=\"{w:.2}\" y2=\"{y:.2}\" stroke=\"#d00\" stroke-width=\"1.5\" stroke-dasharray=\"6 3\"/>\n"
+        ));
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// Writes `summary.json`, `profiles.csv` and `snapshot.svg` into `dir`.
+///
+/// # Errors
+/// Any I/O error, naming the file.
+pub fn write_outputs(dir: &Path, scene: &Scene, out: &RunOutput) -> std::io::Result<()> {
+    let json = serde_json::to_vec_pretty(&out.summary).map_err(std::io::Error::other)?;
+    write_atomic(&dir.join("profiles.csv"), &profiles_csv(&out.profiles))?;
+    write_atomic(
+        &dir.join("snapshot.svg"),
+        snapshot_svg(scene, out).as_bytes(),
+    )?;
+    write_atomic(&dir.join("summary.json"), &json)?;
+    Ok(())
+}

@@ -1,0 +1,94 @@
+//! Brute-force reference engine for small N: every step examines all pairs (through
+//! the nine nearest periodic images) and all line crossings, and processes the earliest.
+//! No cells, no queue, no stale events. It shares the state and the event processing
+//! with the fast engine, so the two must agree event by event, bit for bit.
+
+use crate::engine::{Observer, Physical};
+use crate::error::RunError;
+use crate::physics::{Baths, PairRule};
+use crate::system::System;
+use crate::watchdog::Watchdog;
+
+/// The reference engine.
+pub struct Reference<P, B> {
+    /// Particles and physics.
+    pub sys: System<P, B>,
+    /// Current time.
+    pub now: f64,
+    /// Physical events between time rebasings (0: never); must match the fast engine's.
+    pub rebase_every: u64,
+    since_rebase: u64,
+    events: u64,
+    watchdog: Watchdog,
+}
+
+impl<P: PairRule, B: Baths> Reference<P, B> {
+    /// Wraps a system.
+    pub fn new(sys: System<P, B>) -> Self {
+        let n = sys.n();
+        Reference {
+            sys,
+            now: 0.0,
+            rebase_every: 200 * n.max(64) as u64,
+            since_rebase: 0,
+            events: 0,
+            watchdog: Watchdog::new(n),
+        }
+    }
+
+    /// Processes the next physical event; `None` if nothing will ever happen.
+    pub fn step<O: Observer>(&mut self, obs: &mut O) -> Result<Option<Physical>, RunError> {
+        let n = self.sys.n();
+        let mut best = (f64::INFINITY, usize::MAX, usize::MAX);
+        for i in 0..n {
+            for j in i + 1..n {
+                let k0 = self.sys.image_at(i, j, self.now);
+                for kx in -1..=1 {
+                    for ky in -1..=1 {
+                        let k = [k0[0] + kx as f64, k0[1] + ky as f64];
+                        let t = self.sys.pair_time_image(i, j, k).max(self.now);
+                        if t < best.0 {
+                            best = (t, i, j);
+                        }
+                    }
+                }
+            }
+        }
+        let mut line = None;
+        for i in 0..n {
+            let t = self.sys.line_time(i).max(self.now);
+            if t < best.0 {
+                best = (t, i, usize::MAX);
+                line = Some(i);
+            }
+        }
+        let (t, i, j) = best;
+        if t == f64::INFINITY {
+            return Ok(None);
+        }
+        while obs.next_due() <= t {
+            let due = obs.next_due();
+            obs.sample(&self.sys.p, due);
+        }
+        self.now = t;
+        self.events += 1;
+        let e = if let Some(i) = line {
+            self.sys.line_cross(i, t);
+            Physical::Line { i, t }
+        } else {
+            self.sys.collide(i, j, t);
+            self.watchdog
+                .collision(i, j, self.sys.time_offset + t, self.events)?;
+            Physical::Collision { i, j, t }
+        };
+        obs.on_physical(e);
+        self.since_rebase += 1;
+        if self.rebase_every > 0 && self.since_rebase >= self.rebase_every {
+            self.sys.rebase(self.now);
+            obs.rebase(self.now);
+            self.now = 0.0;
+            self.since_rebase = 0;
+        }
+        Ok(Some(e))
+    }
+}

@@ -1,0 +1,480 @@
+//! Scene files: TOML (`version = 1`, unknown keys rejected) validated into typed
+//! parameters. Every error names the field and the reason.
+//!
+//! Units: lengths in small-disk radii `a`, masses in `m_S`, temperatures with `k_B = 1`,
+//! times in `τ0 = a √(m_S/T)` at `T = 1` (PHYSICS.md §0).
+
+use crate::error::SceneError;
+use serde::Deserialize;
+use std::path::Path;
+
+/// The scene-file versions this build understands.
+pub const SCENE_VERSION: u32 = 1;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    version: u32,
+    name: Option<String>,
+    description: Option<String>,
+    seed: Option<u64>,
+    #[serde(rename = "box")]
+    box_: RawBox,
+    species: Vec<RawSpecies>,
+    collisions: Option<RawCollisions>,
+    baths: Option<RawBaths>,
+    init: Option<RawInit>,
+    run: Option<RawRun>,
+    profiles: Option<RawProfiles>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBox {
+    lx: f64,
+    ly: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpecies {
+    name: String,
+    radius: f64,
+    mass: Option<f64>,
+    count: u64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCollisions {
+    restitution: f64,
+    tc: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBaths {
+    sign: Option<SignMode>,
+    reset_distance: Option<f64>,
+    line: Vec<RawLine>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLine {
+    z: f64,
+    temperature: f64,
+    sign: Option<SignMode>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInit {
+    temperature: Option<f64>,
+    placement: Option<Placement>,
+    zero_momentum: Option<bool>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRun {
+    warmup_collisions: Option<u64>,
+    collisions: Option<u64>,
+    sample_interval: Option<f64>,
+    checker: Option<Checker>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawProfiles {
+    slices: Option<usize>,
+    z_unit: Option<f64>,
+}
+
+/// Sign rule of Eq. (2) at a bath line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SignMode {
+    /// Random ± with equal probability (the paper).
+    Random,
+    /// Always −: the line reflects, each slab keeps its particles.
+    Minus,
+    /// Always +: the direction of motion is kept.
+    Plus,
+}
+
+/// How the initial positions are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Placement {
+    /// Random sequential placement without overlap, largest disks first.
+    Random,
+    /// A triangular lattice (for dense packings), species shuffled over the sites.
+    Lattice,
+}
+
+/// How much state checking a run does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Checker {
+    /// No checks beyond the final state.
+    Off,
+    /// After each physical event, the particles it moved against their neighbours.
+    Local,
+    /// After each physical event, every pair of neighbours (slow; for tests).
+    Full,
+}
+
+/// One species of disks.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Species {
+    /// Name used in outputs.
+    pub name: String,
+    /// Radius in units of `a`.
+    pub radius: f64,
+    /// Mass in units of `m_S`; defaults to `radius³` (the paper's choice, `m_L = 8 m_S`).
+    pub mass: f64,
+    /// Number of disks.
+    pub count: usize,
+}
+
+/// One heat-bath line `z = const` across the whole width (the paper's Eq. (2)).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BathLine {
+    /// Height of the line, in `[0, ly)`.
+    pub z: f64,
+    /// Bath temperature `T_j`.
+    pub temperature: f64,
+    /// Sign rule of Eq. (2).
+    pub sign: SignMode,
+}
+
+/// Validated scene parameters.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Scene {
+    /// Scene name (defaults to the file stem).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// Base seed of the run.
+    pub seed: u64,
+    /// Box sides `[lx, ly]`; periodic in both directions.
+    pub box_l: [f64; 2],
+    /// The species.
+    pub species: Vec<Species>,
+    /// Normal restitution coefficient `r` in `[0, 1]`.
+    pub restitution: f64,
+    /// TC model contact duration `t_c` (Luding & McNamara 1998); `None` when off.
+    pub tc: Option<f64>,
+    /// Bath lines, sorted by `z`; empty when the scene has no baths.
+    pub lines: Vec<BathLine>,
+    /// A particle whose centre is closer than this to a line after a collision is reset
+    /// by Eq. (2) (the paper: `a_L`). Defaults to the largest radius.
+    pub reset_distance: f64,
+    /// Temperature of the initial Maxwellian.
+    pub init_temperature: f64,
+    /// Initial placement.
+    pub placement: Placement,
+    /// Remove the total momentum of the initial state.
+    pub zero_momentum: bool,
+    /// Collisions before sampling starts.
+    pub warmup_collisions: u64,
+    /// Collisions while sampling.
+    pub collisions: u64,
+    /// Time between profile samples.
+    pub sample_interval: f64,
+    /// State checking.
+    pub checker: Checker,
+    /// Number of profile slices along z.
+    pub slices: usize,
+    /// Length unit of the profile axis (the paper's `Z = z/(2 a_S)`: `2 × smallest radius`).
+    pub z_unit: f64,
+}
+
+fn finite_positive(field: &str, x: f64) -> Result<f64, SceneError> {
+    if !x.is_finite() {
+        return Err(SceneError::field(
+            field,
+            format!("must be a finite number, got {x}"),
+        ));
+    }
+    if x <= 0.0 {
+        return Err(SceneError::field(field, format!("must be > 0, got {x}")));
+    }
+    Ok(x)
+}
+
+impl Scene {
+    /// Reads and validates a scene file.
+    ///
+    /// # Errors
+    /// [`SceneError::Parse`] for unreadable or malformed files, [`SceneError::Field`] for
+    /// values out of range; the message names the file.
+    pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::Parse(format!("cannot read {}: {e}", path.display())))?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scene".into());
+        Scene::from_toml(&text, &stem)
+    }
+
+    /// Parses and validates scene text; `default_name` is used when the scene has no `name`.
+    ///
+    /// # Errors
+    /// As [`Scene::from_file`].
+    pub fn from_toml(text: &str, default_name: &str) -> Result<Scene, SceneError> {
+        if text.trim().is_empty() {
+            return Err(SceneError::Parse(
+                "the file is empty (a scene needs at least `version`, `[box]` and `[[species]]`)"
+                    .into(),
+            ));
+        }
+        // Check the version first, so that a future file gets a clear message rather
+        // than complaints about keys this build does not know.
+        if let Ok(table) = text.parse::<toml::Table>() {
+            match table.get("version") {
+                Some(toml::Value::Integer(v)) if *v != SCENE_VERSION as i64 => {
+                    return Err(SceneError::field(
+                        "version",
+                        format!(
+                            "this build reads scene version {SCENE_VERSION}, the file says {v}"
+                        ),
+                    ));
+                }
+                Some(toml::Value::Integer(_)) => {}
+                Some(_) => {
+                    return Err(SceneError::field("version", "must be an integer"));
+                }
+                None => return Err(SceneError::field("version", "missing (use `version = 1`)")),
+            }
+        }
+        let raw: RawScene = toml::from_str(text)
+            .map_err(|e| SceneError::Parse(e.to_string().trim_end().replace('\n', " | ")))?;
+        Scene::validate(raw, default_name)
+    }
+
+    fn validate(raw: RawScene, default_name: &str) -> Result<Scene, SceneError> {
+        if raw.version != SCENE_VERSION {
+            return Err(SceneError::field(
+                "version",
+                format!(
+                    "this build reads scene version {SCENE_VERSION}, the file says {}",
+                    raw.version
+                ),
+            ));
+        }
+        let lx = finite_positive("box.lx", raw.box_.lx)?;
+        let ly = finite_positive("box.ly", raw.box_.ly)?;
+        if raw.species.is_empty() {
+            return Err(SceneError::field(
+                "species",
+                "at least one species is needed",
+            ));
+        }
+        let mut species = Vec::new();
+        for (k, s) in raw.species.iter().enumerate() {
+            let f = |name: &str| format!("species[{k}].{name}");
+            let radius = finite_positive(&f("radius"), s.radius)?;
+            let mass = match s.mass {
+                Some(m) => finite_positive(&f("mass"), m)?,
+                None => radius.powi(3),
+            };
+            if s.count == 0 {
+                return Err(SceneError::field(f("count"), "must be at least 1"));
+            }
+            if s.count > u32::MAX as u64 / 2 {
+                return Err(SceneError::field(f("count"), "too many particles"));
+            }
+            if s.name.trim().is_empty() {
+                return Err(SceneError::field(f("name"), "must not be empty"));
+            }
+            if species.iter().any(|o: &Species| o.name == s.name) {
+                return Err(SceneError::field(
+                    f("name"),
+                    format!("`{}` is used twice", s.name),
+                ));
+            }
+            species.push(Species {
+                name: s.name.clone(),
+                radius,
+                mass,
+                count: s.count as usize,
+            });
+        }
+        let rmax = species.iter().map(|s| s.radius).fold(0.0, f64::max);
+        let rmin = species
+            .iter()
+            .map(|s| s.radius)
+            .fold(f64::INFINITY, f64::min);
+        let sigma_max = 2.0 * rmax;
+        for (field, l) in [("box.lx", lx), ("box.ly", ly)] {
+            if l < 3.0 * sigma_max {
+                return Err(SceneError::field(
+                    field,
+                    format!(
+                        "{l} is smaller than 3 cells of the largest contact distance {sigma_max} \
+                         (the cell grid needs at least 3 cells per direction)"
+                    ),
+                ));
+            }
+        }
+        let area: f64 = species
+            .iter()
+            .map(|s| s.count as f64 * std::f64::consts::PI * s.radius * s.radius)
+            .sum();
+        let nu = area / (lx * ly);
+        if nu >= std::f64::consts::PI / (2.0 * 3f64.sqrt()) {
+            return Err(SceneError::field(
+                "species",
+                format!(
+                    "area fraction {nu:.4} is at or above close packing 0.9069: the disks cannot be placed"
+                ),
+            ));
+        }
+        let (restitution, tc) = match raw.collisions {
+            Some(c) => {
+                if !c.restitution.is_finite() || !(0.0..=1.0).contains(&c.restitution) {
+                    return Err(SceneError::field(
+                        "collisions.restitution",
+                        format!("must be in [0, 1], got {}", c.restitution),
+                    ));
+                }
+                let tc = match c.tc {
+                    Some(t) => Some(finite_positive("collisions.tc", t)?),
+                    None => None,
+                };
+                (c.restitution, tc)
+            }
+            None => (1.0, None),
+        };
+        let mut lines = Vec::new();
+        let mut reset_distance = rmax;
+        if let Some(b) = raw.baths {
+            let default_sign = b.sign.unwrap_or(SignMode::Random);
+            if let Some(d) = b.reset_distance {
+                if !d.is_finite() || d < 0.0 {
+                    return Err(SceneError::field(
+                        "baths.reset_distance",
+                        format!("must be a finite number ≥ 0, got {d}"),
+                    ));
+                }
+                reset_distance = d;
+            }
+            if b.line.is_empty() {
+                return Err(SceneError::field(
+                    "baths.line",
+                    "a [baths] table needs at least one [[baths.line]]",
+                ));
+            }
+            for (k, l) in b.line.iter().enumerate() {
+                if !l.z.is_finite() || l.z < 0.0 || l.z >= ly {
+                    return Err(SceneError::field(
+                        format!("baths.line[{k}].z"),
+                        format!("must lie inside the box, in [0, {ly}), got {}", l.z),
+                    ));
+                }
+                let t = finite_positive(&format!("baths.line[{k}].temperature"), l.temperature)?;
+                lines.push(BathLine {
+                    z: l.z,
+                    temperature: t,
+                    sign: l.sign.unwrap_or(default_sign),
+                });
+            }
+            lines.sort_by(|a, b| a.z.total_cmp(&b.z));
+            for w in lines.windows(2) {
+                if w[0].z == w[1].z {
+                    return Err(SceneError::field(
+                        "baths.line",
+                        format!("two lines at the same z = {}", w[0].z),
+                    ));
+                }
+            }
+            let half_gap = lines
+                .windows(2)
+                .map(|w| w[1].z - w[0].z)
+                .chain(std::iter::once(lines[0].z + ly - lines[lines.len() - 1].z))
+                .fold(f64::INFINITY, f64::min)
+                / 2.0;
+            if reset_distance >= half_gap {
+                return Err(SceneError::field(
+                    "baths.reset_distance",
+                    format!(
+                        "{reset_distance} must be less than half the smallest gap between lines ({half_gap})"
+                    ),
+                ));
+            }
+        }
+        let init = raw.init.unwrap_or(RawInit {
+            temperature: None,
+            placement: None,
+            zero_momentum: None,
+        });
+        let init_temperature = match init.temperature {
+            Some(t) => finite_positive("init.temperature", t)?,
+            None => lines.first().map(|l| l.temperature).unwrap_or(1.0),
+        };
+        let run = raw.run.unwrap_or(RawRun {
+            warmup_collisions: None,
+            collisions: None,
+            sample_interval: None,
+            checker: None,
+        });
+        let sample_interval = match run.sample_interval {
+            Some(s) => finite_positive("run.sample_interval", s)?,
+            None => 1.0,
+        };
+        let prof = raw.profiles.unwrap_or(RawProfiles {
+            slices: None,
+            z_unit: None,
+        });
+        let slices = prof.slices.unwrap_or(80);
+        if slices == 0 {
+            return Err(SceneError::field("profiles.slices", "must be at least 1"));
+        }
+        let z_unit = match prof.z_unit {
+            Some(z) => finite_positive("profiles.z_unit", z)?,
+            None => 2.0 * rmin,
+        };
+        Ok(Scene {
+            name: raw.name.unwrap_or_else(|| default_name.to_string()),
+            description: raw.description.unwrap_or_default(),
+            seed: raw.seed.unwrap_or(1),
+            box_l: [lx, ly],
+            species,
+            restitution,
+            tc,
+            lines,
+            reset_distance,
+            init_temperature,
+            placement: init.placement.unwrap_or(Placement::Random),
+            zero_momentum: init.zero_momentum.unwrap_or(true),
+            warmup_collisions: run.warmup_collisions.unwrap_or(0),
+            collisions: run.collisions.unwrap_or(100_000),
+            sample_interval,
+            checker: run.checker.unwrap_or(Checker::Off),
+            slices,
+            z_unit,
+        })
+    }
+
+    /// Total number of disks.
+    pub fn n(&self) -> usize {
+        self.species.iter().map(|s| s.count).sum()
+    }
+
+    /// Area fraction `ν = Σ π a_k² N_k / (lx ly)`.
+    pub fn area_fraction(&self) -> f64 {
+        self.species
+            .iter()
+            .map(|s| s.count as f64 * std::f64::consts::PI * s.radius * s.radius)
+            .sum::<f64>()
+            / (self.box_l[0] * self.box_l[1])
+    }
+
+    /// Largest radius.
+    pub fn max_radius(&self) -> f64 {
+        self.species.iter().map(|s| s.radius).fold(0.0, f64::max)
+    }
+}

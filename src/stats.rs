@@ -1,0 +1,157 @@
+//! Small statistics helpers: compensated sums and block averaging
+//! (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989); PHYSICS.md §5.2).
+
+use serde::Serialize;
+
+/// Neumaier's compensated sum: the error does not grow with the number of terms.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NeumaierSum {
+    sum: f64,
+    comp: f64,
+}
+
+impl NeumaierSum {
+    /// Adds a term.
+    #[inline]
+    pub fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        if self.sum.abs() >= x.abs() {
+            self.comp += (self.sum - t) + x;
+        } else {
+            self.comp += (x - t) + self.sum;
+        }
+        self.sum = t;
+    }
+    /// The sum.
+    pub fn value(&self) -> f64 {
+        self.sum + self.comp
+    }
+}
+
+/// Mean and standard error of a series of equally weighted block values.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MeanSe {
+    /// Mean.
+    pub mean: f64,
+    /// Standard error of the mean, `sd/√n_b` (NaN with fewer than 2 blocks).
+    pub se: f64,
+}
+
+/// Mean and standard error of block values (assumed independent).
+pub fn mean_se(x: &[f64]) -> MeanSe {
+    let n = x.len() as f64;
+    if x.is_empty() {
+        return MeanSe {
+            mean: f64::NAN,
+            se: f64::NAN,
+        };
+    }
+    let mean = x.iter().sum::<f64>() / n;
+    if x.len() < 2 {
+        return MeanSe { mean, se: f64::NAN };
+    }
+    let var = x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0);
+    MeanSe {
+        mean,
+        se: (var / n).sqrt(),
+    }
+}
+
+/// One level of a blocking analysis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BlockLevel {
+    /// Block size in samples.
+    pub block_size: usize,
+    /// Number of blocks.
+    pub blocks: usize,
+    /// Standard error estimated at this block size.
+    pub se: f64,
+}
+
+/// Flyvbjerg–Petersen blocking of a time series: SE at block sizes 1, 2, 4, … while at
+/// least `min_blocks` blocks remain.
+pub fn blocking(series: &[f64], min_blocks: usize) -> Vec<BlockLevel> {
+    let mut x: Vec<f64> = series.to_vec();
+    let mut size = 1;
+    let mut out = Vec::new();
+    while x.len() >= min_blocks.max(2) {
+        out.push(BlockLevel {
+            block_size: size,
+            blocks: x.len(),
+            se: mean_se(&x).se,
+        });
+        x = x.chunks_exact(2).map(|c| 0.5 * (c[0] + c[1])).collect();
+        size *= 2;
+    }
+    out
+}
+
+/// The plateau standard error of a blocking analysis: the largest SE among the levels
+/// with at least `min_blocks` blocks (a conservative reading of the plateau).
+pub fn blocked_se(series: &[f64], min_blocks: usize) -> f64 {
+    blocking(series, min_blocks)
+        .iter()
+        .map(|l| l.se)
+        .fold(f64::NAN, f64::max)
+}
+
+/// Accumulates vector-valued samples into a bounded number of equal blocks: when the
+/// block count reaches `2·target`, neighbouring blocks are merged and the block size
+/// doubles. At the end there are between `target` and `2·target` complete blocks.
+#[derive(Clone, Debug)]
+pub struct BlockAccumulator {
+    dim: usize,
+    target: usize,
+    block_size: usize,
+    /// Complete blocks, each the sum of `block_size` samples.
+    blocks: Vec<Vec<f64>>,
+    current: Vec<f64>,
+    in_current: usize,
+}
+
+impl BlockAccumulator {
+    /// An accumulator of `dim`-vectors aiming at `target` blocks.
+    pub fn new(dim: usize, target: usize) -> Self {
+        BlockAccumulator {
+            dim,
+            target: target.max(2),
+            block_size: 1,
+            blocks: Vec::new(),
+            current: vec![0.0; dim],
+            in_current: 0,
+        }
+    }
+    /// Adds one sample.
+    pub fn push(&mut self, sample: &[f64]) {
+        for (c, s) in self.current.iter_mut().zip(sample) {
+            *c += s;
+        }
+        self.in_current += 1;
+        if self.in_current == self.block_size {
+            let full = std::mem::replace(&mut self.current, vec![0.0; self.dim]);
+            self.blocks.push(full);
+            self.in_current = 0;
+            if self.blocks.len() == 2 * self.target {
+                let merged: Vec<Vec<f64>> = self
+                    .blocks
+                    .chunks_exact(2)
+                    .map(|p| p[0].iter().zip(&p[1]).map(|(a, b)| a + b).collect())
+                    .collect();
+                self.blocks = merged;
+                self.block_size *= 2;
+            }
+        }
+    }
+    /// The complete blocks (sums over `block_size()` samples each).
+    pub fn blocks(&self) -> &[Vec<f64>] {
+        &self.blocks
+    }
+    /// Samples per block.
+    pub fn block_size(&self) -> usize {
+        self.block_size
+    }
+    /// Samples in complete blocks.
+    pub fn samples(&self) -> usize {
+        self.blocks.len() * self.block_size
+    }
+}

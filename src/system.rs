@@ -1,0 +1,370 @@
+//! The particle state and the processing of physical events (collisions, line
+//! crossings), shared by the fast engine and the brute-force reference engine.
+//!
+//! The state changes only at physical events. Every predicted time is a pure function
+//! of the stored states of the particles involved, so two engines that process the same
+//! events in the same order stay bit-identical (the reference test relies on it).
+
+use crate::kinematics::{self, collide, kinetic_energy};
+use crate::physics::{Baths, PairRule};
+use crate::stats::NeumaierSum;
+
+/// One disk. Position and velocity are those at the particle's own time `t`
+/// (Lubachevsky's delayed states).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Particle {
+    /// Position at time `t`, each component in `[0, l)`.
+    pub x: [f64; 2],
+    /// Velocity.
+    pub v: [f64; 2],
+    /// The particle's own time.
+    pub t: f64,
+    /// Radius.
+    pub radius: f64,
+    /// Number of velocity changes so far (stale-event detection).
+    pub count: u32,
+    /// Species index.
+    pub species: u32,
+}
+
+/// Counts and energy bookkeeping of a run.
+#[derive(Clone, Debug, Default)]
+pub struct Tally {
+    /// Pair collisions processed (including grazing ones that changed nothing).
+    pub collisions: u64,
+    /// Collisions per species pair, `[s_i * n_species + s_j]` with `s_i ≤ s_j`.
+    pub pair_collisions: Vec<u64>,
+    /// Contacts found not approaching at the moment of collision (round-off), left unchanged.
+    pub grazing: u64,
+    /// Bath-line crossings.
+    pub line_crossings: u64,
+    /// Post-collision bath resets.
+    pub resets: u64,
+    /// Energy lost in collisions, `Σ (1 − r²) μ v_n²/2`.
+    pub collision_loss: NeumaierSum,
+    /// Energy injected by bath events (crossings and resets).
+    pub bath_input: NeumaierSum,
+    /// `Σ |ΔE|` over all events, the scale of round-off in the budget.
+    pub gross_flux: NeumaierSum,
+}
+
+/// Particles, box, species and the pluggable physics.
+#[derive(Clone, Debug)]
+pub struct System<P, B> {
+    /// The particles.
+    pub p: Vec<Particle>,
+    /// Box sides.
+    pub l: [f64; 2],
+    /// Mass per species.
+    pub mass: Vec<f64>,
+    /// Pair rule.
+    pub rule: P,
+    /// Bath lines (or none).
+    pub baths: B,
+    /// Counters and energy budget.
+    pub tally: Tally,
+    /// Time removed by rebasing so far: absolute time = `time_offset + t`.
+    pub time_offset: f64,
+}
+
+impl<P: PairRule, B: Baths> System<P, B> {
+    /// Builds a system; `baths.init` is called with the initial heights.
+    pub fn new(p: Vec<Particle>, l: [f64; 2], mass: Vec<f64>, rule: P, mut baths: B) -> Self {
+        let y: Vec<f64> = p.iter().map(|q| q.x[1]).collect();
+        baths.init(&y);
+        let ns = mass.len();
+        System {
+            p,
+            l,
+            mass,
+            rule,
+            baths,
+            tally: Tally {
+                pair_collisions: vec![0; ns * ns],
+                ..Tally::default()
+            },
+            time_offset: 0.0,
+        }
+    }
+
+    /// Number of particles.
+    pub fn n(&self) -> usize {
+        self.p.len()
+    }
+
+    /// Position of particle `i` at time `t` (virtual; nothing is written), not wrapped.
+    #[inline(always)]
+    pub fn position_at(&self, i: usize, t: f64) -> [f64; 2] {
+        let q = &self.p[i];
+        let dt = t - q.t;
+        [q.x[0] + q.v[0] * dt, q.x[1] + q.v[1] * dt]
+    }
+
+    /// Moves particle `i` to time `t` and wraps it into the box.
+    #[inline]
+    pub fn advance(&mut self, i: usize, t: f64) {
+        let q = &mut self.p[i];
+        let dt = t - q.t;
+        if dt != 0.0 {
+            let mut x = q.x[0] + q.v[0] * dt;
+            let mut y = q.x[1] + q.v[1] * dt;
+            let dy = q.v[1] * dt;
+            x = wrap(x, self.l[0]);
+            y = wrap(y, self.l[1]);
+            q.x = [x, y];
+            self.baths.on_move(i, dy);
+        }
+        q.t = t;
+    }
+
+    /// Predicted absolute collision time of `i` and `j` (infinite if none).
+    ///
+    /// The periodic image is the minimum image of the pair's separation at time `now`;
+    /// the time itself is computed from the stored states at `max(t_i, t_j)`, with the
+    /// pair taken in index order, so the result depends only on the two states and the
+    /// image (bit for bit). `bound` is the best time found so far: a pair that cannot
+    /// beat it is rejected before the square root (the result is then infinite).
+    #[inline(always)]
+    pub fn pair_time(&self, i: usize, j: usize, now: f64, bound: f64) -> f64 {
+        let (a, b) = if i < j { (i, j) } else { (j, i) };
+        let pa = &self.p[a];
+        let pb = &self.p[b];
+        let tref = pa.t.max(pb.t);
+        let da = tref - pa.t;
+        let db = tref - pb.t;
+        let mut dx = (pa.x[0] + pa.v[0] * da) - (pb.x[0] + pb.v[0] * db);
+        let mut dy = (pa.x[1] + pa.v[1] * da) - (pb.x[1] + pb.v[1] * db);
+        let dvx = pa.v[0] - pb.v[0];
+        let dvy = pa.v[1] - pb.v[1];
+        // Image from the separation at `now`.
+        let dn = now - tref;
+        let (lx, ly) = (self.l[0], self.l[1]);
+        dx += lx * kinematics::image_shift(dx + dvx * dn, lx);
+        dy += ly * kinematics::image_shift(dy + dvy * dn, ly);
+        pair_time_core(dx, dy, dvx, dvy, pa.radius + pb.radius, tref, bound)
+    }
+
+    /// Collision time through an explicit image shift `(kx, ky)` (in box lengths);
+    /// used by the reference engine to look through neighbouring images.
+    pub fn pair_time_image(&self, i: usize, j: usize, k: [f64; 2]) -> f64 {
+        let (a, b) = if i < j { (i, j) } else { (j, i) };
+        let pa = &self.p[a];
+        let pb = &self.p[b];
+        let tref = pa.t.max(pb.t);
+        let da = tref - pa.t;
+        let db = tref - pb.t;
+        let mut dx = (pa.x[0] + pa.v[0] * da) - (pb.x[0] + pb.v[0] * db);
+        let mut dy = (pa.x[1] + pa.v[1] * da) - (pb.x[1] + pb.v[1] * db);
+        dx += self.l[0] * k[0];
+        dy += self.l[1] * k[1];
+        pair_time_core(
+            dx,
+            dy,
+            pa.v[0] - pb.v[0],
+            pa.v[1] - pb.v[1],
+            pa.radius + pb.radius,
+            tref,
+            f64::INFINITY,
+        )
+    }
+
+    /// Image shift (in box lengths) of the pair `(min(i,j), max(i,j))` at time `now`.
+    pub fn image_at(&self, i: usize, j: usize, now: f64) -> [f64; 2] {
+        let (a, b) = if i < j { (i, j) } else { (j, i) };
+        let xa = self.position_at(a, now);
+        let xb = self.position_at(b, now);
+        [
+            kinematics::image_shift(xa[0] - xb[0], self.l[0]),
+            kinematics::image_shift(xa[1] - xb[1], self.l[1]),
+        ]
+    }
+
+    /// Absolute time of the next line crossing of `i` (infinite without baths).
+    #[inline(always)]
+    pub fn line_time(&self, i: usize) -> f64 {
+        let q = &self.p[i];
+        self.baths.crossing_time(i, q.t, q.v[1])
+    }
+
+    /// Processes the collision of `i` and `j` at time `t`: moves both, applies Eq. (1)
+    /// with the pair rule's restitution, then the post-collision bath resets in index order.
+    pub fn collide(&mut self, i: usize, j: usize, t: f64) {
+        let (a, b) = if i < j { (i, j) } else { (j, i) };
+        self.advance(a, t);
+        self.advance(b, t);
+        let (pa, pb) = (self.p[a], self.p[b]);
+        let n = [
+            kinematics::min_image(pa.x[0] - pb.x[0], self.l[0]),
+            kinematics::min_image(pa.x[1] - pb.x[1], self.l[1]),
+        ];
+        let (sa, sb) = (pa.species as usize, pb.species as usize);
+        let (ma, mb) = (self.mass[sa], self.mass[sb]);
+        let vn = (pa.v[0] - pb.v[0]) * n[0] + (pa.v[1] - pb.v[1]) * n[1];
+        self.tally.collisions += 1;
+        let (s0, s1) = if sa <= sb { (sa, sb) } else { (sb, sa) };
+        let ns = self.mass.len();
+        self.tally.pair_collisions[s0 * ns + s1] += 1;
+        self.p[a].count = self.p[a].count.wrapping_add(1);
+        self.p[b].count = self.p[b].count.wrapping_add(1);
+        if !(vn < 0.0) {
+            self.tally.grazing += 1;
+            return;
+        }
+        let r = self.rule.restitution(a, b, t);
+        let out = collide(pa.v, pb.v, ma, mb, n, r);
+        self.p[a].v = out.v1;
+        self.p[b].v = out.v2;
+        self.tally.collision_loss.add(out.energy_loss);
+        self.tally.gross_flux.add(out.energy_loss);
+        if B::ACTIVE {
+            for k in [a, b] {
+                let m = self.mass[self.p[k].species as usize];
+                let mut v = self.p[k].v;
+                if let Some(de) = self.baths.after_collision(k, m, &mut v) {
+                    self.p[k].v = v;
+                    self.tally.resets += 1;
+                    self.tally.bath_input.add(de);
+                    self.tally.gross_flux.add(de.abs());
+                }
+            }
+        }
+    }
+
+    /// Processes the line crossing of `i` at time `t`.
+    pub fn line_cross(&mut self, i: usize, t: f64) {
+        self.advance(i, t);
+        let m = self.mass[self.p[i].species as usize];
+        let mut y = self.p[i].x[1];
+        let mut v = self.p[i].v;
+        let de = self.baths.cross(i, m, &mut y, &mut v);
+        let q = &mut self.p[i];
+        q.x[1] = y;
+        q.v = v;
+        q.count = q.count.wrapping_add(1);
+        self.tally.line_crossings += 1;
+        self.tally.bath_input.add(de);
+        self.tally.gross_flux.add(de.abs());
+    }
+
+    /// Subtracts `offset` from every stored time (time rebasing; the caller re-predicts).
+    pub fn rebase(&mut self, offset: f64) {
+        for q in &mut self.p {
+            q.t -= offset;
+        }
+        self.rule.rebase(offset);
+        self.time_offset += offset;
+    }
+
+    /// Total kinetic energy.
+    pub fn kinetic_energy(&self) -> f64 {
+        let mut s = NeumaierSum::default();
+        for q in &self.p {
+            s.add(kinetic_energy(self.mass[q.species as usize], q.v));
+        }
+        s.value()
+    }
+
+    /// Kinetic energy per species.
+    pub fn kinetic_energy_by_species(&self) -> Vec<f64> {
+        let mut e = vec![0.0; self.mass.len()];
+        for q in &self.p {
+            e[q.species as usize] += kinetic_energy(self.mass[q.species as usize], q.v);
+        }
+        e
+    }
+
+    /// Total momentum.
+    pub fn momentum(&self) -> [f64; 2] {
+        let mut px = NeumaierSum::default();
+        let mut py = NeumaierSum::default();
+        for q in &self.p {
+            let m = self.mass[q.species as usize];
+            px.add(m * q.v[0]);
+            py.add(m * q.v[1]);
+        }
+        [px.value(), py.value()]
+    }
+
+    /// Checks the pair `(i, j)` at time `now` for overlap deeper than `tol·σ`; returns a
+    /// description if it is.
+    pub fn overlap(&self, i: usize, j: usize, now: f64, tol: f64) -> Option<String> {
+        let xa = self.position_at(i, now);
+        let xb = self.position_at(j, now);
+        let dx = kinematics::min_image(xa[0] - xb[0], self.l[0]);
+        let dy = kinematics::min_image(xa[1] - xb[1], self.l[1]);
+        let d = (dx * dx + dy * dy).sqrt();
+        let sigma = self.p[i].radius + self.p[j].radius;
+        if d < sigma * (1.0 - tol) {
+            Some(format!(
+                "particles {i} and {j} overlap by {:.3e} of their contact distance {sigma} \
+                 (centres {d:.15} apart)",
+                (sigma - d) / sigma
+            ))
+        } else {
+            None
+        }
+    }
+
+    /// Checks particle `i` for non-finite or out-of-box values.
+    pub fn check_particle(&self, i: usize) -> Option<String> {
+        let q = &self.p[i];
+        let finite = q.x.iter().chain(q.v.iter()).all(|z| z.is_finite()) && q.t.is_finite();
+        if !finite {
+            return Some(format!(
+                "particle {i} has a non-finite value: x = {:?}, v = {:?}, t = {}",
+                q.x, q.v, q.t
+            ));
+        }
+        if !(0.0..self.l[0]).contains(&q.x[0]) || !(0.0..self.l[1]).contains(&q.x[1]) {
+            return Some(format!("particle {i} is outside the box: x = {:?}", q.x));
+        }
+        None
+    }
+}
+
+/// Wraps a coordinate into `[0, l)`.
+#[inline(always)]
+pub fn wrap(x: f64, l: f64) -> f64 {
+    if x >= l {
+        let y = x - l;
+        if y < l { y } else { x.rem_euclid(l) }
+    } else if x < 0.0 {
+        let y = x + l;
+        // `x + l` can round up to `l` for tiny negative `x`.
+        if y < l && y >= 0.0 {
+            y
+        } else if y >= l {
+            l.next_down()
+        } else {
+            x.rem_euclid(l)
+        }
+    } else {
+        x
+    }
+}
+
+/// Stable pair-time rule on a separation `(dx, dy)`, relative velocity `(dvx, dvy)`,
+/// contact distance `sigma`, at reference time `tref`; `bound` allows rejecting pairs
+/// whose earliest possible contact `tref + c/(−2b)` is not earlier than it.
+#[inline(always)]
+fn pair_time_core(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma: f64, tref: f64, bound: f64) -> f64 {
+    let b = dx * dvx + dy * dvy;
+    if b >= 0.0 {
+        return f64::INFINITY;
+    }
+    let c = dx * dx + dy * dy - sigma * sigma;
+    if c <= 0.0 {
+        return tref;
+    }
+    // Lower bound on the root: √D ≤ −b, so t ≥ c/(−2b). The factor keeps the rejection
+    // conservative against the rounding of the bound itself.
+    if tref + c / (-2.0 * b) * (1.0 - 1e-12) > bound {
+        return f64::INFINITY;
+    }
+    let a = dvx * dvx + dvy * dvy;
+    let d = b * b - a * c;
+    if d < 0.0 {
+        return f64::INFINITY;
+    }
+    tref + c / (-b + d.sqrt())
+}
