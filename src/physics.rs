@@ -200,13 +200,17 @@ impl Lines {
         1.0 - (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
-    /// New velocity by Eq. (2) for a particle of mass `mass` at line `line`.
-    fn reset(&mut self, line: usize, mass: f64, v: &mut [f64; 2]) -> EnergyChange {
+    /// New velocity by Eq. (2) for a particle of mass `mass` at line `line`. After a
+    /// collision (`crossing == false`) the "always −" rule keeps the direction instead:
+    /// reversing both partners of a collision next to a reflecting line would send them
+    /// back into each other, forever.
+    fn reset(&mut self, line: usize, mass: f64, v: &mut [f64; 2], crossing: bool) -> EnergyChange {
         let before = kinetic_energy(mass, *v);
         let speed = bath_speed(self.lines[line].temperature, mass, self.uniform_open0());
         let sign = match self.lines[line].sign {
             SignMode::Plus => 1.0,
-            SignMode::Minus => -1.0,
+            SignMode::Minus if crossing => -1.0,
+            SignMode::Minus => 1.0,
             SignMode::Random => {
                 if self.rng.next_u32() & 1 == 0 {
                     1.0
@@ -278,7 +282,7 @@ impl Baths for Lines {
         // down, the lower one (line s).
         let line = if v[1] > 0.0 { (s + 1) % m } else { s };
         *y = self.lines[line].z;
-        let de = self.reset(line, mass, v);
+        let de = self.reset(line, mass, v, true);
         if v[1] >= 0.0 {
             // Into the slab above the line: at its lower edge.
             self.slab[i] = line as u32;
@@ -303,7 +307,7 @@ impl Baths for Lines {
         };
         if dist < self.reset_distance {
             self.resets += 1;
-            Some(self.reset(line, mass, v))
+            Some(self.reset(line, mass, v, false))
         } else {
             None
         }

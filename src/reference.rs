@@ -37,7 +37,36 @@ impl<P: PairRule, B: Baths> Reference<P, B> {
     }
 
     /// Processes the next physical event; `None` if nothing will ever happen.
+    ///
+    /// Pairs are examined through the nine images around their minimum image at `now`.
+    /// That finds every collision before the horizon `now + H`, `H = min(l)/(4 v_max,rel)`,
+    /// since no separation changes by more than a quarter box in that time; if the
+    /// earliest event found lies beyond the horizon, `now` moves to the horizon (no state
+    /// changes) and the search repeats.
     pub fn step<O: Observer>(&mut self, obs: &mut O) -> Result<Option<Physical>, RunError> {
+        loop {
+            let vmax = self
+                .sys
+                .p
+                .iter()
+                .map(|q| (q.v[0] * q.v[0] + q.v[1] * q.v[1]).sqrt())
+                .fold(0.0, f64::max);
+            if vmax == 0.0 {
+                return Ok(None);
+            }
+            let horizon = self.now + self.sys.l[0].min(self.sys.l[1]) / (8.0 * vmax);
+            match self.step_within(horizon, obs)? {
+                Some(e) => return Ok(Some(e)),
+                None => self.now = horizon,
+            }
+        }
+    }
+
+    fn step_within<O: Observer>(
+        &mut self,
+        horizon: f64,
+        obs: &mut O,
+    ) -> Result<Option<Physical>, RunError> {
         let n = self.sys.n();
         let mut best = (f64::INFINITY, usize::MAX, usize::MAX);
         for i in 0..n {
@@ -63,7 +92,7 @@ impl<P: PairRule, B: Baths> Reference<P, B> {
             }
         }
         let (t, i, j) = best;
-        if t == f64::INFINITY {
+        if t > horizon {
             return Ok(None);
         }
         while obs.next_due() <= t {
