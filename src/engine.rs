@@ -498,10 +498,10 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         for nb in self.nine(c) {
             for &j in self.cells.members(nb) {
                 let j = j as usize;
-                if j != i {
-                    if let Some(w) = self.sys.overlap(i, j, self.now, self.overlap_tol) {
-                        return Err(self.state_error(w));
-                    }
+                if j != i
+                    && let Some(w) = self.sys.overlap(i, j, self.now, self.overlap_tol)
+                {
+                    return Err(self.state_error(w));
                 }
             }
         }
@@ -541,16 +541,16 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             if t == f64::INFINITY {
                 return Ok(StopReason::NoEvents);
             }
-            if let Some(tmax) = stop.time {
-                if self.sys.time_offset + t > tmax {
-                    // Bring observers up to the end time.
-                    let tl = tmax - self.sys.time_offset;
-                    while obs.next_due() <= tl {
-                        let due = obs.next_due();
-                        obs.sample(&self.sys.p, due);
-                    }
-                    return Ok(StopReason::Time);
+            if let Some(tmax) = stop.time
+                && self.sys.time_offset + t > tmax
+            {
+                // Bring observers up to the end time.
+                let tl = tmax - self.sys.time_offset;
+                while obs.next_due() <= tl {
+                    let due = obs.next_due();
+                    obs.sample(&self.sys.p, due);
                 }
+                return Ok(StopReason::Time);
             }
             self.step(obs)?;
             if self.since_collision > idle_limit {
@@ -559,10 +559,10 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             countdown -= 1;
             if countdown == 0 {
                 countdown = 1 << 16;
-                if let Some(flag) = ctl.interrupt {
-                    if flag.load(Ordering::Relaxed) {
-                        return Ok(StopReason::Interrupted);
-                    }
+                if let Some(flag) = ctl.interrupt
+                    && flag.load(Ordering::Relaxed)
+                {
+                    return Ok(StopReason::Interrupted);
                 }
                 if let Some(p) = ctl.progress.as_mut() {
                     p(self.sys.tally.collisions);

@@ -108,7 +108,7 @@ pub fn collide(
     let len = (n[0] * n[0] + n[1] * n[1]).sqrt();
     let n = [n[0] / len, n[1] / len];
     let vn = (v1[0] - v2[0]) * n[0] + (v1[1] - v2[1]) * n[1];
-    if !(vn < 0.0) {
+    if vn >= 0.0 || vn.is_nan() {
         return CollisionOutcome {
             v1,
             v2,

@@ -76,6 +76,7 @@ impl Profiles {
     }
 
     /// The profile table, slices in `z` order within each species.
+    #[allow(clippy::needless_range_loop)]
     pub fn table(&self, names: &[String], z_unit: f64) -> Vec<ProfileRow> {
         let ns = self.mass.len();
         let blocks = self.acc.blocks();

@@ -250,8 +250,18 @@ impl Scene {
                 None => return Err(SceneError::field("version", "missing (use `version = 1`)")),
             }
         }
-        let raw: RawScene = toml::from_str(text)
-            .map_err(|e| SceneError::Parse(e.to_string().trim_end().replace('\n', " | ")))?;
+        let raw: RawScene = toml::from_str(text).map_err(|e| {
+            let at = match e.span() {
+                Some(span) => {
+                    let before = &text[..span.start.min(text.len())];
+                    let line = before.matches('\n').count() + 1;
+                    let col = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+                    format!("line {line}, column {col}: ")
+                }
+                None => String::new(),
+            };
+            SceneError::Parse(format!("{at}{}", e.message().trim_end()))
+        })?;
         Scene::validate(raw, default_name)
     }
 

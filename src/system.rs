@@ -206,7 +206,7 @@ impl<P: PairRule, B: Baths> System<P, B> {
         self.tally.pair_collisions[s0 * ns + s1] += 1;
         self.p[a].count = self.p[a].count.wrapping_add(1);
         self.p[b].count = self.p[b].count.wrapping_add(1);
-        if !(vn < 0.0) {
+        if vn >= 0.0 || vn.is_nan() {
             self.tally.grazing += 1;
             return;
         }

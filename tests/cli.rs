@@ -1,0 +1,192 @@
+//! The `edmd` binary: outputs, usage errors (exit code 2), refusing to overwrite,
+//! Ctrl-C, and no panic anywhere.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn edmd(args: &[&str]) -> Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_edmd"))
+        .args(args)
+        .output()
+        .expect("run edmd");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "edmd {args:?} panicked: {err}");
+    out
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("edmd-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+const SMALL: &str = "tests/scenes/good/minimal.toml";
+
+#[test]
+fn run_writes_the_three_files_with_provenance() {
+    let d = tmp("run");
+    let o = edmd(&[
+        "run",
+        "scenes/fig2-r0.95.toml",
+        "--out",
+        d.to_str().unwrap(),
+        "--warmup",
+        "2000",
+        "--collisions",
+        "20000",
+        "--seed",
+        "5",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Nothing of the progress bar in a pipe.
+    assert!(
+        o.stderr.is_empty(),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    for k in [
+        "scene",
+        "seed",
+        "version",
+        "commit",
+        "collisions",
+        "events",
+        "event_counts",
+        "wall_seconds",
+        "collisions_per_second",
+        "events_per_second",
+        "energy",
+    ] {
+        assert!(s.get(k).is_some(), "summary.json lacks {k}");
+    }
+    assert_eq!(s["seed"], 5);
+    assert_eq!(s["collisions"], 22000);
+    let csv = std::fs::read_to_string(d.join("profiles.csv")).unwrap();
+    assert!(
+        csv.starts_with("z_paper,species,density,density_se,temperature,temperature_se")
+            || csv
+                .lines()
+                .next()
+                .unwrap()
+                .split(',')
+                .take(2)
+                .eq(["z_paper", "species"])
+    );
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for c in [
+        "z_paper",
+        "species",
+        "density",
+        "density_se",
+        "temperature",
+        "temperature_se",
+    ] {
+        assert!(header.contains(&c), "profiles.csv lacks column {c}");
+    }
+    assert_eq!(csv.lines().count(), 1 + 2 * 80);
+    let svg = std::fs::read_to_string(d.join("snapshot.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert_eq!(svg.matches("<line").count(), 2, "two bath lines marked");
+}
+
+#[test]
+fn existing_output_is_refused_without_force() {
+    let d = tmp("exists");
+    let ds = d.to_str().unwrap();
+    assert!(
+        edmd(&["run", SMALL, "--out", ds, "--collisions", "100"])
+            .status
+            .success()
+    );
+    let o = edmd(&["run", SMALL, "--out", ds, "--collisions", "100"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("use --force"));
+    assert!(
+        edmd(&["run", SMALL, "--out", ds, "--collisions", "100", "--force"])
+            .status
+            .success()
+    );
+}
+
+#[test]
+fn usage_errors_exit_with_code_2() {
+    let cases: &[&[&str]] = &[
+        &["run", SMALL, "--bogus"],
+        &["run", SMALL, "--seed", "abc"],
+        &["run", SMALL, "--collisions", "-5"],
+        &["run", "no/such/scene.toml"],
+        &["frobnicate"],
+        &["run", "tests/scenes/bad/radius-zero.toml"],
+    ];
+    for args in cases {
+        let o = edmd(args);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(!o.stderr.is_empty());
+    }
+}
+
+#[test]
+fn unwritable_output_folder_is_a_clear_error() {
+    // A folder below a regular file cannot be created, even by root.
+    let f = tmp("file");
+    std::fs::write(&f, b"x").unwrap();
+    let out = f.join("sub");
+    let o = edmd(&["run", SMALL, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cannot create output folder"));
+}
+
+#[test]
+fn every_bad_scene_is_an_error_not_a_panic() {
+    for entry in std::fs::read_dir("tests/scenes/bad").unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "toml") {
+            let d = tmp("bad");
+            let o = edmd(&["run", p.to_str().unwrap(), "--out", d.to_str().unwrap()]);
+            assert!(!o.status.success(), "{} ran", p.display());
+        }
+    }
+}
+
+#[test]
+fn ctrl_c_stops_cleanly_and_leaves_complete_outputs() {
+    let d = tmp("sigint");
+    let child = Command::new(env!("CARGO_BIN_EXE_edmd"))
+        .args([
+            "run",
+            "scenes/fig2-r0.95.toml",
+            "--out",
+            d.to_str().unwrap(),
+            "--collisions",
+            "1000000000",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let ok = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["stop_reason"], "interrupted");
+    // No temporary files left behind.
+    for e in std::fs::read_dir(&d).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!name.contains(".tmp"), "left {name}");
+    }
+}
