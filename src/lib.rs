@@ -10,6 +10,7 @@
 pub mod cells;
 pub mod engine;
 pub mod error;
+pub mod golden;
 pub mod init;
 pub mod kinematics;
 pub mod observe;

@@ -23,10 +23,15 @@ pub struct Profiles {
     interval: f64,
     acc: BlockAccumulator,
     buf: Vec<f64>,
+    radius: Vec<f64>,
+    lx: f64,
+    grid: usize,
+    cells: Vec<f64>,
+    cluster: crate::stats::BlockAccumulator,
 }
 
 /// One row of a profile table.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct ProfileRow {
     /// Slice centre in the paper's units `Z = z/z_unit`.
     pub z_paper: f64,
@@ -58,7 +63,13 @@ impl Profiles {
         interval: f64,
     ) -> Self {
         let dim = mass.len() * slices * 2;
+        let ns = mass.len();
         Profiles {
+            radius: vec![1.0; ns],
+            lx: ly,
+            grid: 16,
+            cells: vec![0.0; 16 * 16],
+            cluster: BlockAccumulator::new(1, 16),
             slices,
             ly,
             mass,
@@ -68,6 +79,26 @@ impl Profiles {
             acc: BlockAccumulator::new(dim, 16),
             buf: vec![0.0; dim],
         }
+    }
+
+    /// Sets the box width, the species radii and the clustering grid (`grid × grid`
+    /// cells) used by [`Profiles::clustering`].
+    pub fn with_geometry(mut self, lx: f64, radius: Vec<f64>, grid: usize) -> Self {
+        self.lx = lx;
+        self.radius = radius;
+        self.grid = grid.max(1);
+        self.cells = vec![0.0; self.grid * self.grid];
+        self
+    }
+
+    /// Clustering index: the variance of the local area fraction over a `grid × grid`
+    /// cell partition (disk areas counted at their centres), divided by the squared mean
+    /// area fraction, averaged over samples, with its block SE. A homogeneous gas gives a
+    /// small baseline (the r = 1 value); clusters raise it many times.
+    pub fn clustering(&self) -> crate::stats::MeanSe {
+        let bs = self.cluster.block_size() as f64;
+        let v: Vec<f64> = self.cluster.blocks().iter().map(|b| b[0] / bs).collect();
+        mean_se(&v)
     }
 
     /// Number of samples in complete blocks.
@@ -149,7 +180,10 @@ impl Observer for Profiles {
 
     fn sample(&mut self, p: &[Particle], t: f64) {
         self.buf.iter_mut().for_each(|x| *x = 0.0);
+        self.cells.iter_mut().for_each(|x| *x = 0.0);
         let width = self.ly / self.slices as f64;
+        let g = self.grid;
+        let (gx, gy) = (self.lx / g as f64, self.ly / g as f64);
         for q in p {
             let y = wrap(q.x[1] + q.v[1] * (t - q.t), self.ly);
             let z = ((y / width) as usize).min(self.slices - 1);
@@ -157,8 +191,20 @@ impl Observer for Profiles {
             let idx = (k * self.slices + z) * 2;
             self.buf[idx] += 1.0;
             self.buf[idx + 1] += 0.5 * self.mass[k] * (q.v[0] * q.v[0] + q.v[1] * q.v[1]);
+            let x = wrap(q.x[0] + q.v[0] * (t - q.t), self.lx);
+            let c = ((y / gy) as usize).min(g - 1) * g + ((x / gx) as usize).min(g - 1);
+            self.cells[c] += std::f64::consts::PI * self.radius[k] * self.radius[k];
         }
         self.acc.push(&self.buf);
+        let area = gx * gy;
+        let m = self.cells.iter().sum::<f64>() / (area * self.cells.len() as f64);
+        let var = self
+            .cells
+            .iter()
+            .map(|c| (c / area - m) * (c / area - m))
+            .sum::<f64>()
+            / self.cells.len() as f64;
+        self.cluster.push(&[var / (m * m)]);
         self.next = t + self.interval;
     }
 

@@ -98,6 +98,9 @@ pub struct RunSummary {
     pub momentum: [f64; 2],
     /// Profile samples used.
     pub profile_samples: usize,
+    /// Clustering index (variance of the local area fraction on a 16×16 grid over its
+    /// squared mean), time average with block SE.
+    pub clustering: MeanSe,
     /// Cells per direction.
     pub cells: [usize; 2],
     /// Engine bytes per particle.
@@ -225,6 +228,11 @@ fn go<P: PairRule, B: Baths>(
         scene.species.iter().map(|s| s.count).collect(),
         eng.now,
         scene.sample_interval,
+    )
+    .with_geometry(
+        scene.box_l[0],
+        scene.species.iter().map(|s| s.radius).collect(),
+        16,
     );
     if reason == StopReason::Collisions {
         reason = eng.run(
@@ -305,6 +313,7 @@ fn go<P: PairRule, B: Baths>(
         temperature_by_species: names.iter().cloned().zip(temps).collect(),
         momentum: sys.momentum(),
         profile_samples: prof.samples(),
+        clustering: prof.clustering(),
         cells: eng.cell_grid(),
         bytes_per_particle: eng.bytes_per_particle(),
         stop_reason: reason,

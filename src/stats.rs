@@ -29,7 +29,7 @@ impl NeumaierSum {
 }
 
 /// Mean and standard error of a series of equally weighted block values.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct MeanSe {
     /// Mean.
     pub mean: f64,

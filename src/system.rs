@@ -206,7 +206,9 @@ impl<P: PairRule, B: Baths> System<P, B> {
         self.tally.pair_collisions[s0 * ns + s1] += 1;
         self.p[a].count = self.p[a].count.wrapping_add(1);
         self.p[b].count = self.p[b].count.wrapping_add(1);
-        if vn >= 0.0 || vn.is_nan() {
+        let dv2 = (pa.v[0] - pb.v[0]).powi(2) + (pa.v[1] - pb.v[1]).powi(2);
+        let n2 = n[0] * n[0] + n[1] * n[1];
+        if vn >= 0.0 || vn.is_nan() || vn * vn <= GRAZING2 * n2 * dv2 {
             self.tally.grazing += 1;
             return;
         }
@@ -322,6 +324,11 @@ impl<P: PairRule, B: Baths> System<P, B> {
     }
 }
 
+/// Squared relative threshold below which a contact counts as sliding, not approaching:
+/// `(r·v)² ≤ GRAZING2 · |r|² |v|²`, i.e. a normal approach below 1e-10 of the relative speed.
+/// The collision rule uses the same test, so prediction and collision always agree.
+pub const GRAZING2: f64 = 1e-20;
+
 /// Wraps a coordinate into `[0, l)`.
 #[inline(always)]
 pub fn wrap(x: f64, l: f64) -> f64 {
@@ -352,7 +359,15 @@ fn pair_time_core(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma: f64, tref: f64, b
     if b >= 0.0 {
         return f64::INFINITY;
     }
-    let c = dx * dx + dy * dy - sigma * sigma;
+    let r2 = dx * dx + dy * dy;
+    let a = dvx * dvx + dvy * dvy;
+    // A normal approach slower than GRAZING of the relative speed counts as sliding: the
+    // impulse of such a contact would be lost below round-off, leaving the pair
+    // "approaching" at the same instant for ever (found in the r = 0.60 paper scene).
+    if b * b <= GRAZING2 * r2 * a {
+        return f64::INFINITY;
+    }
+    let c = r2 - sigma * sigma;
     if c <= 0.0 {
         return tref;
     }
@@ -361,7 +376,6 @@ fn pair_time_core(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma: f64, tref: f64, b
     if tref + c / (-2.0 * b) * (1.0 - 1e-12) > bound {
         return f64::INFINITY;
     }
-    let a = dvx * dvx + dvy * dvy;
     let d = b * b - a * c;
     if d < 0.0 {
         return f64::INFINITY;

@@ -44,6 +44,27 @@ enum Cmd {
         #[arg(long)]
         force: bool,
     },
+    /// Golden profiles of the paper's nine cases: rebuild them, or check fresh runs against them.
+    Golden {
+        /// Rebuild golden/*.json (long: tens of minutes).
+        #[arg(long, conflicts_with = "check")]
+        regenerate: bool,
+        /// Compare fresh runs (other seeds) with golden/*.json.
+        #[arg(long)]
+        check: bool,
+        /// Production collisions per case (default: 120e6 regenerate, 20e6 check).
+        #[arg(long)]
+        collisions: Option<u64>,
+        /// Parallel runs.
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Only these cases (comma separated scene stems).
+        #[arg(long, value_delimiter = ',')]
+        cases: Vec<String>,
+        /// Folder of the golden files.
+        #[arg(long, default_value = "golden")]
+        dir: PathBuf,
+    },
     /// Validate a scene file and print what it compiles to.
     Check {
         /// Scene file (TOML).
@@ -93,6 +114,14 @@ fn main() {
             warmup,
             force,
         } => cmd_run(&scene, &out, seed, collisions, warmup, force),
+        Cmd::Golden {
+            regenerate,
+            check,
+            collisions,
+            jobs,
+            cases,
+            dir,
+        } => cmd_golden(regenerate, check, collisions, jobs, cases, &dir),
         Cmd::Check { scene } => load_scene(&scene).map(|s| {
             println!(
                 "{}: {} disks, area fraction {:.4}, effects: {}",
@@ -183,5 +212,131 @@ fn cmd_run(
         s.energy.relative_residual,
         out.display()
     );
+    Ok(())
+}
+
+fn parallel<T: Send>(items: &[String], jobs: usize, f: impl Fn(usize, &str) -> T + Sync) -> Vec<T> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..jobs.max(1) {
+            s.spawn(|| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    if k >= items.len() {
+                        break;
+                    }
+                    let r = f(k, &items[k]);
+                    results.lock().expect("no poisoned lock").push((k, r));
+                }
+            });
+        }
+    });
+    let mut r = results.into_inner().expect("no poisoned lock");
+    r.sort_by_key(|x| x.0);
+    r.into_iter().map(|x| x.1).collect()
+}
+
+fn cmd_golden(
+    regenerate: bool,
+    check: bool,
+    collisions: Option<u64>,
+    jobs: usize,
+    cases: Vec<String>,
+    dir: &Path,
+) -> Result<(), ExitError> {
+    use granular_edmd::golden::{CASES, GOLDEN_SEED, GoldenFile, bonferroni_t, compare, run_case};
+    if regenerate == check {
+        return Err(ExitError::Usage(
+            "say either --regenerate or --check".into(),
+        ));
+    }
+    let cases: Vec<String> = if cases.is_empty() {
+        CASES.iter().map(|s| s.to_string()).collect()
+    } else {
+        for c in &cases {
+            if !CASES.contains(&c.as_str()) {
+                return Err(ExitError::Usage(format!(
+                    "--cases: unknown case `{c}` (known: {})",
+                    CASES.join(", ")
+                )));
+            }
+        }
+        cases
+    };
+    let scenes = Path::new("scenes");
+    if regenerate {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", dir.display())))?;
+        let n = collisions.unwrap_or(120_000_000);
+        let cmd = format!(
+            "edmd golden --regenerate --collisions {n} --cases {}",
+            cases.join(",")
+        );
+        let res = parallel(&cases, jobs, |_, case| -> Result<(), String> {
+            let opts = RunOptions {
+                seed: Some(GOLDEN_SEED),
+                collisions: Some(n),
+                warmup: None,
+            };
+            let (text, out) = run_case(scenes, case, opts, &mut Control::none())?;
+            let g = GoldenFile::from_run(case, text, &out.summary, out.profiles, &cmd);
+            let json = serde_json::to_vec_pretty(&g).map_err(|e| e.to_string())?;
+            granular_edmd::output::write_atomic(&dir.join(format!("{case}.json")), &json)
+                .map_err(|e| e.to_string())?;
+            println!(
+                "{case}: {} collisions in {:.0} s written to {}",
+                out.summary.collisions,
+                out.summary.wall_seconds,
+                dir.join(format!("{case}.json")).display()
+            );
+            Ok(())
+        });
+        for r in res {
+            r.map_err(|e| ExitError::Failure(anyhow::anyhow!(e)))?;
+        }
+        return Ok(());
+    }
+    let n = collisions.unwrap_or(20_000_000);
+    let goldens: Vec<GoldenFile> = cases
+        .iter()
+        .map(|c| GoldenFile::load(dir, c))
+        .collect::<Result<_, _>>()
+        .map_err(ExitError::Usage)?;
+    let res = parallel(&cases, jobs, |k, case| {
+        let opts = RunOptions {
+            seed: Some(2000 + k as u64),
+            collisions: Some(n),
+            warmup: None,
+        };
+        run_case(scenes, case, opts, &mut Control::none()).map(|(_, o)| o)
+    });
+    // Family-wise false-alarm rate 1e-3 over every slice of every case and quantity.
+    let m = 2 * cases.len() * goldens[0].profiles.len();
+    let mut all_pass = true;
+    println!("| case | quantity | slices | max abs z | where | threshold | pass |");
+    println!("|---|---|---|---|---|---|---|");
+    for (g, r) in goldens.iter().zip(res) {
+        let out = r.map_err(|e| ExitError::Failure(anyhow::anyhow!(e)))?;
+        let thr = bonferroni_t(1e-3, m, 15.0);
+        for q in ["density", "temperature"] {
+            let c = compare(&g.case, q, &g.profiles, &out.profiles, thr);
+            all_pass &= c.pass;
+            println!(
+                "| {} | {q} | {} | {:.2} | {} | {:.2} | {} |",
+                c.case,
+                c.compared,
+                c.max_abs_z,
+                c.worst,
+                c.threshold,
+                if c.pass { "yes" } else { "NO" }
+            );
+        }
+    }
+    if !all_pass {
+        return Err(ExitError::Failure(anyhow::anyhow!(
+            "fresh runs disagree with the golden profiles"
+        )));
+    }
     Ok(())
 }
