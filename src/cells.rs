@@ -1,4 +1,4 @@
-//! Linked cells: a grid of at least 3×3 cells no smaller than the largest contact
+//! Linked cells: a grid of at least 4×4 cells no smaller than the largest contact
 //! distance, each a fixed-capacity array of particle indices (swap-remove).
 
 /// The cell grid.
@@ -25,17 +25,21 @@ impl Cells {
         // A tiny margin keeps two disks in contact in neighbouring cells even when a
         // position is off by round-off.
         let side = sigma_max * (1.0 + 1e-9);
+        // At least 4 cells per direction: with 3, every cell neighbours every other, and
+        // two particles could change their minimum image without ever entering each
+        // other's neighbourhood, so no scan would re-examine them (a missed collision
+        // found by the degenerate-state test).
         let mut nc = [
-            ((l[0] / side).floor() as usize).max(3),
-            ((l[1] / side).floor() as usize).max(3),
+            ((l[0] / side).floor() as usize).max(4),
+            ((l[1] / side).floor() as usize).max(4),
         ];
-        while nc[0] * nc[1] > max_cells.max(9) && (nc[0] > 3 || nc[1] > 3) {
-            if nc[0] >= nc[1] && nc[0] > 3 {
+        while nc[0] * nc[1] > max_cells.max(16) && (nc[0] > 4 || nc[1] > 4) {
+            if nc[0] >= nc[1] && nc[0] > 4 {
                 nc[0] -= (nc[0] / 16).max(1);
-                nc[0] = nc[0].max(3);
+                nc[0] = nc[0].max(4);
             } else {
                 nc[1] -= (nc[1] / 16).max(1);
-                nc[1] = nc[1].max(3);
+                nc[1] = nc[1].max(4);
             }
         }
         let w = [l[0] / nc[0] as f64, l[1] / nc[1] as f64];

@@ -19,6 +19,8 @@ use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 const KIND_COLLISION: u8 = 0;
+/// Samples allowed between two consecutive events before the run stops with an error.
+pub const MAX_SAMPLES_PER_EVENT: u32 = 1_000_000;
 const KIND_LINE: u8 = 1;
 const KIND_CELL: u8 = 2;
 
@@ -205,6 +207,17 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         self.sys.time_offset + self.now
     }
 
+    /// The next event: particle and time.
+    pub fn next_event(&self) -> (usize, f64) {
+        self.tree.top()
+    }
+
+    /// Cell of particle `i` and its stored collision candidate (time, partner).
+    pub fn debug_slot(&self, i: usize) -> (usize, f64, u32, u8) {
+        let s = &self.ev[i];
+        (self.cells.cell[i] as usize, s.cand_t, s.cand_j, s.kind)
+    }
+
     /// Cells per direction.
     pub fn cell_grid(&self) -> [usize; 2] {
         self.cells.nc
@@ -351,9 +364,19 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
     #[inline]
     pub fn step<O: Observer>(&mut self, obs: &mut O) -> Result<Option<Physical>, RunError> {
         let (i, t) = self.tree.top();
+        let mut samples = 0u32;
         while obs.next_due() <= t {
             let due = obs.next_due();
             obs.sample(&self.sys.p, due);
+            samples += 1;
+            if samples > MAX_SAMPLES_PER_EVENT {
+                return Err(self.state_error(format!(
+                    "more than {MAX_SAMPLES_PER_EVENT} profile samples fall between two events \
+                     (the next event is at {t:.6e}, {:.3e} time units ahead): the gas has cooled or \
+                     thinned so far that run.sample_interval is far too short",
+                    t - self.now
+                )));
+            }
         }
         self.counts.events += 1;
         self.now = t;

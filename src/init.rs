@@ -160,14 +160,26 @@ fn lattice_placement(
 ) -> Result<Vec<([f64; 2], usize)>, RunError> {
     let [lx, ly] = scene.box_l;
     let n = scene.n();
-    // Triangular lattice with an even number of rows, as close to regular as the box allows.
-    let mut rows = (((n as f64) * ly / (lx * 3f64.sqrt() / 2.0)).sqrt().round() as usize).max(2);
-    if rows % 2 == 1 {
-        rows += 1;
+    // Triangular lattice with an even number of rows (periodic), choosing the row count
+    // that gives the largest nearest-neighbour distance.
+    let nearest_of = |rows: usize| {
+        let cols = n.div_ceil(rows).max(1);
+        let (dx, dy) = (lx / cols as f64, ly / rows as f64);
+        (dx.min((dx * dx / 4.0 + dy * dy).sqrt()).min(dy * 2.0), cols)
+    };
+    let mut rows = 2;
+    let mut best = nearest_of(2);
+    let mut r = 4;
+    while r <= 2 * n + 2 {
+        let c = nearest_of(r);
+        if c.0 > best.0 {
+            best = c;
+            rows = r;
+        }
+        r += 2;
     }
-    let cols = n.div_ceil(rows).max(1);
+    let (nearest, cols) = best;
     let (dx, dy) = (lx / cols as f64, ly / rows as f64);
-    let nearest = dx.min((dx * dx / 4.0 + dy * dy).sqrt()).min(dy * 2.0);
     let sigma_max = 2.0 * scene.max_radius();
     if nearest < sigma_max * (1.0 + 1e-9) {
         return Err(RunError::Init(format!(

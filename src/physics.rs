@@ -241,6 +241,13 @@ impl Baths for Lines {
 
     fn init(&mut self, y: &[f64]) {
         let m = self.lines.len();
+        if m == 0 {
+            // No lines: every particle in one slab that never ends.
+            self.slab = vec![0; y.len()];
+            self.zeta = vec![0.0; y.len()];
+            self.widths = vec![f64::INFINITY];
+            return;
+        }
         self.slab = Vec::with_capacity(y.len());
         self.zeta = Vec::with_capacity(y.len());
         for &yi in y {
@@ -264,6 +271,9 @@ impl Baths for Lines {
 
     #[inline]
     fn crossing_time(&self, i: usize, t: f64, vy: f64) -> f64 {
+        if self.lines.is_empty() {
+            return f64::INFINITY;
+        }
         let s = self.slab[i] as usize;
         let z = self.zeta[i];
         if vy > 0.0 {
@@ -297,6 +307,9 @@ impl Baths for Lines {
     }
 
     fn after_collision(&mut self, i: usize, mass: f64, v: &mut [f64; 2]) -> Option<EnergyChange> {
+        if self.lines.is_empty() {
+            return None;
+        }
         let s = self.slab[i] as usize;
         let z = self.zeta[i];
         let m = self.lines.len();

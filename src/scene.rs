@@ -320,12 +320,12 @@ impl Scene {
             .fold(f64::INFINITY, f64::min);
         let sigma_max = 2.0 * rmax;
         for (field, l) in [("box.lx", lx), ("box.ly", ly)] {
-            if l < 3.0 * sigma_max {
+            if l < 4.0 * sigma_max * (1.0 + 1e-9) {
                 return Err(SceneError::field(
                     field,
                     format!(
-                        "{l} is smaller than 3 cells of the largest contact distance {sigma_max} \
-                         (the cell grid needs at least 3 cells per direction)"
+                        "{l} is smaller than 4 cells of the largest contact distance {sigma_max} \
+                         (the cell grid needs at least 4 cells per direction)"
                     ),
                 ));
             }

@@ -376,6 +376,22 @@ fn pair_time_core(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma: f64, tref: f64, b
     if tref + c / (-2.0 * b) * (1.0 - 1e-12) > bound {
         return f64::INFINITY;
     }
+    if r2 > 16.0 * sigma * sigma {
+        // Far apart at `tref` (a stale reference time in a dilute gas): `c = |r|² − σ²`
+        // would carry an absolute error of order 1e-16·|r|², enough to misjudge a grazing
+        // pair. Evaluate at the time of closest approach `s = −b/a` instead, where the
+        // separation is at most the contact distance for a hit: `d_min² − σ²` is then
+        // accurate to 1e-16·σ², and the contact time is `s − √((σ² − d_min²)/a)`, with no
+        // cancellation since `|r| > 4σ`. Still a pure function of the two states.
+        let s = -b / a;
+        let mx = dx + dvx * s;
+        let my = dy + dvy * s;
+        let cm = mx * mx + my * my - sigma * sigma;
+        if cm >= 0.0 {
+            return f64::INFINITY;
+        }
+        return tref + (s - (-cm / a).sqrt());
+    }
     let d = b * b - a * c;
     if d < 0.0 {
         return f64::INFINITY;
