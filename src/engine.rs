@@ -243,6 +243,9 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
     /// Scans the cells `cs` for the earliest collision of `i`, starting from `best`.
     #[inline(always)]
     fn scan(&self, i: usize, cells: &[usize], best: &mut (f64, u32)) {
+        if !P::COLLIDES {
+            return;
+        }
         for &c in cells {
             for &j in self.cells.members(c) {
                 let j = j as usize;

@@ -22,4 +22,5 @@ pub mod run;
 pub mod scene;
 pub mod stats;
 pub mod system;
+pub mod theory;
 pub mod watchdog;

@@ -11,6 +11,9 @@ use rand_chacha::ChaCha8Rng;
 
 /// A rule giving the restitution coefficient of each collision.
 pub trait PairRule {
+    /// Whether disks collide at all; `false` only for [`Ghost`] (an ideal gas), and then
+    /// the engines skip the pair scans at compile time.
+    const COLLIDES: bool = true;
     /// Restitution for a collision of `i` and `j` at time `t`; records what the rule needs.
     fn restitution(&mut self, i: usize, j: usize, t: f64) -> f64;
     /// Shift all stored times by `-offset` (time rebasing).
@@ -27,6 +30,18 @@ pub struct Elastic;
 
 impl PairRule for Elastic {
     #[inline(always)]
+    fn restitution(&mut self, _i: usize, _j: usize, _t: f64) -> f64 {
+        1.0
+    }
+}
+
+/// No pair collisions at all: the disks pass through each other (an ideal gas, for the
+/// bath checks of PHYSICS.md §4.2).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Ghost;
+
+impl PairRule for Ghost {
+    const COLLIDES: bool = false;
     fn restitution(&mut self, _i: usize, _j: usize, _t: f64) -> f64 {
         1.0
     }

@@ -70,6 +70,9 @@ impl<P: PairRule, B: Baths> Reference<P, B> {
         let n = self.sys.n();
         let mut best = (f64::INFINITY, usize::MAX, usize::MAX);
         for i in 0..n {
+            if !P::COLLIDES {
+                break;
+            }
             for j in i + 1..n {
                 let k0 = self.sys.image_at(i, j, self.now);
                 for kx in -1..=1 {

@@ -46,6 +46,8 @@ pub struct Tally {
     pub bath_input: NeumaierSum,
     /// `Σ |ΔE|` over all events, the scale of round-off in the budget.
     pub gross_flux: NeumaierSum,
+    /// Collisional virial `Σ σ_ij J`, `J = (1+r) μ |v_n|` (PHYSICS.md §2.5).
+    pub virial: NeumaierSum,
 }
 
 /// Particles, box, species and the pluggable physics.
@@ -217,6 +219,10 @@ impl<P: PairRule, B: Baths> System<P, B> {
         self.p[a].v = out.v1;
         self.p[b].v = out.v2;
         self.tally.collision_loss.add(out.energy_loss);
+        let mu = ma * mb / (ma + mb);
+        self.tally
+            .virial
+            .add((pa.radius + pb.radius) * (1.0 + r) * mu * out.vn.abs());
         self.tally.gross_flux.add(out.energy_loss);
         if B::ACTIVE {
             for k in [a, b] {
