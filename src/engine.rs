@@ -55,9 +55,9 @@ pub trait Observer {
     }
     /// Takes the sample due at time `t` (positions are virtual: `x + v (t − t_i)`).
     fn sample(&mut self, _p: &[crate::system::Particle], _t: f64) {}
-    /// Called after each physical event.
+    /// Called after each physical event, with the particles as they are after it.
     #[inline(always)]
-    fn on_physical(&mut self, _e: Physical) {}
+    fn on_physical(&mut self, _e: Physical, _p: &[crate::system::Particle]) {}
     /// Shift stored times by `-offset`.
     fn rebase(&mut self, _offset: f64) {}
 }
@@ -103,7 +103,8 @@ pub enum StopReason {
     Time,
     /// No event left (nothing moves).
     NoEvents,
-    /// Many events without any collision (e.g. all velocities equal).
+    /// More than `max(10⁶, 1000 N)` events without a collision or line crossing
+    /// (e.g. all velocities equal).
     NoCollisions,
     /// Interrupted (Ctrl-C).
     Interrupted,
@@ -405,6 +406,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             KIND_LINE => {
                 self.sys.line_cross(i, t);
                 self.counts.line_crossings += 1;
+                self.since_collision = 0;
                 self.predict_full(i);
                 let e = Physical::Line { i, t };
                 self.after_physical(e, obs)?;
@@ -455,7 +457,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
     }
 
     fn after_physical<O: Observer>(&mut self, e: Physical, obs: &mut O) -> Result<(), RunError> {
-        obs.on_physical(e);
+        obs.on_physical(e, &self.sys.p);
         if let Physical::Collision { i, j, t } = e {
             self.watchdog
                 .collision(i, j, self.sys.time_offset + t, self.counts.events)?;
@@ -579,7 +581,9 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
                 return Ok(StopReason::Time);
             }
             self.step(obs)?;
-            if self.since_collision > idle_limit {
+            // Nothing but cell crossings for a long time (e.g. all velocities equal). An
+            // ideal gas (no pair collisions by design) is never idle in this sense.
+            if P::COLLIDES && self.since_collision > idle_limit {
                 return Ok(StopReason::NoCollisions);
             }
             countdown -= 1;

@@ -221,7 +221,7 @@ pub struct EventLog {
 }
 
 impl Observer for EventLog {
-    fn on_physical(&mut self, e: Physical) {
+    fn on_physical(&mut self, e: Physical, _p: &[Particle]) {
         self.events.push(e);
     }
 }
@@ -243,9 +243,9 @@ impl<A: Observer, B: Observer> Observer for Both<'_, A, B> {
         }
     }
     #[inline(always)]
-    fn on_physical(&mut self, e: Physical) {
-        self.0.on_physical(e);
-        self.1.on_physical(e);
+    fn on_physical(&mut self, e: Physical, p: &[Particle]) {
+        self.0.on_physical(e, p);
+        self.1.on_physical(e, p);
     }
     fn rebase(&mut self, offset: f64) {
         self.0.rebase(offset);

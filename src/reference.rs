@@ -113,7 +113,7 @@ impl<P: PairRule, B: Baths> Reference<P, B> {
                 .collision(i, j, self.sys.time_offset + t, self.events)?;
             Physical::Collision { i, j, t }
         };
-        obs.on_physical(e);
+        obs.on_physical(e, &self.sys.p);
         self.since_rebase += 1;
         if self.rebase_every > 0 && self.since_rebase >= self.rebase_every {
             self.sys.rebase(self.now);

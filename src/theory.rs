@@ -96,7 +96,12 @@ pub fn pressure(sp: &[Sp], r: f64) -> f64 {
     for i in 0..sp.len() {
         for j in 0..sp.len() {
             let sig = sp[i].a + sp[j].a;
-            coll += sp[i].n * sp[j].n * sig * sig * chi(sp, i, j) * (sp[j].m * sp[i].t + sp[i].m * sp[j].t)
+            coll += sp[i].n
+                * sp[j].n
+                * sig
+                * sig
+                * chi(sp, i, j)
+                * (sp[j].m * sp[i].t + sp[i].m * sp[j].t)
                 / (sp[i].m + sp[j].m);
         }
     }
@@ -130,7 +135,12 @@ pub fn gd_zeta(sp: &[Sp], i: usize, r: f64) -> f64 {
         let sig = sp[i].a + sp[j].a;
         let mu_ji = sp[j].m / (sp[i].m + sp[j].m);
         let th = (sp[i].t / sp[i].m + sp[j].t / sp[j].m).sqrt();
-        z += sp[j].n * chi(sp, i, j) * sig * mu_ji * (1.0 + r) * th
+        z += sp[j].n
+            * chi(sp, i, j)
+            * sig
+            * mu_ji
+            * (1.0 + r)
+            * th
             * (1.0 - mu_ji * (1.0 + r) / 2.0 * (1.0 + sp[i].m * sp[j].t / (sp[j].m * sp[i].t)));
     }
     2.0 * (2.0 * PI).sqrt() * z

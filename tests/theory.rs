@@ -14,7 +14,11 @@ fn equations_of_state() {
     assert!(near(henderson_z(nu), 1.583293, 1e-6));
     assert!(near(henderson_g(0.2), 1.425781, 1e-6));
     assert!(near(virial_z(0.2), 1.570365, 1e-6));
-    assert!(near(1.0 + 2.0 * 0.2 * henderson_g(0.2), henderson_z(0.2), 1e-12));
+    assert!(near(
+        1.0 + 2.0 * 0.2 * henderson_g(0.2),
+        henderson_z(0.2),
+        1e-12
+    ));
 }
 
 #[test]
@@ -43,23 +47,46 @@ fn mixture_contact_values_pressure_and_rates() {
 
 #[test]
 fn cooling_theory() {
-    for (r, a2) in [(0.99, -0.004721), (0.95, -0.018611), (0.90, -0.026862), (0.80, -0.021939), (0.60, 0.038687)] {
+    for (r, a2) in [
+        (0.99, -0.004721),
+        (0.95, -0.018611),
+        (0.90, -0.026862),
+        (0.80, -0.021939),
+        (0.60, 0.038687),
+    ] {
         assert!(near(a2_van_noije_ernst(r), a2, 1e-6), "a2({r})");
     }
     // Collisions per particle per e-fold of T (monodisperse, Maxwellian): 100.62 at r = 0.99.
     assert!(near(-1.0 / haff_slope(0.99, 0.0), 100.50, 0.01));
     // With the van Noije–Ernst a2 (PHYSICS.md table): 100.62, 20.61, 10.60, 3.095.
     for (r, c) in [(0.99, 100.62), (0.95, 20.61), (0.90, 10.60), (0.60, 3.095)] {
-        assert!(near(-1.0 / haff_slope(r, a2_van_noije_ernst(r)), c, 0.006), "{r}");
+        assert!(
+            near(-1.0 / haff_slope(r, a2_van_noije_ernst(r)), c, 0.006),
+            "{r}"
+        );
     }
     // Garzó–Dufty γ = T_L/T_S at ν = 0.2032 with JM χ.
     let sp = paper_mixture(1.0);
-    for (r, g) in [(0.99, 1.01751), (0.95, 1.09471), (0.90, 1.21019), (0.80, 1.52817), (0.60, 2.73253)] {
-        assert!(near(gd_temperature_ratio(&sp, r), g, 2e-5), "gamma({r}) = {}", gd_temperature_ratio(&sp, r));
+    for (r, g) in [
+        (0.99, 1.01751),
+        (0.95, 1.09471),
+        (0.90, 1.21019),
+        (0.80, 1.52817),
+        (0.60, 2.73253),
+    ] {
+        assert!(
+            near(gd_temperature_ratio(&sp, r), g, 2e-5),
+            "gamma({r}) = {}",
+            gd_temperature_ratio(&sp, r)
+        );
     }
     // Shear-mode critical length at ν = 0.2 (Enskog): 188.7, 85.3, 61.1, 33.3 a.
     for (r, l) in [(0.99, 188.7), (0.95, 85.3), (0.90, 61.1), (0.60, 33.3)] {
-        assert!(near(shear_critical_length(0.2, 2.0, r), l, 0.1), "L_c({r}) = {}", shear_critical_length(0.2, 2.0, r));
+        assert!(
+            near(shear_critical_length(0.2, 2.0, r), l, 0.1),
+            "L_c({r}) = {}",
+            shear_critical_length(0.2, 2.0, r)
+        );
     }
     assert!(near(tc_elastic_fraction(1.0, 1e-4), 2e-4, 1e-7));
     assert!(near(ideal_gas_bath_energy(1.0, 9.0), 1.5, 1e-12));

@@ -65,6 +65,18 @@ enum Cmd {
         #[arg(long, default_value = "golden")]
         dir: PathBuf,
     },
+    /// Run the validation suite; write validation/*.json and the validation section of REPORT.md.
+    Validate {
+        /// Shortened runs (as in `cargo test`).
+        #[arg(long)]
+        quick: bool,
+        /// Folder for the raw results.
+        #[arg(long, default_value = "validation")]
+        out: PathBuf,
+        /// Report to update (the part between the validation markers).
+        #[arg(long, default_value = "REPORT.md")]
+        report: PathBuf,
+    },
     /// Validate a scene file and print what it compiles to.
     Check {
         /// Scene file (TOML).
@@ -122,6 +134,7 @@ fn main() {
             cases,
             dir,
         } => cmd_golden(regenerate, check, collisions, jobs, cases, &dir),
+        Cmd::Validate { quick, out, report } => cmd_validate(quick, &out, &report),
         Cmd::Check { scene } => load_scene(&scene).map(|s| {
             println!(
                 "{}: {} disks, area fraction {:.4}, effects: {}",
@@ -336,6 +349,101 @@ fn cmd_golden(
     if !all_pass {
         return Err(ExitError::Failure(anyhow::anyhow!(
             "fresh runs disagree with the golden profiles"
+        )));
+    }
+    Ok(())
+}
+
+/// Replaces the text between `<!-- NAME:begin -->` and `<!-- NAME:end -->` in `report`
+/// (appending the section if absent), atomically.
+fn update_report(report: &Path, name: &str, body: &str) -> Result<()> {
+    let begin = format!("<!-- {name}:begin -->");
+    let end = format!("<!-- {name}:end -->");
+    let old =
+        std::fs::read_to_string(report).unwrap_or_else(|_| "# granular-edmd report\n\n".into());
+    let section = format!("{begin}\n{body}\n{end}");
+    let new = match (old.find(&begin), old.find(&end)) {
+        (Some(a), Some(b)) if b > a => format!("{}{}{}", &old[..a], section, &old[b + end.len()..]),
+        _ => format!("{}\n{}\n", old.trim_end(), section),
+    };
+    granular_edmd::output::write_atomic(report, new.as_bytes())?;
+    Ok(())
+}
+
+fn provenance_line(cmd: &str) -> String {
+    format!(
+        "Made by `{cmd}` with edmd {} at commit `{}`.",
+        granular_edmd::run::VERSION,
+        granular_edmd::run::COMMIT
+    )
+}
+
+fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError> {
+    use granular_edmd::validate::{Size, run_all, table};
+    std::fs::create_dir_all(out)
+        .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", out.display())))?;
+    let size = if quick { Size::quick() } else { Size::full() };
+    let start = std::time::Instant::now();
+    let (checks, raw) = run_all(size);
+    let secs = start.elapsed().as_secs_f64();
+    let cmd = if quick {
+        "edmd validate --quick"
+    } else {
+        "edmd validate"
+    };
+    let mut groups: std::collections::BTreeMap<String, Vec<&granular_edmd::validate::Check>> =
+        Default::default();
+    for c in &checks {
+        groups.entry(c.group.clone()).or_default().push(c);
+    }
+    for (g, cs) in &groups {
+        let v = serde_json::json!({
+            "command": cmd, "version": granular_edmd::run::VERSION,
+            "commit": granular_edmd::run::COMMIT, "checks": cs,
+        });
+        granular_edmd::output::write_atomic(
+            &out.join(format!("{g}.json")),
+            &serde_json::to_vec_pretty(&v).map_err(|e| ExitError::Failure(e.into()))?,
+        )
+        .map_err(|e| ExitError::Failure(e.into()))?;
+    }
+    granular_edmd::output::write_atomic(
+        &out.join("raw.json"),
+        &serde_json::to_vec(&raw).map_err(|e| ExitError::Failure(e.into()))?,
+    )
+    .map_err(|e| ExitError::Failure(e.into()))?;
+    let plots = granular_edmd::plots::validation_plots(&raw, out)
+        .map_err(|e| ExitError::Failure(anyhow::anyhow!("plots: {e}")))?;
+    let passed = checks.iter().filter(|c| c.pass).count();
+    let mut body = format!(
+        "## Validation\n\n{}\n{} of {} checks pass ({:.0} s of runs). Tolerance: |measured − theory| ≤ √((4.5·SE)² + δ_th²), \
+         δ_th the theory's stated accuracy (PHYSICS.md §5.1); false-alarm rate 7e-6 per statistical check. \
+         Raw numbers: `validation/*.json`.\n\n",
+        provenance_line(cmd),
+        passed,
+        checks.len(),
+        secs
+    );
+    body += &table(&checks);
+    for (file, caption) in plots {
+        body += &format!("\n![{caption}]({}/{file})\n\n*{caption}*\n", out.display());
+    }
+    update_report(report, "validation", &body).map_err(|e| ExitError::Failure(e))?;
+    println!(
+        "{passed} of {} checks pass; report section written to {}",
+        checks.len(),
+        report.display()
+    );
+    for c in checks.iter().filter(|c| !c.pass) {
+        println!(
+            "FAILED: {} — measured {} ± {}, theory {} (tolerance {})",
+            c.name, c.measured, c.se, c.theory, c.tolerance
+        );
+    }
+    if passed < checks.len() {
+        return Err(ExitError::Failure(anyhow::anyhow!(
+            "{} checks failed",
+            checks.len() - passed
         )));
     }
     Ok(())

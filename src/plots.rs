@@ -1,0 +1,214 @@
+//! Figures for REPORT.md, as SVG drawn with plotters (text as SVG text: no system fonts).
+
+use crate::validate::Raw;
+use plotters::prelude::*;
+use std::path::Path;
+
+type Res<T> = Result<T, Box<dyn std::error::Error>>;
+
+/// Writes the validation figures into `dir`; returns `(file name, caption)` pairs.
+///
+/// # Errors
+/// Drawing or I/O errors.
+pub fn validation_plots(raw: &Raw, dir: &Path) -> Res<Vec<(String, String)>> {
+    let mut out = vec![];
+    if !raw.reduced_energy.is_empty() {
+        let f = "energy-distribution.svg";
+        energy_histogram(&raw.reduced_energy, &dir.join(f))?;
+        out.push((f.into(), "Elastic gas, ν = 0.2: distribution of the reduced energy m v²/(2T) (points) against Exp(1) (line), log scale".into()));
+    }
+    if !raw.eos.is_empty() {
+        let f = "equation-of-state.svg";
+        eos(&raw.eos, &dir.join(f))?;
+        out.push((f.into(), "Pressure from the collisional virial (points, ±2 SE) against Henderson's equation of state (line)".into()));
+    }
+    if !raw.haff.is_empty() {
+        let f = "haff.svg";
+        haff(&raw.haff, &dir.join(f))?;
+        out.push((f.into(), "Free cooling: ⟨ln T⟩ against collisions per particle C (points) and Haff's law with the van Noije–Ernst a2 (lines)".into()));
+    }
+    if !raw.gamma.is_empty() {
+        let f = "temperature-ratio.svg";
+        gamma(&raw.gamma, &dir.join(f))?;
+        out.push((f.into(), "T_L/T_S of the paper's mixture in the homogeneous cooling state: measured (points, ±2 SE) and Garzó–Dufty (line)".into()));
+    }
+    Ok(out)
+}
+
+fn energy_histogram(x: &[f64], path: &Path) -> Res<()> {
+    let bins = 40;
+    let xmax = 8.0;
+    let w = xmax / bins as f64;
+    let mut h = vec![0usize; bins];
+    for &v in x {
+        let k = (v / w) as usize;
+        if k < bins {
+            h[k] += 1;
+        }
+    }
+    let n = x.len() as f64;
+    let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut c = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .caption("reduced energy x = m v²/(2T)", ("sans-serif", 18))
+        .build_cartesian_2d(0.0..xmax, (1e-4f64..1.2f64).log_scale())?;
+    c.configure_mesh().x_desc("x").y_desc("density").draw()?;
+    c.draw_series(LineSeries::new(
+        (0..=80).map(|k| {
+            let xx = k as f64 * xmax / 80.0;
+            (xx, (-xx).exp())
+        }),
+        &RED,
+    ))?
+    .label("Exp(1)")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    c.draw_series(h.iter().enumerate().filter(|(_, c)| **c > 0).map(|(k, c)| {
+        Circle::new(
+            ((k as f64 + 0.5) * w, *c as f64 / (n * w)),
+            3,
+            BLUE.filled(),
+        )
+    }))?
+    .label("measured")
+    .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE.filled()));
+    c.configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+fn eos(p: &[(f64, f64, f64)], path: &Path) -> Res<()> {
+    let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut c = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .caption("equation of state of hard disks", ("sans-serif", 18))
+        .build_cartesian_2d(0.0..0.5, 1.0..4.0)?;
+    c.configure_mesh()
+        .x_desc("area fraction ν")
+        .y_desc("Z = P/(nT)")
+        .draw()?;
+    c.draw_series(LineSeries::new(
+        (0..=50).map(|k| {
+            let nu = k as f64 * 0.01;
+            (nu, crate::theory::henderson_z(nu))
+        }),
+        &RED,
+    ))?
+    .label("Henderson")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    c.draw_series(
+        p.iter()
+            .map(|(nu, z, _)| Circle::new((*nu, *z), 4, BLUE.filled())),
+    )?
+    .label("ED virial")
+    .legend(|(x, y)| Circle::new((x + 10, y), 4, BLUE.filled()));
+    c.draw_series(p.iter().map(|(nu, z, se)| {
+        PathElement::new(vec![(*nu, z - 2.0 * se), (*nu, z + 2.0 * se)], BLUE)
+    }))?;
+    c.configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+fn haff(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
+    let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let cmax = p.iter().map(|x| x.1).fold(0.0, f64::max);
+    let ymin = p.iter().map(|x| x.2).fold(0.0, f64::min) - 0.2;
+    let mut c = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .caption("Haff's law, collision-count form", ("sans-serif", 18))
+        .build_cartesian_2d(0.0..cmax, ymin..0.2)?;
+    c.configure_mesh()
+        .x_desc("collisions per particle C")
+        .y_desc("⟨ln T⟩")
+        .draw()?;
+    let colors = [RED, BLUE, GREEN];
+    let mut rs: Vec<f64> = p.iter().map(|x| x.0).collect();
+    rs.dedup();
+    for (k, r) in rs.iter().enumerate() {
+        let col = colors[k % 3];
+        let pts: Vec<_> = p.iter().filter(|x| x.0 == *r).collect();
+        // Theory line through the measured point at the start of the fit window.
+        let s = crate::theory::haff_slope(*r, crate::theory::a2_van_noije_ernst(*r));
+        let (c0, y0) = (pts[1].1, pts[1].2);
+        c.draw_series(LineSeries::new(
+            pts.iter().map(|x| (x.1, y0 + s * (x.1 - c0))),
+            col,
+        ))?
+        .label(format!("r = {r}"))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+        c.draw_series(pts.iter().map(|x| Circle::new((x.1, x.2), 3, col.filled())))?;
+    }
+    c.configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+fn gamma(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
+    let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut c = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .caption("non-equipartition in the HCS", ("sans-serif", 18))
+        .build_cartesian_2d(0.85..1.0, 0.95..1.35)?;
+    c.configure_mesh()
+        .x_desc("restitution r")
+        .y_desc("T_L/T_S")
+        .draw()?;
+    let area = (160.0f64 / 3.0).powi(2);
+    let sp = [
+        crate::theory::Sp {
+            a: 1.0,
+            m: 1.0,
+            n: 131.0 / area,
+            t: 1.0,
+        },
+        crate::theory::Sp {
+            a: 2.0,
+            m: 8.0,
+            n: 13.0 / area,
+            t: 1.0,
+        },
+    ];
+    c.draw_series(LineSeries::new(
+        (0..=30).map(|k| {
+            let r = 0.85 + k as f64 * 0.005;
+            (r, crate::theory::gd_temperature_ratio(&sp, r))
+        }),
+        &RED,
+    ))?
+    .label("Garzó–Dufty")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    c.draw_series(p.iter().map(|x| Circle::new((x.0, x.1), 4, BLUE.filled())))?
+        .label("ED")
+        .legend(|(x, y)| Circle::new((x + 10, y), 4, BLUE.filled()));
+    c.draw_series(
+        p.iter()
+            .map(|x| PathElement::new(vec![(x.0, x.1 - 2.0 * x.2), (x.0, x.1 + 2.0 * x.2)], BLUE)),
+    )?;
+    c.configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,822 @@
+//! The statistical validation suite (issue 3, PHYSICS.md §1–§5). Each check reports
+//! its measured value, standard error, theory value with source, tolerance, z-score
+//! and verdict. `quick` runs shortened versions for `cargo test`.
+//!
+//! Tolerance policy (PHYSICS.md §5.1): pass if `|x − x_th| ≤ √((k·SE)² + δ_th²)`, with
+//! `δ_th` the theory's stated accuracy and `k = K_SIGMA = 4.5`: a two-sided false-alarm
+//! rate of 7e-6 per check, under 2e-4 for the whole suite of about 30 checks.
+
+use crate::engine::{Control, Engine, NoObserver, Stop};
+use crate::physics::{Baths, Constant, Elastic, Ghost, Lines, NoBaths, PairRule, Tc, dynamics_rng};
+use crate::run::build_system;
+use crate::scene::{Checker, Scene};
+use crate::stats::{MeanSe, mean_se};
+use crate::theory;
+use serde::Serialize;
+
+/// Number of standard errors a statistical check may be off (see the module docs).
+pub const K_SIGMA: f64 = 4.5;
+
+/// One validation check.
+#[derive(Clone, Debug, Serialize)]
+pub struct Check {
+    /// Group (file name under `validation/`).
+    pub group: String,
+    /// What is checked.
+    pub name: String,
+    /// Measured value.
+    pub measured: f64,
+    /// Its standard error (0 for exact identities).
+    pub se: f64,
+    /// Theory value.
+    pub theory: f64,
+    /// Source of the theory value.
+    pub source: String,
+    /// Allowed `|measured − theory|`.
+    pub tolerance: f64,
+    /// `(measured − theory)/SE` (0 when SE is 0).
+    pub z: f64,
+    /// Verdict.
+    pub pass: bool,
+    /// Remarks: run length, what limits the check.
+    pub note: String,
+}
+
+fn check(
+    group: &str,
+    name: &str,
+    m: MeanSe,
+    theory: f64,
+    delta_th: f64,
+    source: &str,
+    note: String,
+) -> Check {
+    let tol = ((K_SIGMA * m.se).powi(2) + delta_th * delta_th).sqrt();
+    Check {
+        group: group.into(),
+        name: name.into(),
+        measured: m.mean,
+        se: m.se,
+        theory,
+        source: source.into(),
+        tolerance: tol,
+        z: if m.se > 0.0 {
+            (m.mean - theory) / m.se
+        } else {
+            0.0
+        },
+        pass: (m.mean - theory).abs() <= tol && m.mean.is_finite(),
+        note,
+    }
+}
+
+/// Raw data kept for plots.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Raw {
+    /// Reduced energies `m v²/(2T)` of the elastic monodisperse gas at ν = 0.2 (pooled snapshots).
+    pub reduced_energy: Vec<f64>,
+    /// Velocity components `v_x √(m/T)` of the same gas.
+    pub velocity_component: Vec<f64>,
+    /// `(ν, Z measured, SE)` of the monodisperse equation-of-state runs.
+    pub eos: Vec<(f64, f64, f64)>,
+    /// `(r, C, ⟨ln T⟩, SE)` of the cooling runs.
+    pub haff: Vec<(f64, f64, f64, f64)>,
+    /// `(r, γ measured, SE, γ Garzó–Dufty)`.
+    pub gamma: Vec<(f64, f64, f64, f64)>,
+}
+
+/// Sizes of the runs.
+#[derive(Clone, Copy, Debug)]
+pub struct Size {
+    /// Equilibrium blocks.
+    pub blocks: usize,
+    /// Collisions per particle per block.
+    pub block_cpp: f64,
+    /// Cooling replicas.
+    pub replicas: usize,
+    /// Ideal-gas run time.
+    pub ideal_time: f64,
+}
+
+impl Size {
+    /// Full-length runs for `edmd validate`.
+    pub fn full() -> Self {
+        Size {
+            blocks: 100,
+            block_cpp: 50.0,
+            replicas: 400,
+            ideal_time: 60_000.0,
+        }
+    }
+    /// Shortened runs for `cargo test`.
+    pub fn quick() -> Self {
+        Size {
+            blocks: 40,
+            block_cpp: 10.0,
+            replicas: 48,
+            ideal_time: 12_000.0,
+        }
+    }
+}
+
+fn scene_text(species: &[(f64, f64, usize)], l: f64, seed: u64, extra: &str) -> String {
+    let mut t = format!("version = 1\nseed = {seed}\n[box]\nlx = {l}\nly = {l}\n");
+    for (k, (a, m, n)) in species.iter().enumerate() {
+        t += &format!("[[species]]\nname = \"s{k}\"\nradius = {a}\nmass = {m}\ncount = {n}\n");
+    }
+    t + extra
+}
+
+fn box_for(species: &[(f64, f64, usize)], nu: f64) -> f64 {
+    let area: f64 = species
+        .iter()
+        .map(|(a, _, n)| std::f64::consts::PI * a * a * *n as f64)
+        .sum();
+    (area / nu).sqrt()
+}
+
+fn engine_for<P: PairRule, B: Baths>(text: &str, rule: P, baths: B) -> Engine<P, B> {
+    let s = Scene::from_toml(text, "validate").expect("validation scenes are valid");
+    Engine::new(
+        build_system(&s, rule, baths).expect("placement"),
+        Checker::Off,
+    )
+}
+
+fn run_to<P: PairRule, B: Baths>(e: &mut Engine<P, B>, collisions: u64) {
+    let why = e
+        .run(
+            Stop {
+                collisions,
+                time: None,
+            },
+            &mut NoObserver,
+            &mut Control::none(),
+        )
+        .expect("validation runs do not fail");
+    assert_eq!(
+        why,
+        crate::engine::StopReason::Collisions,
+        "validation run ended early"
+    );
+}
+
+/// Equilibrium measurements of an elastic gas without baths.
+struct Equilibrium {
+    t: f64,
+    z_excess: Vec<f64>,
+    omega: Vec<Vec<Vec<f64>>>,
+    tx_minus_ty: Vec<f64>,
+    tl_over_ts: Vec<f64>,
+    reduced: Vec<Vec<f64>>,
+    vx: Vec<f64>,
+    collisions: u64,
+}
+
+fn equilibrium(species: &[(f64, f64, usize)], nu: f64, seed: u64, size: Size) -> Equilibrium {
+    let l = box_for(species, nu);
+    let placement = if nu > 0.45 {
+        "[init]\nplacement = \"lattice\"\n"
+    } else {
+        ""
+    };
+    let mut e = engine_for(&scene_text(species, l, seed, placement), Elastic, NoBaths);
+    let n: usize = species.iter().map(|s| s.2).sum();
+    let ns = species.len();
+    run_to(&mut e, 50 * n as u64);
+    let t = e.sys.kinetic_energy() / (n as f64 - 1.0);
+    let per_block = (size.block_cpp * n as f64 / 2.0) as u64;
+    let mut out = Equilibrium {
+        t,
+        z_excess: vec![],
+        omega: vec![vec![vec![]; ns]; ns],
+        tx_minus_ty: vec![],
+        tl_over_ts: vec![],
+        reduced: vec![vec![]; ns],
+        vx: vec![],
+        collisions: 0,
+    };
+    for _ in 0..size.blocks {
+        let (c0, v0, t0) = (
+            e.sys.tally.pair_collisions.clone(),
+            e.sys.tally.virial.value(),
+            e.time(),
+        );
+        let target = e.sys.tally.collisions + per_block;
+        run_to(&mut e, target);
+        let dt = e.time() - t0;
+        out.z_excess
+            .push((e.sys.tally.virial.value() - v0) / (2.0 * n as f64 * t * dt));
+        for i in 0..ns {
+            for j in 0..ns {
+                let (a, b) = if i <= j { (i, j) } else { (j, i) };
+                let c = (e.sys.tally.pair_collisions[a * ns + b] - c0[a * ns + b]) as f64;
+                let per = if i == j { 2.0 * c } else { c };
+                out.omega[i][j].push(per / (species[i].2 as f64 * dt));
+            }
+        }
+        let (mut ex, mut ey) = (0.0, 0.0);
+        let mut ke = vec![0.0; ns];
+        for q in &e.sys.p {
+            let s = q.species as usize;
+            let m = e.sys.mass[s];
+            ex += m * q.v[0] * q.v[0];
+            ey += m * q.v[1] * q.v[1];
+            let x = 0.5 * m * (q.v[0] * q.v[0] + q.v[1] * q.v[1]) / t;
+            ke[s] += x * t;
+            out.reduced[s].push(x);
+            if s == 0 {
+                out.vx.push(q.v[0] * (m / t).sqrt());
+            }
+        }
+        out.tx_minus_ty.push((ex - ey) / n as f64);
+        if ns == 2 {
+            out.tl_over_ts
+                .push((ke[1] / species[1].2 as f64) / (ke[0] / species[0].2 as f64));
+        }
+    }
+    out.collisions = e.sys.tally.collisions;
+    out
+}
+
+/// Kolmogorov–Smirnov statistic `√n · sup |F_n − F|` of `x` against Exp(1).
+pub fn ks_exp(x: &[f64]) -> f64 {
+    let mut v = x.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len() as f64;
+    let mut d = 0.0f64;
+    for (k, &xi) in v.iter().enumerate() {
+        let f = 1.0 - (-xi).exp();
+        d = d
+            .max((f - k as f64 / n).abs())
+            .max(((k + 1) as f64 / n - f).abs());
+    }
+    d * n.sqrt()
+}
+
+/// Asymptotic Kolmogorov critical value of `√n·D` at two-sided level 1e-4.
+pub const KS_CRIT_1E4: f64 = 2.226;
+
+fn equilibrium_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
+    let g = "equilibrium";
+    let mut out = vec![];
+    let mono = [(1.0, 1.0, 1296usize)];
+    for (k, nu) in [0.1, 0.2, 0.4].into_iter().enumerate() {
+        let eq = equilibrium(&mono, nu, 100 + k as u64, size);
+        let note = format!(
+            "N = 1296, {} collisions, {} blocks",
+            eq.collisions,
+            eq.z_excess.len()
+        );
+        let zx = mean_se(&eq.z_excess);
+        let zh = theory::henderson_z(nu);
+        // Henderson's accuracy: its distance from the ten-term virial series (3e-5 relative at 0.2).
+        let dth = (zh - theory::virial_z(nu)).abs().max(1e-4);
+        raw.eos.push((nu, 1.0 + zx.mean, zx.se));
+        out.push(check(
+            g,
+            &format!("Z − 1, monodisperse, ν = {nu}"),
+            zx,
+            zh - 1.0,
+            dth,
+            "Henderson (1975) Eq. 5",
+            note.clone(),
+        ));
+        let om = mean_se(&eq.omega[0][0]);
+        let oe = theory::enskog_omega_mono(nu, 2.0, eq.t, 1.0);
+        let dg = (theory::henderson_g(nu) - (theory::virial_z(nu) - 1.0) / (2.0 * nu)).abs()
+            / theory::henderson_g(nu);
+        out.push(check(
+            g,
+            &format!("collision rate per particle, ν = {nu}"),
+            om,
+            oe,
+            oe * dg.max(1e-4),
+            "Enskog with Henderson g(σ)",
+            note.clone(),
+        ));
+        // Exact identity: pressure against collision rate, block by block.
+        let d: Vec<f64> = eq
+            .z_excess
+            .iter()
+            .zip(&eq.omega[0][0])
+            .map(|(z, w)| z - (theory::z_from_collision_rate(2.0, *w, 1.0, eq.t) - 1.0))
+            .collect();
+        out.push(check(
+            g,
+            &format!("Z − 1 − (σω/4)√(πm/T), ν = {nu}"),
+            mean_se(&d),
+            0.0,
+            0.0,
+            "exact identity, PHYSICS.md §2.5",
+            note.clone(),
+        ));
+        if nu == 0.2 {
+            let ks = ks_exp(&eq.reduced[0]);
+            out.push(Check {
+                group: g.into(),
+                name: "KS √n·D of m v²/(2T) against Exp(1), ν = 0.2".into(),
+                measured: ks,
+                se: 0.0,
+                theory: 0.0,
+                source: "2D Maxwell: reduced energy is Exp(1) (T from the conserved energy)".into(),
+                tolerance: KS_CRIT_1E4,
+                z: 0.0,
+                pass: ks <= KS_CRIT_1E4,
+                note: format!("{} energies from {} snapshots {} collisions per particle apart; critical value at α = 1e-4", eq.reduced[0].len(), eq.z_excess.len(), size.block_cpp),
+            });
+            let txy = mean_se(&eq.tx_minus_ty);
+            out.push(check(
+                g,
+                "T_x − T_y, ν = 0.2",
+                txy,
+                0.0,
+                0.0,
+                "equipartition",
+                note.clone(),
+            ));
+            raw.reduced_energy = eq.reduced[0].clone();
+            raw.velocity_component = eq.vx.clone();
+        }
+    }
+    // The paper's mixture, elastic, no baths.
+    let mix = [(1.0, 1.0, 1176usize), (2.0, 8.0, 120usize)];
+    let nu = 1656.0 * std::f64::consts::PI / 25600.0;
+    let eq = equilibrium(&mix, nu, 200, size);
+    let note = format!(
+        "paper mixture, {} collisions, {} blocks",
+        eq.collisions,
+        eq.z_excess.len()
+    );
+    let sp = theory::paper_mixture(eq.t);
+    let ntot = 1296.0;
+    let zjm = theory::pressure(&sp, 1.0) / (sp[0].n + sp[1].n) / eq.t;
+    // JM χ about 1 % (PHYSICS.md §5.1), on the collisional part.
+    out.push(check(
+        g,
+        "Z − 1, paper mixture",
+        mean_se(&eq.z_excess),
+        zjm - 1.0,
+        0.01 * (zjm - 1.0),
+        "Jenkins–Mancini χ_ij (1987)",
+        note.clone(),
+    ));
+    let names = ["S", "L"];
+    for i in 0..2 {
+        for j in 0..2 {
+            let th = theory::enskog_omega(&sp, i, j);
+            out.push(check(
+                g,
+                &format!(
+                    "ω_{}{} (collisions of one {} with {})",
+                    names[i], names[j], names[i], names[j]
+                ),
+                mean_se(&eq.omega[i][j]),
+                th,
+                0.01 * th,
+                "Enskog with JM χ_ij",
+                note.clone(),
+            ));
+        }
+    }
+    let _ = ntot;
+    out.push(check(
+        g,
+        "T_L/T_S, elastic mixture",
+        mean_se(&eq.tl_over_ts),
+        1.0,
+        0.0,
+        "equipartition",
+        note.clone(),
+    ));
+    for (s, name) in [(0, "small"), (1, "large")] {
+        let ks = ks_exp(&eq.reduced[s]);
+        out.push(Check {
+            group: g.into(),
+            name: format!("KS √n·D of m v²/(2T) against Exp(1), {name} disks"),
+            measured: ks,
+            se: 0.0,
+            theory: 0.0,
+            source: "2D Maxwell".into(),
+            tolerance: KS_CRIT_1E4,
+            z: 0.0,
+            pass: ks <= KS_CRIT_1E4,
+            note: format!("{} energies", eq.reduced[s].len()),
+        });
+    }
+    out
+}
+
+/// One free-cooling replica: `(C, ln T)` at checkpoints, and per-checkpoint snapshot
+/// values of `a2` and of `T_2/T_1` (mixtures).
+fn cooling_replica<P: PairRule>(
+    text: &str,
+    rule: P,
+    dc: f64,
+    c_max: f64,
+) -> Vec<(f64, f64, f64, f64)> {
+    let mut e = engine_for(text, rule, NoBaths);
+    let n = e.sys.n();
+    let ns = e.sys.mass.len();
+    let counts: Vec<f64> = (0..ns)
+        .map(|s| e.sys.p.iter().filter(|q| q.species as usize == s).count() as f64)
+        .collect();
+    let mut out = vec![];
+    let mut c = 0.0;
+    while c <= c_max + 1e-9 {
+        run_to(&mut e, (c * n as f64 / 2.0).round() as u64);
+        let t = e.sys.kinetic_energy() / (n as f64 - 1.0);
+        let v2: Vec<f64> = e
+            .sys
+            .p
+            .iter()
+            .map(|q| q.v[0] * q.v[0] + q.v[1] * q.v[1])
+            .collect();
+        let m2 = v2.iter().sum::<f64>() / n as f64;
+        let m4 = v2.iter().map(|x| x * x).sum::<f64>() / n as f64;
+        let a2 = m4 / (2.0 * m2 * m2) - 1.0;
+        let ke = e.sys.kinetic_energy_by_species();
+        let gamma = if ns == 2 {
+            (ke[1] / counts[1]) / (ke[0] / counts[0])
+        } else {
+            f64::NAN
+        };
+        out.push((c, t.ln(), a2, gamma));
+        c += dc;
+    }
+    out
+}
+
+fn slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let mx = points.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = points.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    sxy / sxx
+}
+
+fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
+    let g = "cooling";
+    let mut out = vec![];
+    // Monodisperse, ν = 0.2, N = 100: l = 39.6 = 0.65 L_c(r = 0.9) (PHYSICS.md §3.4).
+    // At N = 196 (l = 55.5, close to L_c = 61) the r = 0.9 slope came out 2 % shallower
+    // than theory (z = −5.8): slowly decaying shear fluctuations hold kinetic energy that
+    // does not cool like heat. At l = 31.7 it agrees to 0.5 %. So the box must sit well
+    // inside the theory's range of validity, not at its edge.
+    let mono = [(1.0, 1.0, 100usize)];
+    let l = box_for(&mono, 0.2);
+    for (r, c0, c1, dc) in [
+        (0.99, 10.0, 200.0, 10.0),
+        (0.95, 5.0, 60.0, 5.0),
+        (0.9, 5.0, 40.0, 2.5),
+    ] {
+        let mut slopes = vec![];
+        let mut a2s = vec![];
+        let mut curves: Vec<Vec<(f64, f64, f64, f64)>> = vec![];
+        for k in 0..size.replicas {
+            let rep = cooling_replica(
+                &scene_text(&mono, l, 1000 + k as u64, ""),
+                Constant(r),
+                dc,
+                c1,
+            );
+            let pts: Vec<(f64, f64)> = rep
+                .iter()
+                .filter(|p| p.0 >= c0)
+                .map(|p| (p.0, p.1))
+                .collect();
+            slopes.push(slope(&pts));
+            let a: Vec<f64> = rep.iter().filter(|p| p.0 >= c0).map(|p| p.2).collect();
+            a2s.push(a.iter().sum::<f64>() / a.len() as f64);
+            curves.push(rep);
+        }
+        let a2th = theory::a2_van_noije_ernst(r);
+        let note = format!(
+            "N = 100, l = {l:.1} ≤ 0.65 L_c, {} replicas, fit over C = {c0}…{c1}",
+            size.replicas
+        );
+        // Theory accuracy: a2 ±15 % enters the slope through (1 + 3a2/16)/(1 − a2/16).
+        let sth = theory::haff_slope(r, a2th);
+        let dth = (theory::haff_slope(r, 1.15 * a2th) - sth).abs();
+        out.push(check(
+            g,
+            &format!("Haff d ln T/dC, r = {r}"),
+            mean_se(&slopes),
+            sth,
+            dth,
+            "Haff with van Noije–Ernst a2, PHYSICS.md §3.1",
+            note.clone(),
+        ));
+        if r <= 0.95 {
+            let off = theory::nve_a2_offset(2.0 * 100.0 - 2.0);
+            let m = mean_se(&a2s);
+            let m = MeanSe {
+                mean: m.mean - off,
+                se: m.se,
+            };
+            out.push(check(
+                g,
+                &format!("Sonine a2, r = {r}"),
+                m,
+                a2th,
+                0.15 * a2th.abs(),
+                "van Noije & Ernst (1998), first Sonine",
+                format!("{note}; finite-N offset {off:.4} removed"),
+            ));
+        }
+        for idx in 0..curves[0].len() {
+            let v: Vec<f64> = curves.iter().map(|c| c[idx].1).collect();
+            let m = mean_se(&v);
+            raw.haff.push((r, curves[0][idx].0, m.mean, m.se));
+        }
+    }
+    // T_L/T_S of the paper's mixture in a box of 1/9 the area (l = 53.3 < L_c).
+    let mix = [(1.0, 1.0, 131usize), (2.0, 8.0, 13usize)];
+    let lm = 160.0 / 3.0;
+    for (r, tol) in [(0.95, 0.01), (0.9, 0.02)] {
+        let mut gs = vec![];
+        for k in 0..size.replicas {
+            let rep = cooling_replica(
+                &scene_text(&mix, lm, 5000 + k as u64, ""),
+                Constant(r),
+                5.0,
+                40.0,
+            );
+            let v: Vec<f64> = rep.iter().filter(|p| p.0 >= 15.0).map(|p| p.3).collect();
+            gs.push(v.iter().sum::<f64>() / v.len() as f64);
+        }
+        let area = lm * lm;
+        let sp = [
+            theory::Sp {
+                a: 1.0,
+                m: 1.0,
+                n: 131.0 / area,
+                t: 1.0,
+            },
+            theory::Sp {
+                a: 2.0,
+                m: 8.0,
+                n: 13.0 / area,
+                t: 1.0,
+            },
+        ];
+        let gth = theory::gd_temperature_ratio(&sp, r);
+        let m = mean_se(&gs);
+        raw.gamma.push((r, m.mean, m.se, gth));
+        out.push(check(
+            g,
+            &format!("T_L/T_S in the HCS, r = {r}"),
+            m,
+            gth,
+            tol * gth,
+            "Garzó & Dufty (1999), JM χ",
+            format!(
+                "131 S + 13 L, l = 53.3, {} replicas, C = 15…40",
+                size.replicas
+            ),
+        ));
+    }
+    // TC model: fraction of collisions made elastic in an elastic equilibrium gas.
+    let mono = [(1.0, 1.0, 1296usize)];
+    let l = box_for(&mono, 0.2);
+    let tc = 1.0e-3 / theory::enskog_omega_mono(0.2, 2.0, 1.0, 1.0);
+    let mut e = engine_for(
+        &scene_text(&mono, l, 77, ""),
+        Tc::new(1.0, tc, 1296),
+        NoBaths,
+    );
+    run_to(&mut e, 20_000);
+    let mut fr = vec![];
+    let mut om = vec![];
+    let blocks = size.blocks.min(50);
+    for _ in 0..blocks {
+        let (o0, c0, t0) = (
+            e.sys.rule.elastic_overrides(),
+            e.sys.tally.collisions,
+            e.time(),
+        );
+        run_to(&mut e, c0 + (size.block_cpp * 1296.0) as u64);
+        let dc = (e.sys.tally.collisions - c0) as f64;
+        fr.push((e.sys.rule.elastic_overrides() - o0) as f64 / dc);
+        om.push(2.0 * dc / (1296.0 * (e.time() - t0)));
+    }
+    let omega = mean_se(&om).mean;
+    let th = theory::tc_elastic_fraction(omega, tc);
+    out.push(check(g, "TC elastic fraction, ω t_c = 1e-3", mean_se(&fr), th, 0.05 * th, "Poisson estimate 1 − exp(−2ωt_c), PHYSICS.md §3.4", format!("elastic gas ν = 0.2, N = 1296, measured ω = {omega:.4}; δ_th = 5 % (recollisions are not Poisson)")));
+    out
+}
+
+/// Renewal-reward estimate of the long-run time average of a particle's kinetic energy
+/// in the ideal gas: `Σ E_k τ_k / Σ τ_k` over complete flights (line to line) that start
+/// inside the window `[start, stop)`, each followed to its end. A fixed-window time
+/// average would be biased: flight times ∝ 1/v have infinite variance for Rayleigh
+/// speeds, and a window cuts off exactly the long, slow, low-energy flights. Flights still
+/// open when the run ends are dropped. Dropping them removes slow flights, most of all
+/// for particles flying nearly parallel to the lines (all their flights are long, and
+/// they weigh ∝ 1/|sin θ|), so only particles with `|sin θ| > 0.3` are used: the flight
+/// direction is kept for ever, so this selects on the initial state only, and each
+/// particle's own average has the same expectation whatever its direction.
+struct RenewalEnergy {
+    start: f64,
+    stop: f64,
+    use_it: Vec<bool>,
+    open: Vec<Option<(f64, f64)>>,
+    reward: Vec<f64>,
+    length: Vec<f64>,
+}
+
+impl RenewalEnergy {
+    fn new(p: &[crate::system::Particle], start: f64, stop: f64) -> Self {
+        RenewalEnergy {
+            start,
+            stop,
+            use_it: p
+                .iter()
+                .map(|q| q.v[1].abs() > 0.3 * q.v[0].hypot(q.v[1]))
+                .collect(),
+            open: vec![None; p.len()],
+            reward: vec![],
+            length: vec![],
+        }
+    }
+    /// Ratio estimate with its delta-method SE, and the number of flights.
+    fn average(&self) -> (MeanSe, usize) {
+        let sr: f64 = self.reward.iter().sum();
+        let st: f64 = self.length.iter().sum();
+        let r = sr / st;
+        let var: f64 = self
+            .reward
+            .iter()
+            .zip(&self.length)
+            .map(|(a, b)| (a - r * b).powi(2))
+            .sum();
+        (
+            MeanSe {
+                mean: r,
+                se: var.sqrt() / st,
+            },
+            self.reward.len(),
+        )
+    }
+}
+
+impl crate::engine::Observer for RenewalEnergy {
+    fn on_physical(&mut self, e: crate::engine::Physical, p: &[crate::system::Particle]) {
+        if let crate::engine::Physical::Line { i, t } = e {
+            if let Some((t0, e0)) = self.open[i].take() {
+                self.reward.push(e0 * (t - t0));
+                self.length.push(t - t0);
+            }
+            if t >= self.start && t < self.stop && self.use_it[i] {
+                let v = p[i].v;
+                self.open[i] = Some((t, 0.5 * (v[0] * v[0] + v[1] * v[1])));
+            }
+        }
+    }
+}
+
+fn bath_checks(size: Size) -> Vec<Check> {
+    let g = "baths";
+    let mut out = vec![];
+    for t2 in [1.0, 4.0, 9.0] {
+        let text = scene_text(
+            &[(1.0, 1.0, 1296)],
+            160.0,
+            31,
+            &format!(
+                "[baths]\n[[baths.line]]\nz = 30.0\ntemperature = {t2}\n[[baths.line]]\nz = 110.0\ntemperature = 1.0\n"
+            ),
+        );
+        let s = Scene::from_toml(&text, "ideal").unwrap();
+        let lines = Lines::new(s.lines.clone(), 160.0, 0.0, dynamics_rng(31));
+        let mut e = Engine::new(build_system(&s, Ghost, lines).unwrap(), Checker::Off);
+        let warm = size.ideal_time / 10.0;
+        let why = e
+            .run(
+                Stop {
+                    collisions: u64::MAX,
+                    time: Some(warm),
+                },
+                &mut NoObserver,
+                &mut Control::none(),
+            )
+            .unwrap();
+        assert_eq!(
+            why,
+            crate::engine::StopReason::Time,
+            "ideal-gas warm-up ended early"
+        );
+        // No rebasing, so that event times stay absolute for the observer.
+        e.rebase_every = 0;
+        let mut obs = RenewalEnergy::new(&e.sys.p, warm, warm + size.ideal_time);
+        let why = e
+            .run(
+                Stop {
+                    collisions: u64::MAX,
+                    time: Some(warm + 4.0 * size.ideal_time),
+                },
+                &mut obs,
+                &mut Control::none(),
+            )
+            .unwrap();
+        assert_eq!(
+            why,
+            crate::engine::StopReason::Time,
+            "ideal-gas run ended early"
+        );
+        let (m, flights) = obs.average();
+        let th = theory::ideal_gas_bath_energy(1.0, t2);
+        out.push(check(
+            g,
+            &format!("ideal gas ⟨E⟩ per particle, T2/T1 = {t2}"),
+            m,
+            th,
+            0.01 * th,
+            "exact time average √(T1T2)/2, PHYSICS.md §4.2",
+            format!("collisions off, 1296 particles; renewal-reward over the {flights} complete flights that start in a window of {} time units, particles with |sin θ| > 0.3; δ_th = 1 % for flights still open 3 windows later", size.ideal_time),
+        ));
+    }
+    // "Always −": each slab keeps its particles; energy budget closes.
+    let text = format!(
+        "{}[collisions]\nrestitution = 0.9\n[baths]\nsign = \"minus\"\n[[baths.line]]\nz = 30.0\ntemperature = 3.0\n[[baths.line]]\nz = 110.0\ntemperature = 1.0\n",
+        scene_text(&[(1.0, 1.0, 1176), (2.0, 8.0, 120)], 160.0, 41, "")
+    );
+    let s = Scene::from_toml(&text, "minus").unwrap();
+    let lines = Lines::new(s.lines.clone(), 160.0, s.reset_distance, dynamics_rng(41));
+    let mut e = Engine::new(
+        build_system(&s, Constant(0.9), lines).unwrap(),
+        Checker::Off,
+    );
+    let inside = |e: &Engine<Constant, Lines>| {
+        (0..e.sys.n()).filter(|&i| e.sys.baths.slab(i) == 0).count() as f64
+    };
+    let n0 = inside(&e);
+    let e0 = e.sys.kinetic_energy();
+    run_to(&mut e, (size.blocks as f64 * size.block_cpp * 648.0) as u64);
+    let n1 = inside(&e);
+    let coll = e.sys.tally.collisions;
+    out.push(Check {
+        group: g.into(),
+        name: "\"always −\": change of the particle count between the lines".into(),
+        measured: n1 - n0,
+        se: 0.0,
+        theory: 0.0,
+        source: "exact (the paper; PHYSICS.md §4.2)".into(),
+        tolerance: 0.0,
+        z: 0.0,
+        pass: n1 == n0,
+        note: format!(
+            "paper mixture, r = 0.9, T2/T1 = 3, {coll} collisions, {} line crossings",
+            e.sys.tally.line_crossings
+        ),
+    });
+    let t = &e.sys.tally;
+    let res = (e.sys.kinetic_energy() - e0) - (t.bath_input.value() - t.collision_loss.value());
+    let rel = res.abs() / t.gross_flux.value();
+    out.push(Check {
+        group: g.into(),
+        name: "energy budget |ΔE − (in − loss)| / Σ|ΔE|".into(),
+        measured: rel,
+        se: 0.0,
+        theory: 0.0,
+        source: "exact identity, PHYSICS.md §1.1".into(),
+        tolerance: 1e-9,
+        z: 0.0,
+        pass: rel <= 1e-9,
+        note: format!("same run; gross flux {:.4e}", t.gross_flux.value()),
+    });
+    out
+}
+
+/// All checks, grouped; with raw data for the plots.
+pub fn run_all(size: Size) -> (Vec<Check>, Raw) {
+    let mut raw = Raw::default();
+    let mut all = equilibrium_checks(size, &mut raw);
+    all.extend(cooling_checks(size, &mut raw));
+    all.extend(bath_checks(size));
+    (all, raw)
+}
+
+/// A markdown table of checks.
+pub fn table(checks: &[Check]) -> String {
+    let mut s = String::from(
+        "| group | check | measured | SE | theory | tolerance | z | pass | source | notes |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for c in checks {
+        s += &format!(
+            "| {} | {} | {:.6} | {:.2e} | {:.6} | {:.2e} | {:.2} | {} | {} | {} |\n",
+            c.group,
+            c.name,
+            c.measured,
+            c.se,
+            c.theory,
+            c.tolerance,
+            c.z,
+            if c.pass { "yes" } else { "**NO**" },
+            c.source,
+            c.note
+        );
+    }
+    s
+}
