@@ -168,6 +168,19 @@ pub fn gd_temperature_ratio(sp: &[Sp; 2], r: f64) -> f64 {
     (lo * hi).sqrt()
 }
 
+/// Kinetic temperatures measured in a finite system whose total momentum is held at
+/// zero, given the true species temperatures: with `v_i = u_i − V`, `V = Σ m u/M`,
+/// independent `u_i`, `T_i,meas = T_i − 2 m_i T_i/M + m_i Σ_j N_j m_j T_j / M²`
+/// (`M` the total mass). Equal temperatures give `T (1 − m_i/M)`. `sp[k].n` is read as
+/// the particle count `N_k` here.
+pub fn zero_momentum_temperatures(sp: &[Sp]) -> Vec<f64> {
+    let m_tot: f64 = sp.iter().map(|s| s.n * s.m).sum();
+    let sum: f64 = sp.iter().map(|s| s.n * s.m * s.t).sum();
+    sp.iter()
+        .map(|s| s.t - 2.0 * s.m * s.t / m_tot + s.m * sum / (m_tot * m_tot))
+        .collect()
+}
+
 /// Fraction of collisions the TC model makes elastic in a homogeneous gas with collision
 /// rate `ω` per particle: `1 − exp(−2 ω t_c)` (Poisson estimate, PHYSICS.md §3.4).
 pub fn tc_elastic_fraction(omega: f64, tc: f64) -> f64 {

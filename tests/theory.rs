@@ -92,3 +92,15 @@ fn cooling_theory() {
     assert!(near(ideal_gas_bath_energy(1.0, 9.0), 1.5, 1e-12));
     assert!(near(nve_kurtosis_offset(2.0 * 1296.0), -0.00231, 1e-5));
 }
+
+#[test]
+fn zero_momentum_correction() {
+    // Equal temperatures: T (1 − m_i/M) exactly.
+    let sp = [Sp { a: 1.0, m: 1.0, n: 74.0, t: 1.0 }, Sp { a: 2.0, m: 8.0, n: 8.0, t: 1.0 }];
+    let t = zero_momentum_temperatures(&sp);
+    let m = 74.0 + 64.0;
+    assert!(near(t[0], 1.0 - 1.0 / m, 1e-12) && near(t[1], 1.0 - 8.0 / m, 1e-12));
+    // Total kinetic energy loses exactly one 2D degree of freedom's worth: T.
+    let e: f64 = 74.0 * t[0] + 8.0 * t[1];
+    assert!(near(e, 82.0 - 1.0, 1e-12));
+}
