@@ -169,34 +169,44 @@ fn gamma(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
         .x_label_area_size(40)
         .y_label_area_size(60)
         .caption("non-equipartition in the HCS", ("sans-serif", 18))
-        .build_cartesian_2d(0.85..1.0, 0.95..1.35)?;
+        .build_cartesian_2d(0.85..1.0, 0.9..1.35)?;
     c.configure_mesh()
         .x_desc("restitution r")
         .y_desc("T_L/T_S")
         .draw()?;
-    let area = (160.0f64 / 3.0).powi(2);
+    let area = 40.0f64 * 40.0;
     let sp = [
         crate::theory::Sp {
             a: 1.0,
             m: 1.0,
-            n: 131.0 / area,
+            n: 74.0 / area,
             t: 1.0,
         },
         crate::theory::Sp {
             a: 2.0,
             m: 8.0,
-            n: 13.0 / area,
+            n: 8.0 / area,
             t: 1.0,
         },
     ];
     c.draw_series(LineSeries::new(
         (0..=30).map(|k| {
             let r = 0.85 + k as f64 * 0.005;
-            (r, crate::theory::gd_temperature_ratio(&sp, r))
+            let gd = crate::theory::gd_temperature_ratio(&sp, r);
+            let counts = [
+                crate::theory::Sp { n: 74.0, ..sp[0] },
+                crate::theory::Sp {
+                    n: 8.0,
+                    t: gd,
+                    ..sp[1]
+                },
+            ];
+            let tm = crate::theory::zero_momentum_temperatures(&counts);
+            (r, tm[1] / tm[0])
         }),
         &RED,
     ))?
-    .label("Garzó–Dufty")
+    .label("Garzó–Dufty, finite-N corrected")
     .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
     c.draw_series(p.iter().map(|x| Circle::new((x.0, x.1), 4, BLUE.filled())))?
         .label("ED")

@@ -556,17 +556,27 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             theory::Sp {
                 a: 1.0,
                 m: 1.0,
-                n: 131.0 / area,
+                n: 74.0 / area,
                 t: 1.0,
             },
             theory::Sp {
                 a: 2.0,
                 m: 8.0,
-                n: 13.0 / area,
+                n: 8.0 / area,
                 t: 1.0,
             },
         ];
-        let gth = theory::gd_temperature_ratio(&sp, r);
+        let gd = theory::gd_temperature_ratio(&sp, r);
+        let counts = [
+            theory::Sp { n: 74.0, ..sp[0] },
+            theory::Sp {
+                n: 8.0,
+                t: gd,
+                ..sp[1]
+            },
+        ];
+        let tm = theory::zero_momentum_temperatures(&counts);
+        let gth = tm[1] / tm[0];
         let m = mean_se(&gs);
         raw.gamma.push((r, m.mean, m.se, gth));
         out.push(check(
@@ -575,9 +585,9 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             m,
             gth,
             tol * gth,
-            "Garzó & Dufty (1999), JM χ",
+            "Garzó & Dufty (1999), JM χ, with the finite-N zero-momentum correction",
             format!(
-                "131 S + 13 L, l = 53.3, {} replicas, C = 15…40",
+                "74 S + 8 L, l = 40, {} replicas, C = 15…40; GD itself {gd:.4}",
                 size.replicas
             ),
         ));

@@ -96,7 +96,20 @@ fn cooling_theory() {
 #[test]
 fn zero_momentum_correction() {
     // Equal temperatures: T (1 − m_i/M) exactly.
-    let sp = [Sp { a: 1.0, m: 1.0, n: 74.0, t: 1.0 }, Sp { a: 2.0, m: 8.0, n: 8.0, t: 1.0 }];
+    let sp = [
+        Sp {
+            a: 1.0,
+            m: 1.0,
+            n: 74.0,
+            t: 1.0,
+        },
+        Sp {
+            a: 2.0,
+            m: 8.0,
+            n: 8.0,
+            t: 1.0,
+        },
+    ];
     let t = zero_momentum_temperatures(&sp);
     let m = 74.0 + 64.0;
     assert!(near(t[0], 1.0 - 1.0 / m, 1e-12) && near(t[1], 1.0 - 8.0 / m, 1e-12));
