@@ -15,6 +15,7 @@ pub mod init;
 pub mod kinematics;
 pub mod observe;
 pub mod output;
+pub mod paper;
 pub mod physics;
 pub mod plots;
 pub mod queue;

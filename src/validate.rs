@@ -173,6 +173,7 @@ struct Equilibrium {
     collisions: u64,
 }
 
+#[allow(clippy::needless_range_loop)]
 fn equilibrium(species: &[(f64, f64, usize)], nu: f64, seed: u64, size: Size) -> Equilibrium {
     let l = box_for(species, nu);
     let placement = if nu > 0.45 {
@@ -459,22 +460,24 @@ fn slope(points: &[(f64, f64)]) -> f64 {
 fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     let g = "cooling";
     let mut out = vec![];
-    // Monodisperse, ν = 0.2, N = 100: l = 39.6 = 0.65 L_c(r = 0.9) (PHYSICS.md §3.4).
-    // At N = 196 (l = 55.5, close to L_c = 61) the r = 0.9 slope came out 2 % shallower
-    // than theory (z = −5.8): slowly decaying shear fluctuations hold kinetic energy that
-    // does not cool like heat. At l = 31.7 it agrees to 0.5 %. So the box must sit well
-    // inside the theory's range of validity, not at its edge.
-    let mono = [(1.0, 1.0, 100usize)];
-    let l = box_for(&mono, 0.2);
-    for (r, c0, c1, dc) in [
-        (0.99, 10.0, 200.0, 10.0),
-        (0.95, 5.0, 60.0, 5.0),
-        (0.9, 5.0, 40.0, 2.5),
+    // Monodisperse, ν = 0.2, N = 400, 196, 100 for r = 0.99, 0.95, 0.9 (l = 0.42, 0.65,
+    // 0.65 L_c; PHYSICS.md §3.4). The slope depends on the box, measured while choosing
+    // (ratio measured/theory): r = 0.99: N = 100 1.0063, N = 400 0.9993, N = 2400 0.9958;
+    // r = 0.9: N = 30 1.024, N = 100 0.994, N = 196 0.987. Small boxes show finite-N
+    // effects; boxes approaching L_c hold flow fluctuations that do not cool like heat.
+    // r = 0.9 has no box free of both at the 0.5 % level.
+    for (r, n, c0, c1, dc) in [
+        (0.99, 400usize, 10.0, 200.0, 10.0),
+        (0.95, 196, 5.0, 60.0, 5.0),
+        (0.9, 100, 5.0, 40.0, 2.5),
     ] {
+        let mono = [(1.0, 1.0, n)];
+        let l = box_for(&mono, 0.2);
+        let replicas = (size.replicas * 100 / n).max(16);
         let mut slopes = vec![];
         let mut a2s = vec![];
         let mut curves: Vec<Vec<(f64, f64, f64, f64)>> = vec![];
-        for k in 0..size.replicas {
+        for k in 0..replicas {
             let rep = cooling_replica(
                 &scene_text(&mono, l, 1000 + k as u64, ""),
                 Constant(r),
@@ -492,9 +495,10 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             curves.push(rep);
         }
         let a2th = theory::a2_van_noije_ernst(r);
+        let lc = theory::shear_critical_length(0.2, 2.0, r);
         let note = format!(
-            "N = 100, l = {l:.1} ≤ 0.65 L_c, {} replicas, fit over C = {c0}…{c1}",
-            size.replicas
+            "N = {n}, l = {l:.1} = {:.2} L_c, {replicas} replicas, fit over C = {c0}…{c1}",
+            l / lc
         );
         // Theory accuracy: a2 ±15 % enters the slope through (1 + 3a2/16)/(1 − a2/16).
         let sth = theory::haff_slope(r, a2th);
@@ -509,7 +513,7 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             note.clone(),
         ));
         if r <= 0.95 {
-            let off = theory::nve_a2_offset(2.0 * 100.0 - 2.0);
+            let off = theory::nve_a2_offset(2.0 * n as f64 - 2.0);
             let m = mean_se(&a2s);
             let m = MeanSe {
                 mean: m.mean - off,

@@ -428,7 +428,7 @@ fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError>
     for (file, caption) in plots {
         body += &format!("\n![{caption}]({}/{file})\n\n*{caption}*\n", out.display());
     }
-    update_report(report, "validation", &body).map_err(|e| ExitError::Failure(e))?;
+    update_report(report, "validation", &body).map_err(ExitError::Failure)?;
     println!(
         "{passed} of {} checks pass; report section written to {}",
         checks.len(),
