@@ -457,6 +457,70 @@ fn slope(points: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
+/// Cooling curves type: per replica, `(C, ln T, a2, T_2/T_1)` at each checkpoint.
+type Curves = Vec<Vec<(f64, f64, f64, f64)>>;
+
+/// Free cooling of `replicas` monodisperse systems of `n` disks at ν = 0.2 under `rule`:
+/// per replica the Haff slope `d ln T/dC` fitted over `C ∈ [c0, c1]` and the mean
+/// snapshot `a2` there, plus the curves.
+pub fn cooling_series<P: PairRule + Clone>(
+    rule: &P,
+    n: usize,
+    replicas: usize,
+    c0: f64,
+    c1: f64,
+    dc: f64,
+) -> (Vec<f64>, Vec<f64>, Curves) {
+    let mono = [(1.0, 1.0, n)];
+    let l = box_for(&mono, 0.2);
+    let mut slopes = vec![];
+    let mut a2s = vec![];
+    let mut curves: Curves = vec![];
+    for k in 0..replicas {
+        let rep = cooling_replica(
+            &scene_text(&mono, l, 1000 + k as u64, ""),
+            rule.clone(),
+            dc,
+            c1,
+        );
+        let pts: Vec<(f64, f64)> = rep
+            .iter()
+            .filter(|p| p.0 >= c0)
+            .map(|p| (p.0, p.1))
+            .collect();
+        slopes.push(slope(&pts));
+        let a: Vec<f64> = rep.iter().filter(|p| p.0 >= c0).map(|p| p.2).collect();
+        a2s.push(a.iter().sum::<f64>() / a.len() as f64);
+        curves.push(rep);
+    }
+    (slopes, a2s, curves)
+}
+
+/// The Haff check of a rule that claims restitution `r` (as in the suite).
+pub fn haff_check<P: PairRule + Clone>(
+    rule: &P,
+    r: f64,
+    n: usize,
+    replicas: usize,
+    c0: f64,
+    c1: f64,
+    dc: f64,
+) -> Check {
+    let (slopes, _, _) = cooling_series(rule, n, replicas, c0, c1, dc);
+    let a2th = theory::a2_van_noije_ernst(r);
+    let sth = theory::haff_slope(r, a2th);
+    let dth = (theory::haff_slope(r, 1.15 * a2th) - sth).abs();
+    check(
+        "cooling",
+        &format!("Haff d ln T/dC, r = {r}"),
+        mean_se(&slopes),
+        sth,
+        dth,
+        "Haff with van Noije–Ernst a2",
+        format!("N = {n}, {replicas} replicas"),
+    )
+}
+
 fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     let g = "cooling";
     let mut out = vec![];
@@ -474,26 +538,7 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
         let mono = [(1.0, 1.0, n)];
         let l = box_for(&mono, 0.2);
         let replicas = (size.replicas * 100 / n).max(16);
-        let mut slopes = vec![];
-        let mut a2s = vec![];
-        let mut curves: Vec<Vec<(f64, f64, f64, f64)>> = vec![];
-        for k in 0..replicas {
-            let rep = cooling_replica(
-                &scene_text(&mono, l, 1000 + k as u64, ""),
-                Constant(r),
-                dc,
-                c1,
-            );
-            let pts: Vec<(f64, f64)> = rep
-                .iter()
-                .filter(|p| p.0 >= c0)
-                .map(|p| (p.0, p.1))
-                .collect();
-            slopes.push(slope(&pts));
-            let a: Vec<f64> = rep.iter().filter(|p| p.0 >= c0).map(|p| p.2).collect();
-            a2s.push(a.iter().sum::<f64>() / a.len() as f64);
-            curves.push(rep);
-        }
+        let (slopes, a2s, curves) = cooling_series(&Constant(r), n, replicas, c0, c1, dc);
         let a2th = theory::a2_van_noije_ernst(r);
         let lc = theory::shear_critical_length(0.2, 2.0, r);
         let note = format!(
