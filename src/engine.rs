@@ -103,8 +103,9 @@ pub enum StopReason {
     Time,
     /// No event left (nothing moves).
     NoEvents,
-    /// More than `max(10⁶, 1000 N)` events without a collision or line crossing
-    /// (e.g. all velocities equal).
+    /// More than `max(10⁶, 1000 N)` events without a collision (e.g. all velocities
+    /// equal, or a single disk); never for an ideal gas ([`crate::physics::Ghost`]), whose
+    /// runs end by time.
     NoCollisions,
     /// Interrupted (Ctrl-C).
     Interrupted,
@@ -321,7 +322,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             let w = hi - lo;
             // Offset from the lower bound, taken at the image nearest the cell centre.
             let mut d = pos[axis] - lo;
-            d -= l * ((d - 0.5 * w) / l).round();
+            d += l * crate::kinematics::image_shift(d - 0.5 * w, l);
             let (dt, dir) = if v[axis] > 0.0 {
                 ((w - d).max(0.0) / v[axis], 1i8)
             } else if v[axis] < 0.0 {
@@ -406,7 +407,6 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             KIND_LINE => {
                 self.sys.line_cross(i, t);
                 self.counts.line_crossings += 1;
-                self.since_collision = 0;
                 self.predict_full(i);
                 let e = Physical::Line { i, t };
                 self.after_physical(e, obs)?;

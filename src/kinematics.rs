@@ -8,13 +8,19 @@
 /// (PHYSICS.md §1.3): `d - l·round(d/l)`, result in `[-l/2, l/2]`.
 #[inline]
 pub fn min_image(d: f64, l: f64) -> f64 {
-    d - l * (d / l).round()
+    d + l * image_shift(d, l)
 }
 
-/// Integer image shift `k` with `d + k·l` the minimum image of `d`.
-#[inline]
+/// Integer image shift `k` with `d + k·l` the minimum image of `d`. The common case
+/// `|d| ≤ l/2` is decided by a comparison: `f64::round` is a library call on baseline
+/// x86-64 and cost 11 % of a run.
+#[inline(always)]
 pub fn image_shift(d: f64, l: f64) -> f64 {
-    -(d / l).round()
+    if d.abs() <= 0.5 * l {
+        0.0
+    } else {
+        -(d / l).round()
+    }
 }
 
 /// Time until two disks with relative position `r = r_i − r_j`, relative velocity

@@ -1,49 +1,59 @@
 //! Event queue: a complete binary tournament tree over particles (Marín, Risso &
 //! Cordero 1993). Each particle owns one leaf holding its earliest event time; every
 //! inner node holds the winner (earliest time, lower index on ties) of its subtree.
-//! Update and pop are `O(log N)`, with no allocation after construction.
+//! Update and pop are `O(log N)`, with no allocation after construction. Each node keeps
+//! its time and winner side by side (16 bytes), so a level costs one cache line.
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    t: f64,
+    who: u32,
+}
 
 /// Tournament tree over `n` leaves.
 #[derive(Clone, Debug)]
 pub struct Tree {
     size: usize,
-    /// Node times; leaves at `size..2·size`.
-    time: Vec<f64>,
-    /// Node winners (leaf indices).
-    who: Vec<u32>,
+    /// Nodes; leaves at `size..2·size`, the root at 1.
+    node: Vec<Node>,
 }
 
 impl Tree {
     /// A tree with `n` leaves, all at infinite time.
     pub fn new(n: usize) -> Self {
         let size = n.max(1).next_power_of_two();
-        let mut who = vec![0u32; 2 * size];
-        for (k, w) in who.iter_mut().enumerate().skip(size) {
-            *w = (k - size) as u32;
+        let mut node = vec![
+            Node {
+                t: f64::INFINITY,
+                who: 0
+            };
+            2 * size
+        ];
+        for (k, nd) in node.iter_mut().enumerate().skip(size) {
+            nd.who = (k - size) as u32;
         }
         for k in (1..size).rev() {
-            who[k] = who[2 * k];
+            node[k] = node[2 * k];
         }
-        Tree {
-            size,
-            time: vec![f64::INFINITY; 2 * size],
-            who,
-        }
+        Tree { size, node }
     }
 
-    /// Sets the time of leaf `i` and updates its path to the root.
+    /// Sets the time of leaf `i` and updates its path to the root. The walk stops at the
+    /// first node whose winner and time do not change: its ancestors depend on it only.
     #[inline]
     pub fn update(&mut self, i: usize, t: f64) {
         let mut k = self.size + i;
-        self.time[k] = t;
+        self.node[k].t = t;
         while k > 1 {
             let parent = k >> 1;
-            let l = parent << 1;
-            let r = l | 1;
+            let (l, r) = (self.node[parent << 1], self.node[(parent << 1) | 1]);
             // Lower index wins ties: the left subtree holds lower indices.
-            let w = if self.time[r] < self.time[l] { r } else { l };
-            self.time[parent] = self.time[w];
-            self.who[parent] = self.who[w];
+            let w = if r.t < l.t { r } else { l };
+            let p = &mut self.node[parent];
+            if p.who == w.who && p.t.to_bits() == w.t.to_bits() {
+                return;
+            }
+            *p = w;
             k = parent;
         }
     }
@@ -51,20 +61,18 @@ impl Tree {
     /// The leaf with the earliest time (lowest index on ties) and its time.
     #[inline]
     pub fn top(&self) -> (usize, f64) {
-        if self.size == 1 {
-            return (0, self.time[1]);
-        }
-        (self.who[1] as usize, self.time[1])
+        let root = self.node[1];
+        (root.who as usize, root.t)
     }
 
     /// Time of leaf `i`.
     pub fn get(&self, i: usize) -> f64 {
-        self.time[self.size + i]
+        self.node[self.size + i].t
     }
 
     /// Bytes used.
     pub fn bytes(&self) -> usize {
-        self.time.len() * 8 + self.who.len() * 4
+        self.node.len() * std::mem::size_of::<Node>()
     }
 }
 

@@ -377,9 +377,10 @@ fn pair_time_core(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma: f64, tref: f64, b
     if c <= 0.0 {
         return tref;
     }
-    // Lower bound on the root: √D ≤ −b, so t ≥ c/(−2b). The factor keeps the rejection
-    // conservative against the rounding of the bound itself.
-    if tref + c / (-2.0 * b) * (1.0 - 1e-12) > bound {
+    // Lower bound on the root: √D ≤ −b, so t ≥ c/(−2b); compared as
+    // c > (bound − tref)(−2b) without a division (bound ≥ tref, and an infinite bound
+    // rejects nothing). The factor keeps the rejection conservative against rounding.
+    if c * (1.0 - 1e-12) > (bound - tref) * (-2.0 * b) {
         return f64::INFINITY;
     }
     if r2 > 16.0 * sigma * sigma {
