@@ -130,12 +130,39 @@ impl Cells {
     /// Cell at column `cx + dx`, row `cy + dy` (periodic), for `dx, dy ∈ {−1, 0, 1}`.
     #[inline(always)]
     pub fn neighbour(&self, c: usize, dx: isize, dy: isize) -> usize {
-        let (nx, ny) = (self.nc[0], self.nc[1]);
-        let cx = c % nx;
+        let nx = self.nc[0];
         let cy = c / nx;
-        let x = (cx + nx).wrapping_add_signed(dx) % nx;
-        let y = (cy + ny).wrapping_add_signed(dy) % ny;
+        let cx = c - cy * nx;
+        let x = wrap_step(cx, dx, nx);
+        let y = wrap_step(cy, dy, self.nc[1]);
         y * nx + x
+    }
+
+    /// The 3×3 block of cells around `c`, row by row: one division, no modulo (integer
+    /// division was a measurable part of every prediction).
+    #[inline(always)]
+    pub fn nine(&self, c: usize) -> [usize; 9] {
+        let nx = self.nc[0];
+        let cy = c / nx;
+        let cx = c - cy * nx;
+        let xs = [wrap_step(cx, -1, nx), cx, wrap_step(cx, 1, nx)];
+        let ny = self.nc[1];
+        let ys = [
+            wrap_step(cy, -1, ny) * nx,
+            cy * nx,
+            wrap_step(cy, 1, ny) * nx,
+        ];
+        [
+            ys[0] + xs[0],
+            ys[0] + xs[1],
+            ys[0] + xs[2],
+            ys[1] + xs[0],
+            ys[1] + xs[1],
+            ys[1] + xs[2],
+            ys[2] + xs[0],
+            ys[2] + xs[1],
+            ys[2] + xs[2],
+        ]
     }
 
     /// Bytes used.
@@ -151,5 +178,27 @@ impl Cells {
     /// Whether the grid has no cells (never, by construction).
     pub fn is_empty(&self) -> bool {
         self.count.is_empty()
+    }
+}
+
+/// `k + d` on a ring of `n`, for `d ∈ {−1, 0, 1}`, without a modulo.
+#[inline(always)]
+fn wrap_step(k: usize, d: isize, n: usize) -> usize {
+    match d {
+        -1 => {
+            if k == 0 {
+                n - 1
+            } else {
+                k - 1
+            }
+        }
+        1 => {
+            if k + 1 == n {
+                0
+            } else {
+                k + 1
+            }
+        }
+        _ => k,
     }
 }

@@ -262,16 +262,9 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         }
     }
 
+    #[inline(always)]
     fn nine(&self, c: usize) -> [usize; 9] {
-        let mut out = [0; 9];
-        let mut k = 0;
-        for dy in -1..=1 {
-            for dx in -1..=1 {
-                out[k] = self.cells.neighbour(c, dx, dy);
-                k += 1;
-            }
-        }
-        out
+        self.cells.nine(c)
     }
 
     /// Full prediction after `i` changed velocity: all nine cells, cell and line crossing.

@@ -222,3 +222,31 @@ fn gamma(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
     root.present()?;
     Ok(())
 }
+
+/// Collisions per second against N for the equal-disk systems (log–log).
+///
+/// # Errors
+/// Drawing or I/O errors.
+pub fn scaling_plot(rows: &[crate::bench::BenchResult], path: &Path) -> Res<()> {
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.name.starts_with("equal disks, elastic, ν = 0.2"))
+        .map(|r| (r.n as f64, r.collisions_per_second))
+        .collect();
+    let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut c = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .caption("throughput against system size", ("sans-serif", 18))
+        .build_cartesian_2d((500f64..2e6f64).log_scale(), (1e5f64..3e6f64).log_scale())?;
+    c.configure_mesh()
+        .x_desc("N")
+        .y_desc("collisions per second")
+        .draw()?;
+    c.draw_series(LineSeries::new(pts.iter().copied(), &BLUE))?;
+    c.draw_series(pts.iter().map(|p| Circle::new(*p, 4, BLUE.filled())))?;
+    root.present()?;
+    Ok(())
+}

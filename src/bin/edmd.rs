@@ -92,6 +92,29 @@ enum Cmd {
         #[arg(long, default_value_t = 3_000_000)]
         snapshot_collisions: u64,
     },
+    /// Events per second: a scene, or the standard systems of issue 8 and the cost of each effect.
+    Bench {
+        /// A scene to time instead of the standard systems.
+        scene: Option<PathBuf>,
+        /// Replace the scene's particle counts by this total (equal disks only).
+        #[arg(long)]
+        n: Option<usize>,
+        /// Timed collisions (scene mode).
+        #[arg(long, default_value_t = 5_000_000)]
+        collisions: u64,
+        /// Largest N of the standard systems.
+        #[arg(long, default_value_t = 1_000_000)]
+        max_n: usize,
+        /// Scale of the timed collisions of the standard systems.
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+        /// JSON output.
+        #[arg(long, default_value = "validation/bench.json")]
+        json: PathBuf,
+        /// Update the performance section of this report (standard mode only).
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
     /// Validate a scene file and print what it compiles to.
     Check {
         /// Scene file (TOML).
@@ -150,6 +173,23 @@ fn main() {
             dir,
         } => cmd_golden(regenerate, check, collisions, jobs, cases, &dir),
         Cmd::Validate { quick, out, report } => cmd_validate(quick, &out, &report),
+        Cmd::Bench {
+            scene,
+            n,
+            collisions,
+            max_n,
+            scale,
+            json,
+            report,
+        } => cmd_bench(
+            scene.as_deref(),
+            n,
+            collisions,
+            max_n,
+            scale,
+            &json,
+            report.as_deref(),
+        ),
         Cmd::Report {
             golden,
             figures,
@@ -607,5 +647,138 @@ fn cmd_report(golden: &Path, figures: &Path, report: &Path, snap: u64) -> Result
         figures.display(),
         report.display()
     );
+    Ok(())
+}
+
+fn print_bench(rows: &[granular_edmd::bench::BenchResult]) -> String {
+    let mut t = String::from(
+        "| system | N | collisions/s | events/s | events per collision | cell crossings | line crossings | stale | bytes/particle |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let c = r.collisions.max(1) as f64;
+        t += &format!(
+            "| {} | {} | {:.3e} | {:.3e} | {:.2} | {:.2} | {:.3} | {:.3} | {:.0} |\n",
+            r.name,
+            r.n,
+            r.collisions_per_second,
+            r.events_per_second,
+            r.counts.events as f64 / c,
+            r.counts.cell_crossings as f64 / c,
+            r.counts.line_crossings as f64 / c,
+            r.counts.stale as f64 / c,
+            r.bytes_per_particle
+        );
+    }
+    print!("{t}");
+    t
+}
+
+fn cmd_bench(
+    scene: Option<&Path>,
+    n: Option<usize>,
+    collisions: u64,
+    max_n: usize,
+    scale: f64,
+    json: &Path,
+    report: Option<&Path>,
+) -> Result<(), ExitError> {
+    use granular_edmd::bench;
+    if let Some(dir) = json.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", dir.display())))?;
+    }
+    if !(scale > 0.0 && scale.is_finite()) {
+        return Err(ExitError::Usage(format!(
+            "--scale must be a positive number, got {scale}"
+        )));
+    }
+    let mut all = serde_json::json!({
+        "version": granular_edmd::run::VERSION, "commit": granular_edmd::run::COMMIT,
+    });
+    if let Some(path) = scene {
+        let mut s = load_scene(path)?;
+        if let Some(n) = n {
+            if s.species.len() != 1 || n == 0 {
+                return Err(ExitError::Usage(
+                    "--n needs a scene with one species and N ≥ 1".into(),
+                ));
+            }
+            let nu = s.area_fraction();
+            let scale_l = (n as f64 / s.n() as f64).sqrt();
+            s.species[0].count = n;
+            s.box_l = [s.box_l[0] * scale_l, s.box_l[1] * scale_l];
+            let _ = nu;
+        }
+        let out = run_scene(
+            &s,
+            RunOptions {
+                seed: None,
+                collisions: Some(collisions),
+                warmup: Some(s.n() as u64 * 5),
+            },
+            &mut Control::none(),
+        )
+        .map_err(|e| ExitError::Failure(e.into()))?;
+        let m = &out.summary;
+        println!(
+            "{}: N = {}, {} collisions in {:.2} s: {:.3e} collisions/s, {:.3e} events/s (collisions {}, cell crossings {}, line crossings {}, stale {}), {:.0} bytes per particle (warm-up included in the timing)",
+            m.scene,
+            m.n,
+            m.collisions,
+            m.wall_seconds,
+            m.collisions_per_second,
+            m.events_per_second,
+            m.event_counts.collisions,
+            m.event_counts.cell_crossings,
+            m.event_counts.line_crossings,
+            m.event_counts.stale,
+            m.bytes_per_particle
+        );
+        all["scene"] = serde_json::to_value(m).map_err(|e| ExitError::Failure(e.into()))?;
+    } else {
+        let std_rows = bench::standard(scale, max_n);
+        let t1 = print_bench(&std_rows);
+        let eff = bench::effects(scale);
+        let t2 = print_bench(&eff);
+        all["standard"] =
+            serde_json::to_value(&std_rows).map_err(|e| ExitError::Failure(e.into()))?;
+        all["effects"] = serde_json::to_value(&eff).map_err(|e| ExitError::Failure(e.into()))?;
+        if let Some(rep) = report {
+            let fig = json.with_file_name("scaling.svg");
+            granular_edmd::plots::scaling_plot(&std_rows, &fig)
+                .map_err(|e| ExitError::Failure(anyhow::anyhow!("plot: {e}")))?;
+            let bare = eff[0].collisions_per_second;
+            let mut t3 = String::from(
+                "| effect added to the bare scene | collisions/s | cost against bare |\n|---|---|---|\n",
+            );
+            for r in &eff {
+                t3 += &format!(
+                    "| {} | {:.3e} | {:+.1} % |\n",
+                    r.name,
+                    r.collisions_per_second,
+                    100.0 * (bare / r.collisions_per_second - 1.0)
+                );
+            }
+            let cmd = format!(
+                "edmd bench --scale {scale} --max-n {max_n} --report {}",
+                rep.display()
+            );
+            let body = format!(
+                "## Performance\n\n{} One thread on this 2-core machine, timings of one run (the machine was otherwise idle); \
+                 raw numbers in `{}`.\n\n{t1}\n![collisions per second against N]({})\n\n*Collisions per second against N, \
+                 equal disks at ν = 0.2 (log–log).*\n\n### What each effect costs\n\nThe paper's mixture, elastic and without baths \
+                 or observers, then with one effect added (each its own monomorphised engine).\n\n{t3}\n{t2}",
+                provenance_line(&cmd),
+                json.display(),
+                fig.display()
+            );
+            update_report(rep, "performance", &body).map_err(ExitError::Failure)?;
+        }
+    }
+    granular_edmd::output::write_atomic(
+        json,
+        &serde_json::to_vec_pretty(&all).map_err(|e| ExitError::Failure(e.into()))?,
+    )
+    .map_err(|e| ExitError::Failure(e.into()))?;
     Ok(())
 }

@@ -1,0 +1,209 @@
+//! Throughput measurements for `edmd bench` and the criterion benches: the systems of
+//! issue 8, each warmed up, then timed over a fixed number of collisions.
+
+use crate::engine::{Control, Engine, EventCounts, NoObserver, Observer, Stop};
+use crate::observe::Profiles;
+use crate::physics::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng};
+use crate::run::build_system;
+use crate::scene::{Checker, Scene};
+use serde::Serialize;
+use std::time::Instant;
+
+/// One measured system.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchResult {
+    /// What was run.
+    pub name: String,
+    /// Particles.
+    pub n: usize,
+    /// Timed collisions.
+    pub collisions: u64,
+    /// Wall seconds of the timed part.
+    pub seconds: f64,
+    /// Collisions per second.
+    pub collisions_per_second: f64,
+    /// Events per second (all kinds).
+    pub events_per_second: f64,
+    /// Event counts of the timed part.
+    pub counts: EventCounts,
+    /// Engine bytes per particle.
+    pub bytes_per_particle: f64,
+}
+
+/// Scene text of `n` equal disks at area fraction `nu`.
+pub fn mono_scene(n: usize, nu: f64, seed: u64) -> String {
+    let l = (n as f64 * std::f64::consts::PI / nu).sqrt();
+    let place = if nu > 0.45 {
+        "[init]\nplacement = \"lattice\"\n"
+    } else {
+        ""
+    };
+    format!(
+        "version = 1\nseed = {seed}\n[box]\nlx = {l}\nly = {l}\n[[species]]\nname = \"disk\"\nradius = 1.0\ncount = {n}\n{place}"
+    )
+}
+
+/// Scene text of the paper's mixture with optional restitution and baths.
+pub fn paper_scene(r: f64, baths: bool, tc: Option<f64>) -> String {
+    let mut t = String::from(
+        "version = 1\nseed = 1\n[box]\nlx = 160.0\nly = 160.0\n[[species]]\nname = \"small\"\nradius = 1.0\ncount = 1176\n[[species]]\nname = \"large\"\nradius = 2.0\ncount = 120\n",
+    );
+    t += &format!("[collisions]\nrestitution = {r}\n");
+    if let Some(tc) = tc {
+        t += &format!("tc = {tc}\n");
+    }
+    if baths {
+        t += "[baths]\n[[baths.line]]\nz = 30.0\ntemperature = 1.0\n[[baths.line]]\nz = 110.0\ntemperature = 1.0\n";
+    }
+    t
+}
+
+/// Warms an engine up for `warm` collisions, then times `timed` more with observer `obs`.
+pub fn time_engine<P: PairRule, B: Baths, O: Observer>(
+    name: &str,
+    e: &mut Engine<P, B>,
+    warm: u64,
+    timed: u64,
+    obs: &mut O,
+) -> BenchResult {
+    let stop = |c| Stop {
+        collisions: c,
+        time: None,
+    };
+    e.run(stop(warm), &mut NoObserver, &mut Control::none())
+        .expect("bench warm-up");
+    let c0 = e.counts;
+    let start = Instant::now();
+    e.run(stop(warm + timed), obs, &mut Control::none())
+        .expect("bench run");
+    let secs = start.elapsed().as_secs_f64();
+    let c1 = e.counts;
+    let d = EventCounts {
+        events: c1.events - c0.events,
+        collisions: c1.collisions - c0.collisions,
+        cell_crossings: c1.cell_crossings - c0.cell_crossings,
+        line_crossings: c1.line_crossings - c0.line_crossings,
+        stale: c1.stale - c0.stale,
+        rebases: c1.rebases - c0.rebases,
+    };
+    BenchResult {
+        name: name.into(),
+        n: e.sys.n(),
+        collisions: d.collisions,
+        seconds: secs,
+        collisions_per_second: d.collisions as f64 / secs,
+        events_per_second: d.events as f64 / secs,
+        counts: d,
+        bytes_per_particle: e.bytes_per_particle(),
+    }
+}
+
+/// Builds an engine for a scene text with explicit effects.
+pub fn engine<P: PairRule, B: Baths>(text: &str, rule: P, baths: B) -> Engine<P, B> {
+    let s = Scene::from_toml(text, "bench").expect("bench scenes are valid");
+    Engine::new(
+        build_system(&s, rule, baths).expect("placement"),
+        Checker::Off,
+    )
+}
+
+fn lines_for(text: &str) -> Lines {
+    let s = Scene::from_toml(text, "bench").expect("valid");
+    Lines::new(
+        s.lines.clone(),
+        s.box_l[1],
+        s.reset_distance,
+        dynamics_rng(s.seed),
+    )
+}
+
+/// The standard systems of issue 8. `scale` multiplies the timed collisions (1.0 for
+/// `edmd bench`; smaller for a quick look).
+pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
+    let k = |c: f64| (c * scale).max(1000.0) as u64;
+    let mut out = vec![];
+    let t = paper_scene(0.95, true, None);
+    out.push(time_engine(
+        "paper mixture, baths, r = 0.95",
+        &mut engine(&t, Constant(0.95), lines_for(&t)),
+        500_000,
+        k(5e6),
+        &mut NoObserver,
+    ));
+    let t = paper_scene(1.0, false, None);
+    out.push(time_engine(
+        "paper mixture, elastic, no baths",
+        &mut engine(&t, Elastic, NoBaths),
+        500_000,
+        k(5e6),
+        &mut NoObserver,
+    ));
+    for n in [1296usize, 1_000, 10_000, 100_000, 1_000_000] {
+        if n > max_n {
+            continue;
+        }
+        let t = mono_scene(n, 0.2, 1);
+        out.push(time_engine(
+            &format!("equal disks, elastic, ν = 0.2, N = {n}"),
+            &mut engine(&t, Elastic, NoBaths),
+            2 * n as u64,
+            k(5e6f64.max(5.0 * n as f64)),
+            &mut NoObserver,
+        ));
+    }
+    for nu in [0.05, 0.5] {
+        let t = mono_scene(10_000, nu, 1);
+        out.push(time_engine(
+            &format!("equal disks, elastic, ν = {nu}, N = 10000"),
+            &mut engine(&t, Elastic, NoBaths),
+            20_000,
+            k(5e6),
+            &mut NoObserver,
+        ));
+    }
+    out
+}
+
+/// The cost of each effect alone on the paper's mixture (issue 6), measured in one run:
+/// the bare elastic scene, then with one effect added.
+pub fn effects(scale: f64) -> Vec<BenchResult> {
+    let k = (5e6 * scale).max(1000.0) as u64;
+    let warm = 500_000;
+    let mut out = vec![];
+    let t = paper_scene(1.0, false, None);
+    out.push(time_engine(
+        "bare: elastic, no baths, no observer",
+        &mut engine(&t, Elastic, NoBaths),
+        warm,
+        k,
+        &mut NoObserver,
+    ));
+    out.push(time_engine(
+        "+ restitution r = 0.999999 (Constant rule; r < 1 code path, same dynamics)",
+        &mut engine(&t, Constant(0.999999), NoBaths),
+        warm,
+        k,
+        &mut NoObserver,
+    ));
+    out.push(time_engine(
+        "+ r = 0.999999 TC model, t_c = 1e-5",
+        &mut engine(&t, Tc::new(0.999999, 1e-5, 1296), NoBaths),
+        warm,
+        k,
+        &mut NoObserver,
+    ));
+    let tb = paper_scene(1.0, true, None);
+    out.push(time_engine(
+        "+ two bath lines",
+        &mut engine(&tb, Elastic, lines_for(&tb)),
+        warm,
+        k,
+        &mut NoObserver,
+    ));
+    let mut prof = Profiles::new(80, 160.0, vec![1.0, 8.0], vec![1176, 120], 0.0, 1.0)
+        .with_geometry(160.0, vec![1.0, 2.0], 16);
+    let mut e = engine(&t, Elastic, NoBaths);
+    let r = time_engine("+ profile sampling every 1 τ0", &mut e, warm, k, &mut prof);
+    out.push(r);
+    out
+}
