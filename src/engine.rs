@@ -35,6 +35,9 @@ pub enum Physical {
         j: usize,
         /// Time.
         t: f64,
+        /// Momentum given to `i` by the collision, `−(1+r) μ v_n n` (`j` gets the opposite;
+        /// zero for a grazing contact). Bath resets after the collision are not included.
+        impulse: [f64; 2],
     },
     /// Bath-line crossing of `i` at `t`.
     Line {
@@ -387,13 +390,18 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
                     self.predict_candidate(i);
                     return Ok(None);
                 }
-                self.sys.collide(i, j, t);
+                let impulse = self.sys.collide(i, j, t);
                 self.counts.collisions += 1;
                 self.since_collision = 0;
                 self.predict_full(i);
                 self.predict_full(j);
                 let (a, b) = if i < j { (i, j) } else { (j, i) };
-                let e = Physical::Collision { i: a, j: b, t };
+                let e = Physical::Collision {
+                    i: a,
+                    j: b,
+                    t,
+                    impulse,
+                };
                 self.after_physical(e, obs)?;
                 Ok(Some(e))
             }
@@ -451,7 +459,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
 
     fn after_physical<O: Observer>(&mut self, e: Physical, obs: &mut O) -> Result<(), RunError> {
         obs.on_physical(e, &self.sys.p);
-        if let Physical::Collision { i, j, t } = e {
+        if let Physical::Collision { i, j, t, .. } = e {
             self.watchdog
                 .collision(i, j, self.sys.time_offset + t, self.counts.events)?;
         }

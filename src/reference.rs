@@ -108,10 +108,10 @@ impl<P: PairRule, B: Baths> Reference<P, B> {
             self.sys.line_cross(i, t);
             Physical::Line { i, t }
         } else {
-            self.sys.collide(i, j, t);
+            let impulse = self.sys.collide(i, j, t);
             self.watchdog
                 .collision(i, j, self.sys.time_offset + t, self.events)?;
-            Physical::Collision { i, j, t }
+            Physical::Collision { i, j, t, impulse }
         };
         obs.on_physical(e, &self.sys.p);
         self.since_rebase += 1;

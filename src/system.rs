@@ -190,7 +190,8 @@ impl<P: PairRule, B: Baths> System<P, B> {
 
     /// Processes the collision of `i` and `j` at time `t`: moves both, applies Eq. (1)
     /// with the pair rule's restitution, then the post-collision bath resets in index order.
-    pub fn collide(&mut self, i: usize, j: usize, t: f64) {
+    /// Returns the momentum given to the lower-index particle by the collision.
+    pub fn collide(&mut self, i: usize, j: usize, t: f64) -> [f64; 2] {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
         self.advance(a, t);
         self.advance(b, t);
@@ -212,10 +213,11 @@ impl<P: PairRule, B: Baths> System<P, B> {
         let n2 = n[0] * n[0] + n[1] * n[1];
         if vn >= 0.0 || vn.is_nan() || vn * vn <= GRAZING2 * n2 * dv2 {
             self.tally.grazing += 1;
-            return;
+            return [0.0, 0.0];
         }
         let r = self.rule.restitution(a, b, t);
         let out = collide(pa.v, pb.v, ma, mb, n, r);
+        let impulse = [ma * (out.v1[0] - pa.v[0]), ma * (out.v1[1] - pa.v[1])];
         self.p[a].v = out.v1;
         self.p[b].v = out.v2;
         self.tally.collision_loss.add(out.energy_loss);
@@ -236,6 +238,7 @@ impl<P: PairRule, B: Baths> System<P, B> {
                 }
             }
         }
+        impulse
     }
 
     /// Processes the line crossing of `i` at time `t`.

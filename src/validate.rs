@@ -744,6 +744,171 @@ impl crate::engine::Observer for RenewalEnergy {
     }
 }
 
+/// `P_zz(z)` by the method of planes (PHYSICS.md §2.5), at `n` planes `z_k = (k + ½) dz`:
+/// kinetic part `⟨Σ_{bin k} m v_z²⟩/(l_x dz)` from samples in the bin around each plane,
+/// collisional part `Σ |J_z| / (l_x t)` over the collisions whose centre line crosses the
+/// plane. Accumulated in time blocks for the standard errors.
+struct Pzz {
+    n: usize,
+    lx: f64,
+    ly: f64,
+    mass: Vec<f64>,
+    next: f64,
+    interval: f64,
+    block_len: f64,
+    block_start: f64,
+    kin: Vec<f64>,
+    samples: f64,
+    coll: Vec<f64>,
+    blocks: Vec<Vec<f64>>,
+}
+
+impl Pzz {
+    fn new(
+        n: usize,
+        lx: f64,
+        ly: f64,
+        mass: Vec<f64>,
+        start: f64,
+        interval: f64,
+        block_len: f64,
+    ) -> Self {
+        Pzz {
+            n,
+            lx,
+            ly,
+            mass,
+            next: start,
+            interval,
+            block_len,
+            block_start: start,
+            kin: vec![0.0; n],
+            samples: 0.0,
+            coll: vec![0.0; n],
+            blocks: vec![],
+        }
+    }
+    fn close_block(&mut self, t: f64) {
+        let dz = self.ly / self.n as f64;
+        let dt = t - self.block_start;
+        let p: Vec<f64> = (0..self.n)
+            .map(|k| self.kin[k] / (self.samples * self.lx * dz) + self.coll[k] / (self.lx * dt))
+            .collect();
+        self.blocks.push(p);
+        self.kin.iter_mut().for_each(|x| *x = 0.0);
+        self.coll.iter_mut().for_each(|x| *x = 0.0);
+        self.samples = 0.0;
+        self.block_start = t;
+    }
+}
+
+impl crate::engine::Observer for Pzz {
+    fn next_due(&self) -> f64 {
+        self.next
+    }
+    fn sample(&mut self, p: &[crate::system::Particle], t: f64) {
+        if t - self.block_start >= self.block_len && self.samples > 0.0 {
+            self.close_block(t);
+        }
+        let dz = self.ly / self.n as f64;
+        for q in p {
+            let y = crate::system::wrap(q.x[1] + q.v[1] * (t - q.t), self.ly);
+            let k = ((y / dz) as usize).min(self.n - 1);
+            self.kin[k] += self.mass[q.species as usize] * q.v[1] * q.v[1];
+        }
+        self.samples += 1.0;
+        self.next = t + self.interval;
+    }
+    fn on_physical(&mut self, e: crate::engine::Physical, p: &[crate::system::Particle]) {
+        if let crate::engine::Physical::Collision { i, j, impulse, .. } = e {
+            let (ya, yb) = (p[i].x[1], p[j].x[1]);
+            let d = crate::kinematics::min_image(ya - yb, self.ly);
+            let (lo, hi) = if d >= 0.0 { (yb, yb + d) } else { (yb + d, yb) };
+            let dz = self.ly / self.n as f64;
+            // Planes z_k = (k + ½) dz with lo < z_k + m·ly < hi for some integer m.
+            let mut k = ((lo / dz - 0.5).floor() + 1.0) as i64;
+            while (k as f64 + 0.5) * dz < hi {
+                let kk = k.rem_euclid(self.n as i64) as usize;
+                self.coll[kk] += impulse[1].abs();
+                k += 1;
+            }
+        }
+    }
+    fn rebase(&mut self, offset: f64) {
+        self.next -= offset;
+        self.block_start -= offset;
+    }
+}
+
+fn pzz_check(size: Size) -> Check {
+    let text = format!(
+        "{}[collisions]\nrestitution = 0.9\n[baths]\n[[baths.line]]\nz = 30.0\ntemperature = 3.0\n[[baths.line]]\nz = 110.0\ntemperature = 1.0\n",
+        scene_text(&[(1.0, 1.0, 1176), (2.0, 8.0, 120)], 160.0, 51, "")
+    );
+    let s = Scene::from_toml(&text, "pzz").unwrap();
+    let lines = Lines::new(s.lines.clone(), 160.0, s.reset_distance, dynamics_rng(51));
+    let mut e = Engine::new(
+        build_system(&s, Constant(0.9), lines).unwrap(),
+        Checker::Off,
+    );
+    run_to(&mut e, 2_000_000);
+    let coll = (size.blocks as f64 * size.block_cpp * 648.0 * 4.0) as u64;
+    let t0 = e.now;
+    // Block length from a short probe of the collision rate: about 20 blocks.
+    let rate = {
+        let (c0, s0) = (e.sys.tally.collisions, e.time());
+        run_to(&mut e, c0 + 100_000);
+        100_000.0 / (e.time() - s0)
+    };
+    let mut obs = Pzz::new(
+        40,
+        160.0,
+        160.0,
+        e.sys.mass.clone(),
+        e.now.max(t0),
+        1.0,
+        coll as f64 / rate / 20.0,
+    );
+    let target = e.sys.tally.collisions + coll;
+    e.run(
+        Stop {
+            collisions: target,
+            time: None,
+        },
+        &mut obs,
+        &mut Control::none(),
+    )
+    .unwrap();
+    let nb = obs.blocks.len();
+    let planes: Vec<MeanSe> = (0..40)
+        .map(|k| mean_se(&obs.blocks.iter().map(|b| b[k]).collect::<Vec<_>>()))
+        .collect();
+    let mean = planes.iter().map(|m| m.mean).sum::<f64>() / 40.0;
+    let worst = planes
+        .iter()
+        .map(|m| ((m.mean - mean) / m.se).abs())
+        .fold(0.0, f64::max);
+    let spread = planes.iter().map(|m| m.mean).fold(f64::MIN, f64::max)
+        / planes.iter().map(|m| m.mean).fold(f64::MAX, f64::min)
+        - 1.0;
+    let thr = crate::golden::bonferroni_t(1e-4, 40, (nb.max(3) - 1) as f64);
+    Check {
+        group: "baths".into(),
+        name: "P_zz(z) flat (method of planes): largest |z| of a plane against the mean".into(),
+        measured: worst,
+        se: 0.0,
+        theory: 0.0,
+        source: "momentum balance with mirror symmetry about each line, PHYSICS.md §4.2".into(),
+        tolerance: thr,
+        z: 0.0,
+        pass: worst <= thr,
+        note: format!(
+            "paper mixture, r = 0.9, T2/T1 = 3, 40 planes, {nb} blocks, {coll} collisions; mean P_zz = {mean:.5}, (max − min)/min = {:.2} %; threshold: Bonferroni at 1e-4 over 40 planes, Student t",
+            100.0 * spread
+        ),
+    }
+}
+
 fn bath_checks(size: Size) -> Vec<Check> {
     let g = "baths";
     let mut out = vec![];
@@ -805,6 +970,7 @@ fn bath_checks(size: Size) -> Vec<Check> {
             format!("collisions off, 1296 particles; renewal-reward over the {flights} complete flights that start in a window of {} time units, particles with |sin θ| > 0.3; δ_th = 1 % for flights still open 3 windows later", size.ideal_time),
         ));
     }
+    out.push(pzz_check(size));
     // "Always −": each slab keeps its particles; energy budget closes.
     let text = format!(
         "{}[collisions]\nrestitution = 0.9\n[baths]\nsign = \"minus\"\n[[baths.line]]\nz = 30.0\ntemperature = 3.0\n[[baths.line]]\nz = 110.0\ntemperature = 1.0\n",

@@ -66,8 +66,20 @@ fn compare<P: PairRule + Clone, B: Baths + Clone>(scene: &Scene, rule: P, baths:
             .unwrap()
             .expect("reference ran out of events");
         let same = match (e, &r) {
-            (Physical::Collision { i, j, t }, Physical::Collision { i: a, j: b, t: tb }) => {
-                i == a && j == b && t.to_bits() == tb.to_bits()
+            (
+                Physical::Collision { i, j, t, impulse },
+                Physical::Collision {
+                    i: a,
+                    j: b,
+                    t: tb,
+                    impulse: ib,
+                },
+            ) => {
+                i == a
+                    && j == b
+                    && t.to_bits() == tb.to_bits()
+                    && impulse[0].to_bits() == ib[0].to_bits()
+                    && impulse[1].to_bits() == ib[1].to_bits()
             }
             (Physical::Line { i, t }, Physical::Line { i: a, t: tb }) => {
                 i == a && t.to_bits() == tb.to_bits()
