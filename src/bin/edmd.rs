@@ -640,6 +640,65 @@ fn cmd_report(golden: &Path, figures: &Path, report: &Path, snap: u64) -> Result
         );
     }
     update_report(report, "paper", &body).map_err(ExitError::Failure)?;
+    // The main job of the README, as a user runs it.
+    let scene = load_scene(Path::new("scenes/fig2-r0.95.toml"))?;
+    let out = run_scene(&scene, RunOptions::default(), &mut Control::none())
+        .map_err(|e| ExitError::Failure(e.into()))?;
+    let dir = figures.join("fig2-r0.95-run");
+    std::fs::create_dir_all(&dir).map_err(|e| ExitError::Failure(e.into()))?;
+    granular_edmd::output::write_outputs(&dir, &scene, &out)
+        .map_err(|e| ExitError::Failure(e.into()))?;
+    let s = &out.summary;
+    let c = s.event_counts;
+    let mut run = format!(
+        "## The main job: `edmd run scenes/fig2-r0.95.toml`\n\n{} Outputs in `{}` (summary.json, profiles.csv, snapshot.svg).\n\n\
+         | quantity | value |\n|---|---|\n\
+         | disks, area fraction | {} , {:.5} |\n| effects | {} |\n\
+         | collisions (warm-up + production) | {} ({} + {}) |\n\
+         | events: collisions, cell crossings, line crossings, stale | {}, {}, {}, {} |\n\
+         | post-collision bath resets | {} |\n| simulated time | {:.1} τ0 |\n\
+         | wall time, collisions/s, events/s | {:.1} s, {:.3e}, {:.3e} |\n\
+         | energy: initial, final, bath input, collision loss | {:.4}, {:.4}, {:.4}, {:.4} |\n\
+         | energy budget residual (relative) | {:.2e} |\n",
+        provenance_line("edmd report"),
+        dir.display(),
+        s.n,
+        s.area_fraction,
+        s.effects.join("; "),
+        s.collisions,
+        s.warmup_collisions,
+        s.collisions - s.warmup_collisions,
+        c.collisions,
+        c.cell_crossings,
+        c.line_crossings,
+        c.stale,
+        s.resets,
+        s.sim_time,
+        s.wall_seconds,
+        s.collisions_per_second,
+        s.events_per_second,
+        s.energy.initial,
+        s.energy.r#final,
+        s.energy.bath_input,
+        s.energy.collision_loss,
+        s.energy.relative_residual
+    );
+    for (k, t) in &s.temperature_by_species {
+        run += &format!(
+            "| time-averaged temperature, {k} | {:.5} ± {:.5} |\n",
+            t.mean, t.se
+        );
+    }
+    for (k, n) in &s.pair_collisions {
+        run += &format!("| collisions {k} | {n} |\n");
+    }
+    run += &format!(
+        "| clustering index | {:.4} ± {:.4} |\n\n![snapshot]({}/snapshot.svg)\n\n*The state at the end of the run.*\n",
+        s.clustering.mean,
+        s.clustering.se,
+        dir.display()
+    );
+    update_report(report, "run", &run).map_err(ExitError::Failure)?;
     let held = claims.iter().filter(|c| c.holds).count();
     println!(
         "{held} of {} claims hold; figures in {}; report section written to {}",
