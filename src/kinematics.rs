@@ -36,19 +36,9 @@ pub fn image_shift(d: f64, l: f64) -> f64 {
 #[inline]
 pub fn contact_time(r: [f64; 2], v: [f64; 2], sigma: f64) -> Option<f64> {
     let b = r[0] * v[0] + r[1] * v[1];
-    if b >= 0.0 {
-        return None;
-    }
     let c = r[0] * r[0] + r[1] * r[1] - sigma * sigma;
-    if c <= 0.0 {
-        return Some(0.0);
-    }
     let a = v[0] * v[0] + v[1] * v[1];
-    let d = b * b - a * c;
-    if d < 0.0 {
-        return None;
-    }
-    Some(c / (-b + d.sqrt()))
+    contact_time_from_coefficients(b, a, c)
 }
 
 /// The stable root on its own, from the coefficients `(b, a, c)` of

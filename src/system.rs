@@ -119,6 +119,23 @@ impl<P: PairRule, B: Baths> System<P, B> {
         q.t = t;
     }
 
+    /// The pair `(min(i,j), max(i,j))` at its reference time `tref = max(t_i, t_j)`: the
+    /// separation (without any periodic shift), the relative velocity, the contact
+    /// distance and `tref`. Every pair prediction starts from exactly these numbers.
+    #[inline(always)]
+    fn pair_at_reference(&self, i: usize, j: usize) -> ([f64; 2], [f64; 2], f64, f64) {
+        let (a, b) = if i < j { (i, j) } else { (j, i) };
+        let pa = &self.p[a];
+        let pb = &self.p[b];
+        let tref = pa.t.max(pb.t);
+        let da = tref - pa.t;
+        let db = tref - pb.t;
+        let dx = (pa.x[0] + pa.v[0] * da) - (pb.x[0] + pb.v[0] * db);
+        let dy = (pa.x[1] + pa.v[1] * da) - (pb.x[1] + pb.v[1] * db);
+        let dv = [pa.v[0] - pb.v[0], pa.v[1] - pb.v[1]];
+        ([dx, dy], dv, pa.radius + pb.radius, tref)
+    }
+
     /// Predicted absolute collision time of `i` and `j` (infinite if none).
     ///
     /// The periodic image is the minimum image of the pair's separation at time `now`;
@@ -128,46 +145,22 @@ impl<P: PairRule, B: Baths> System<P, B> {
     /// beat it is rejected before the square root (the result is then infinite).
     #[inline(always)]
     pub fn pair_time(&self, i: usize, j: usize, now: f64, bound: f64) -> f64 {
-        let (a, b) = if i < j { (i, j) } else { (j, i) };
-        let pa = &self.p[a];
-        let pb = &self.p[b];
-        let tref = pa.t.max(pb.t);
-        let da = tref - pa.t;
-        let db = tref - pb.t;
-        let mut dx = (pa.x[0] + pa.v[0] * da) - (pb.x[0] + pb.v[0] * db);
-        let mut dy = (pa.x[1] + pa.v[1] * da) - (pb.x[1] + pb.v[1] * db);
-        let dvx = pa.v[0] - pb.v[0];
-        let dvy = pa.v[1] - pb.v[1];
+        let ([mut dx, mut dy], dv, sigma, tref) = self.pair_at_reference(i, j);
         // Image from the separation at `now`.
         let dn = now - tref;
         let (lx, ly) = (self.l[0], self.l[1]);
-        dx += lx * kinematics::image_shift(dx + dvx * dn, lx);
-        dy += ly * kinematics::image_shift(dy + dvy * dn, ly);
-        pair_time_core(dx, dy, dvx, dvy, pa.radius + pb.radius, tref, bound)
+        dx += lx * kinematics::image_shift(dx + dv[0] * dn, lx);
+        dy += ly * kinematics::image_shift(dy + dv[1] * dn, ly);
+        pair_time_core(dx, dy, dv[0], dv[1], sigma, tref, bound)
     }
 
     /// Collision time through an explicit image shift `(kx, ky)` (in box lengths);
     /// used by the reference engine to look through neighbouring images.
     pub fn pair_time_image(&self, i: usize, j: usize, k: [f64; 2]) -> f64 {
-        let (a, b) = if i < j { (i, j) } else { (j, i) };
-        let pa = &self.p[a];
-        let pb = &self.p[b];
-        let tref = pa.t.max(pb.t);
-        let da = tref - pa.t;
-        let db = tref - pb.t;
-        let mut dx = (pa.x[0] + pa.v[0] * da) - (pb.x[0] + pb.v[0] * db);
-        let mut dy = (pa.x[1] + pa.v[1] * da) - (pb.x[1] + pb.v[1] * db);
-        dx += self.l[0] * k[0];
-        dy += self.l[1] * k[1];
-        pair_time_core(
-            dx,
-            dy,
-            pa.v[0] - pb.v[0],
-            pa.v[1] - pb.v[1],
-            pa.radius + pb.radius,
-            tref,
-            f64::INFINITY,
-        )
+        let ([dx, dy], dv, sigma, tref) = self.pair_at_reference(i, j);
+        let dx = dx + self.l[0] * k[0];
+        let dy = dy + self.l[1] * k[1];
+        pair_time_core(dx, dy, dv[0], dv[1], sigma, tref, f64::INFINITY)
     }
 
     /// Image shift (in box lengths) of the pair `(min(i,j), max(i,j))` at time `now`.
