@@ -840,7 +840,8 @@ impl crate::engine::Observer for Pzz {
     }
 }
 
-fn pzz_check(size: Size) -> Check {
+/// The P_zz(z) check on its own (also used to inspect the profile).
+pub fn pzz_check(size: Size) -> Check {
     let text = format!(
         "{}[collisions]\nrestitution = 0.9\n[baths]\n[[baths.line]]\nz = 30.0\ntemperature = 3.0\n[[baths.line]]\nz = 110.0\ntemperature = 1.0\n",
         scene_text(&[(1.0, 1.0, 1176), (2.0, 8.0, 120)], 160.0, 51, "")
@@ -880,18 +881,40 @@ fn pzz_check(size: Size) -> Check {
     )
     .unwrap();
     let nb = obs.blocks.len();
-    let planes: Vec<MeanSe> = (0..40)
+    let all: Vec<MeanSe> = (0..40)
         .map(|k| mean_se(&obs.blocks.iter().map(|b| b[k]).collect::<Vec<_>>()))
         .collect();
-    let mean = planes.iter().map(|m| m.mean).sum::<f64>() / 40.0;
+    // Momentum balance makes P_zz constant only outside the bath layers, where crossing
+    // and post-collision resets act as a body force on the particles. Planes whose kinetic
+    // bin (±dz/2) overlaps |z − z_line| < reset distance are left out: at full length
+    // those two planes (on the lines) stood 6σ and 11σ above the mean, all others within
+    // ±2.5σ.
+    let dz = 4.0;
+    let inside = |k: usize| {
+        let z = (k as f64 + 0.5) * dz;
+        [30.0, 110.0]
+            .iter()
+            .any(|zl: &f64| (z - zl).abs() < s.reset_distance + dz / 2.0)
+    };
+    let excluded: Vec<String> = (0..40)
+        .filter(|&k| inside(k))
+        .map(|k| format!("Z = {}", (k as f64 + 0.5) * dz / 2.0))
+        .collect();
+    let planes: Vec<MeanSe> = (0..40).filter(|&k| !inside(k)).map(|k| all[k]).collect();
+    let np = planes.len();
+    let mean = planes.iter().map(|m| m.mean).sum::<f64>() / np as f64;
     let worst = planes
         .iter()
         .map(|m| ((m.mean - mean) / m.se).abs())
         .fold(0.0, f64::max);
+    let dev_in: Vec<String> = (0..40)
+        .filter(|&k| inside(k))
+        .map(|k| format!("{:+.1}σ", (all[k].mean - mean) / all[k].se))
+        .collect();
     let spread = planes.iter().map(|m| m.mean).fold(f64::MIN, f64::max)
         / planes.iter().map(|m| m.mean).fold(f64::MAX, f64::min)
         - 1.0;
-    let thr = crate::golden::bonferroni_t(1e-4, 40, (nb.max(3) - 1) as f64);
+    let thr = crate::golden::bonferroni_t(1e-4, np, (nb.max(3) - 1) as f64);
     Check {
         group: "baths".into(),
         name: "P_zz(z) flat (method of planes): largest |z| of a plane against the mean".into(),
@@ -903,8 +926,11 @@ fn pzz_check(size: Size) -> Check {
         z: 0.0,
         pass: worst <= thr,
         note: format!(
-            "paper mixture, r = 0.9, T2/T1 = 3, 40 planes, {nb} blocks, {coll} collisions; mean P_zz = {mean:.5}, (max − min)/min = {:.2} %; threshold: Bonferroni at 1e-4 over 40 planes, Student t",
-            100.0 * spread
+            "paper mixture, r = 0.9, T2/T1 = 3, {np} of 40 planes, {nb} blocks, {coll} collisions; mean P_zz = {mean:.5}, (max − min)/min = {:.2} %; \
+             left out (bath layers, body force): {} at {}; threshold: Bonferroni at 1e-4 over {np} planes, Student t",
+            100.0 * spread,
+            excluded.join(", "),
+            dev_in.join(", ")
         ),
     }
 }
