@@ -9,7 +9,18 @@ fn main() {
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
         .unwrap_or_else(|| "unknown".into());
     let dirty = Command::new("git")
-        .args(["status", "--porcelain", "--untracked-files=no"])
+        // Only the code counts: generated outputs (REPORT.md, validation/, golden/) are
+        // tracked too, and rewriting them does not change what the binary computes.
+        .args([
+            "status",
+            "--porcelain",
+            "--untracked-files=no",
+            "--",
+            "src",
+            "build.rs",
+            "Cargo.toml",
+            "Cargo.lock",
+        ])
         .output()
         .ok()
         .map(|o| !o.stdout.is_empty())
