@@ -599,7 +599,10 @@ fn cmd_report(golden: &Path, figures: &Path, report: &Path, snap: u64) -> Result
         "### Fig. 2\n\n![Fig. 2]({})\n\n*Density ρ/⟨ρ⟩ (top) and temperature τ = m⟨v²⟩/2 (bottom) against Z = z/(2a), small disks left, large right, \
          T2/T1 = 1; bath lines at Z = 15 (hot) and 55 (cold).* The paper: segregation grows as r decreases, is weak at r = 0.60 because of \
          clustering, the density is low near the sources and high in the cold regions between them, and the small disks form a background \
-         fluid. Ours agree on every point (claims below); r = 0.60 needs the TC model here (t_c = 1e-5), without it the run ends in inelastic collapse.\n\n",
+         fluid. Ours agree on every point (claims below); r = 0.60 needs the TC model here (t_c = 1e-5), without it the run ends in inelastic collapse. \
+         At r = 0.60 the cluster stays in one of the two equivalent slabs for the whole golden run (hence the lopsided curve): \
+         slice averages there describe one macro-state, as the paper warns; the regression test compares profiles averaged over the \
+         half-box symmetry for this case.\n\n",
         f2.display()
     );
     body += &format!(
