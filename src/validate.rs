@@ -40,6 +40,9 @@ pub struct Check {
     pub pass: bool,
     /// Remarks: run length, what limits the check.
     pub note: String,
+    /// What was found about this check's range of validity while building it: shown in
+    /// the report when the check fails (engine, estimator or theory at fault).
+    pub diagnosis: String,
 }
 
 fn check(
@@ -67,6 +70,7 @@ fn check(
         },
         pass: (m.mean - theory).abs() <= tol && m.mean.is_finite(),
         note,
+        diagnosis: String::new(),
     }
 }
 
@@ -319,6 +323,7 @@ fn equilibrium_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
         if nu == 0.2 {
             let ks = ks_exp(&eq.reduced[0]);
             out.push(Check {
+        diagnosis: String::new(),
                 group: g.into(),
                 name: "KS √n·D of m v²/(2T) against Exp(1), ν = 0.2".into(),
                 measured: ks,
@@ -397,6 +402,7 @@ fn equilibrium_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     for (s, name) in [(0, "small"), (1, "large")] {
         let ks = ks_exp(&eq.reduced[s]);
         out.push(Check {
+            diagnosis: String::new(),
             group: g.into(),
             name: format!("KS √n·D of m v²/(2T) against Exp(1), {name} disks"),
             measured: ks,
@@ -561,6 +567,13 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             "Haff with van Noije–Ernst a2, PHYSICS.md §3.1",
             note.clone(),
         ));
+        if let Some(c) = out.last_mut() {
+            c.diagnosis = "Range of validity, not the engine: the slope depends on the box (measured/theory at r = 0.9: \
+                N = 30 1.024, N = 100 0.994, N = 196 0.987; at r = 0.99: N = 100 1.0063, N = 400 0.9993, N = 2400 0.9958). \
+                Small boxes show finite-N effects, boxes approaching the shear-instability length L_c hold flow fluctuations \
+                that do not cool like heat; at r = 0.9 (L_c = 61 a) no box is free of both at the 0.5 % level. The elastic \
+                limit, the exact Z–ω identity and the collision rule itself pass.".into();
+        }
         if r <= 0.95 {
             let off = theory::nve_a2_offset(2.0 * n as f64 - 2.0);
             let m = mean_se(&a2s);
@@ -644,6 +657,16 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
                 size.replicas
             ),
         ));
+        if let Some(c) = out.last_mut() {
+            c.diagnosis = "Theory's range of validity, as far as we can tell: T_L/T_S of this strongly asymmetric mixture \
+                (m_L/m_S = 8) lies above the Maxwellian Garzó–Dufty value at r = 0.9 in every box tried (200 replicas): \
+                l = 53.3: 1.331 ± 0.016, l = 40: 1.256 ± 0.017, l = 32: 1.159 ± 0.019 against GD 1.21 (uncorrected). Two \
+                estimator effects were identified and bracket the truth: residual shear flow inflates T_L in larger boxes \
+                (m_i u²/2 is 8× larger for the heavy disks), zero total momentum lowers it in small ones (corrected exactly \
+                here); after the correction the smallest box still gives about 1.28. The elastic mixture gives T_L/T_S = 1 and \
+                r = 0.95 passes, so the collision rule with unequal masses is not at fault. Dahl et al. (2002) found the \
+                Enskog ratio poor at larger inelasticity and density in 3D.".into();
+        }
     }
     // TC model: fraction of collisions made elastic in an elastic equilibrium gas.
     let mono = [(1.0, 1.0, 1296usize)];
@@ -916,6 +939,7 @@ pub fn pzz_check(size: Size) -> Check {
         - 1.0;
     let thr = crate::golden::bonferroni_t(1e-4, np, (nb.max(3) - 1) as f64);
     Check {
+        diagnosis: String::new(),
         group: "baths".into(),
         name: "P_zz(z) flat (method of planes): largest |z| of a plane against the mean".into(),
         measured: worst,
@@ -1017,6 +1041,7 @@ fn bath_checks(size: Size) -> Vec<Check> {
     let n1 = inside(&e);
     let coll = e.sys.tally.collisions;
     out.push(Check {
+        diagnosis: String::new(),
         group: g.into(),
         name: "\"always −\": change of the particle count between the lines".into(),
         measured: n1 - n0,
@@ -1035,6 +1060,7 @@ fn bath_checks(size: Size) -> Vec<Check> {
     let res = (e.sys.kinetic_energy() - e0) - (t.bath_input.value() - t.collision_loss.value());
     let rel = res.abs() / t.gross_flux.value();
     out.push(Check {
+        diagnosis: String::new(),
         group: g.into(),
         name: "energy budget |ΔE − (in − loss)| / Σ|ΔE|".into(),
         measured: rel,
@@ -1083,6 +1109,7 @@ fn long_run_checks(size: Size) -> Vec<Check> {
         e.time()
     );
     let exact = |name: &str, m: f64, tol: f64, src: &str| Check {
+        diagnosis: String::new(),
         group: g.into(),
         name: name.into(),
         measured: m,

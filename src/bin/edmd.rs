@@ -486,6 +486,25 @@ fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError>
         secs
     );
     body += &table(&checks);
+    let failed: Vec<_> = checks.iter().filter(|c| !c.pass).collect();
+    if !failed.is_empty() {
+        body += "\n### Failing checks and what we found\n\n";
+        for c in failed {
+            body += &format!(
+                "- **{}**: measured {:.6} ± {:.2e}, theory {:.6} (z = {:.1}). {}\n",
+                c.name,
+                c.measured,
+                c.se,
+                c.theory,
+                c.z,
+                if c.diagnosis.is_empty() {
+                    "Not yet explained: treat as a bug until shown otherwise."
+                } else {
+                    &c.diagnosis
+                }
+            );
+        }
+    }
     for (file, caption) in plots {
         body += &format!("\n![{caption}]({}/{file})\n\n*{caption}*\n", out.display());
     }
