@@ -35,8 +35,12 @@ pub struct EnergyBudget {
     pub initial: f64,
     /// Kinetic energy at the end.
     pub r#final: f64,
-    /// Energy injected by the baths.
+    /// Energy injected by the baths, net (`bath_injected − bath_removed`).
     pub bath_input: f64,
+    /// Total gain of the bath events that raised a particle's energy.
+    pub bath_injected: f64,
+    /// Total loss of the bath events that lowered it.
+    pub bath_removed: f64,
     /// Energy lost in collisions.
     pub collision_loss: f64,
     /// `final − initial − (bath_input − collision_loss)`.
@@ -305,6 +309,8 @@ fn go<P: PairRule, B: Baths>(
             initial: e0,
             r#final: e1,
             bath_input: bath,
+            bath_injected: t.bath_injected.value(),
+            bath_removed: t.bath_removed.value(),
             collision_loss: loss,
             residual,
             relative_residual: residual.abs() / scale,

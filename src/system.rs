@@ -42,12 +42,30 @@ pub struct Tally {
     pub resets: u64,
     /// Energy lost in collisions, `Σ (1 − r²) μ v_n²/2`.
     pub collision_loss: NeumaierSum,
-    /// Energy injected by bath events (crossings and resets).
+    /// Energy injected by bath events (crossings and resets), net.
     pub bath_input: NeumaierSum,
+    /// The bath events that raised the kinetic energy: their total gain.
+    pub bath_injected: NeumaierSum,
+    /// The bath events that lowered it: their total loss (positive).
+    pub bath_removed: NeumaierSum,
     /// `Σ |ΔE|` over all events, the scale of round-off in the budget.
     pub gross_flux: NeumaierSum,
     /// Collisional virial `Σ σ_ij J`, `J = (1+r) μ |v_n|` (PHYSICS.md §2.5).
     pub virial: NeumaierSum,
+}
+
+impl Tally {
+    /// Books the energy change `de` of one bath event.
+    #[inline]
+    pub fn add_bath(&mut self, de: f64) {
+        self.bath_input.add(de);
+        self.gross_flux.add(de.abs());
+        if de >= 0.0 {
+            self.bath_injected.add(de);
+        } else {
+            self.bath_removed.add(-de);
+        }
+    }
 }
 
 /// Particles, box, species and the pluggable physics.
@@ -226,8 +244,7 @@ impl<P: PairRule, B: Baths> System<P, B> {
                 if let Some(de) = self.baths.after_collision(k, m, &mut v) {
                     self.p[k].v = v;
                     self.tally.resets += 1;
-                    self.tally.bath_input.add(de);
-                    self.tally.gross_flux.add(de.abs());
+                    self.tally.add_bath(de);
                 }
             }
         }
@@ -246,8 +263,7 @@ impl<P: PairRule, B: Baths> System<P, B> {
         q.v = v;
         q.count = q.count.wrapping_add(1);
         self.tally.line_crossings += 1;
-        self.tally.bath_input.add(de);
-        self.tally.gross_flux.add(de.abs());
+        self.tally.add_bath(de);
     }
 
     /// Subtracts `offset` from every stored time (time rebasing; the caller re-predicts).

@@ -88,6 +88,16 @@ fn energy_budget_closes_to_round_off() {
         let e = out.summary.energy;
         assert!(e.bath_input > 0.0 && e.collision_loss > 0.0);
         assert!(e.relative_residual < 1e-9, "{sign}: {e:?}");
+        // The baths both inject and remove energy; the two add up to the net input.
+        assert!(
+            e.bath_injected > 0.0 && e.bath_removed > 0.0,
+            "{sign}: {e:?}"
+        );
+        let net = e.bath_injected - e.bath_removed;
+        assert!(
+            (net - e.bath_input).abs() <= 1e-12 * e.bath_injected,
+            "{sign}: {e:?}"
+        );
     }
 }
 
