@@ -202,3 +202,32 @@ pub fn compare(
         pass: max <= threshold,
     }
 }
+
+/// The profiles a regression compares. For the T2/T1 = 1 cases (`fig2-*`, `fig3-t1`) the
+/// profile is averaged over the half-box shift `Z → Z + 40`, an exact symmetry there (the
+/// two lines swap): large disks avoid the lines and cross between the two equivalent
+/// slabs only rarely, so a short run's slab imbalance is not covered by its block errors.
+/// Measured: at r = 0.60 the golden run keeps its cluster in one slab for all 3e8
+/// collisions (ρ_S/⟨ρ_S⟩ 3.39 at Z = 35 against 0.34 at Z = 75; unsymmetrised max |z| =
+/// 13.7 against a 3e6 run); at r = 0.90 a 3e6 run reached |z| = 7.55 at a peak. The
+/// paper's mirror-symmetry claim is tested on the raw golden profiles.
+pub fn comparable(case: &str, rows: &[ProfileRow]) -> Vec<ProfileRow> {
+    let symmetric = case.starts_with("fig2-") || case == "fig3-t1";
+    let n = rows.len() / 2;
+    if !symmetric || !n.is_multiple_of(2) {
+        return rows.to_vec();
+    }
+    let mut out = rows.to_vec();
+    for sp in 0..2 {
+        for z in 0..n {
+            let (a, b) = (&rows[sp * n + z], &rows[sp * n + (z + n / 2) % n]);
+            let o = &mut out[sp * n + z];
+            o.density = 0.5 * (a.density + b.density);
+            o.density_se = 0.5 * a.density_se.hypot(b.density_se);
+            o.density_rel = 0.5 * (a.density_rel + b.density_rel);
+            o.temperature = 0.5 * (a.temperature + b.temperature);
+            o.temperature_se = 0.5 * a.temperature_se.hypot(b.temperature_se);
+        }
+    }
+    out
+}

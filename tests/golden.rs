@@ -12,30 +12,6 @@ use granular_edmd::golden::{CASES, GoldenFile, bonferroni_t, compare, run_case};
 use granular_edmd::run::RunOptions;
 use std::path::Path;
 
-/// The profile averaged over the half-box shift `Z → Z + 40`, a symmetry of the T2/T1 = 1
-/// cases (the two lines swap). Used for the clustered r = 0.60 case, where a cluster
-/// settles in one of the two slabs and switches only rarely, so that a short run and the
-/// golden run may sit in the two equivalent macro-states.
-/// (Measured: in the 3e8-collision golden run, seed 1, ρ_S/⟨ρ_S⟩ is 3.39 at Z = 35 and
-/// 0.34 at Z = 75; a 3e6 run with seed 503 has 2.22 and 1.63. Unsymmetrised, the
-/// comparison gave max |z| = 13.7.)
-fn symmetrised(
-    rows: &[granular_edmd::observe::ProfileRow],
-) -> Vec<granular_edmd::observe::ProfileRow> {
-    let mut out = rows.to_vec();
-    for sp in 0..2 {
-        for z in 0..80 {
-            let (a, b) = (&rows[sp * 80 + z], &rows[sp * 80 + (z + 40) % 80]);
-            let o = &mut out[sp * 80 + z];
-            o.density = 0.5 * (a.density + b.density);
-            o.density_se = 0.5 * a.density_se.hypot(b.density_se);
-            o.temperature = 0.5 * (a.temperature + b.temperature);
-            o.temperature_se = 0.5 * a.temperature_se.hypot(b.temperature_se);
-        }
-    }
-    out
-}
-
 fn regression(k: usize) {
     let case = CASES[k];
     let golden = GoldenFile::load(Path::new("golden"), case).unwrap();
@@ -47,11 +23,9 @@ fn regression(k: usize) {
     let (_, out) = run_case(Path::new("scenes"), case, opts, &mut Control::none()).unwrap();
     let m = 2 * 2 * CASES.len() * 80;
     let thr = bonferroni_t(1e-3, m, 15.0);
-    let (g, f) = if case == "fig2-r0.60" {
-        (symmetrised(&golden.profiles), symmetrised(&out.profiles))
-    } else {
-        (golden.profiles.clone(), out.profiles.clone())
-    };
+    // Symmetrised for the T2/T1 = 1 cases (see `golden::comparable`).
+    let g = granular_edmd::golden::comparable(case, &golden.profiles);
+    let f = granular_edmd::golden::comparable(case, &out.profiles);
     for q in ["density", "temperature"] {
         let c = compare(case, q, &g, &f, thr);
         assert_eq!(c.compared, 160, "{case} {q}: slices compared");

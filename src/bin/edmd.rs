@@ -320,6 +320,7 @@ fn cmd_golden(
     dir: &Path,
 ) -> Result<(), ExitError> {
     use granular_edmd::golden::{CASES, GOLDEN_SEED, GoldenFile, bonferroni_t, compare, run_case};
+    // Slices compared over the half-box symmetry where there is one (golden::comparable).
     if regenerate == check {
         return Err(ExitError::Usage(
             "say either --regenerate or --check".into(),
@@ -394,7 +395,13 @@ fn cmd_golden(
         let out = r.map_err(|e| ExitError::Failure(anyhow::anyhow!(e)))?;
         let thr = bonferroni_t(1e-3, m, 15.0);
         for q in ["density", "temperature"] {
-            let c = compare(&g.case, q, &g.profiles, &out.profiles, thr);
+            let c = compare(
+                &g.case,
+                q,
+                &granular_edmd::golden::comparable(&g.case, &g.profiles),
+                &granular_edmd::golden::comparable(&g.case, &out.profiles),
+                thr,
+            );
             all_pass &= c.pass;
             println!(
                 "| {} | {q} | {} | {:.2} | {} | {:.2} | {} |",
@@ -621,7 +628,7 @@ fn cmd_report(golden: &Path, figures: &Path, report: &Path, snap: u64) -> Result
          fluid. Ours agree on every point (claims below); r = 0.60 needs the TC model here (t_c = 1e-5), without it the run ends in inelastic collapse. \
          At r = 0.60 the cluster stays in one of the two equivalent slabs for the whole golden run (hence the lopsided curve): \
          slice averages there describe one macro-state, as the paper warns; the regression test compares profiles averaged over the \
-         half-box symmetry for this case.\n\n",
+         half-box symmetry for all T2/T1 = 1 cases.\n\n",
         f2.display()
     );
     body += &format!(
