@@ -863,18 +863,25 @@ impl crate::engine::Observer for Pzz {
     }
 }
 
-/// The P_zz(z) check on its own (also used to inspect the profile).
-pub fn pzz_check(size: Size) -> Check {
+/// The paper's mixture at r = 0.9 between a hot (T2/T1 = 3) and a cold line, with the
+/// given sign rule and seed: the scene of the bath checks, and its engine.
+fn paper_bath_engine(sign: &str, seed: u64) -> (Scene, Engine<Constant, Lines>) {
     let text = format!(
-        "{}[collisions]\nrestitution = 0.9\n[baths]\n[[baths.line]]\nz = 30.0\ntemperature = 3.0\n[[baths.line]]\nz = 110.0\ntemperature = 1.0\n",
-        scene_text(&[(1.0, 1.0, 1176), (2.0, 8.0, 120)], 160.0, 51, "")
+        "{}[collisions]\nrestitution = 0.9\n[baths]\nsign = \"{sign}\"\n[[baths.line]]\nz = 30.0\ntemperature = 3.0\n[[baths.line]]\nz = 110.0\ntemperature = 1.0\n",
+        scene_text(&[(1.0, 1.0, 1176), (2.0, 8.0, 120)], 160.0, seed, "")
     );
-    let s = Scene::from_toml(&text, "pzz").unwrap();
-    let lines = Lines::new(s.lines.clone(), 160.0, s.reset_distance, dynamics_rng(51));
-    let mut e = Engine::new(
-        build_system(&s, Constant(0.9), lines).unwrap(),
+    let s = Scene::from_toml(&text, "baths").expect("valid");
+    let lines = Lines::new(s.lines.clone(), 160.0, s.reset_distance, dynamics_rng(seed));
+    let e = Engine::new(
+        build_system(&s, Constant(0.9), lines).expect("placement"),
         Checker::Off,
     );
+    (s, e)
+}
+
+/// The P_zz(z) check on its own (also used to inspect the profile).
+pub fn pzz_check(size: Size) -> Check {
+    let (s, mut e) = paper_bath_engine("random", 51);
     run_to(&mut e, 2_000_000);
     let coll = (size.blocks as f64 * size.block_cpp * 648.0 * 4.0) as u64;
     let t0 = e.now;
@@ -1022,16 +1029,7 @@ fn bath_checks(size: Size) -> Vec<Check> {
     }
     out.push(pzz_check(size));
     // "Always −": each slab keeps its particles; energy budget closes.
-    let text = format!(
-        "{}[collisions]\nrestitution = 0.9\n[baths]\nsign = \"minus\"\n[[baths.line]]\nz = 30.0\ntemperature = 3.0\n[[baths.line]]\nz = 110.0\ntemperature = 1.0\n",
-        scene_text(&[(1.0, 1.0, 1176), (2.0, 8.0, 120)], 160.0, 41, "")
-    );
-    let s = Scene::from_toml(&text, "minus").unwrap();
-    let lines = Lines::new(s.lines.clone(), 160.0, s.reset_distance, dynamics_rng(41));
-    let mut e = Engine::new(
-        build_system(&s, Constant(0.9), lines).unwrap(),
-        Checker::Off,
-    );
+    let (_, mut e) = paper_bath_engine("minus", 41);
     let inside = |e: &Engine<Constant, Lines>| {
         (0..e.sys.n()).filter(|&i| e.sys.baths.slab(i) == 0).count() as f64
     };
