@@ -207,6 +207,80 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         e
     }
 
+    /// Appends the engine's state (particles, physics, counters, the rebasing schedule and
+    /// the watchdog) to a checkpoint. Queue, cells and stored candidates are derived
+    /// data and are rebuilt by [`Engine::load`].
+    pub fn save(&self, w: &mut crate::checkpoint::Writer) {
+        use crate::checkpoint::Persist;
+        self.sys.save(w);
+        w.tag(b"ENGN");
+        w.f64(self.now);
+        let c = &self.counts;
+        for x in [
+            c.events,
+            c.collisions,
+            c.cell_crossings,
+            c.line_crossings,
+            c.stale,
+            c.rebases,
+        ] {
+            w.u64(x);
+        }
+        w.u64(self.rebase_every);
+        w.u64(self.since_rebase);
+        w.u64(self.since_collision);
+        self.watchdog.save(w);
+    }
+
+    /// Restores what [`Engine::save`] wrote into an engine built from the same scene,
+    /// then rebuilds the cells from the virtual positions at the saved time and predicts
+    /// every event afresh. Because each predicted time is a pure function of the stored
+    /// states, the run continues with the same physical events, bit for bit. (Only the
+    /// count of stale events can differ: fresh predictions have none pending.)
+    ///
+    /// # Errors
+    /// [`crate::checkpoint::CheckpointError::Mismatch`] if the state does not fit.
+    pub fn load(
+        &mut self,
+        r: &mut crate::checkpoint::Reader,
+    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        use crate::checkpoint::Persist;
+        self.sys.load(r)?;
+        r.tag(b"ENGN")?;
+        self.now = r.f64()?;
+        let mut c = [0u64; 6];
+        for x in &mut c {
+            *x = r.u64()?;
+        }
+        self.counts = EventCounts {
+            events: c[0],
+            collisions: c[1],
+            cell_crossings: c[2],
+            line_crossings: c[3],
+            stale: c[4],
+            rebases: c[5],
+        };
+        self.rebase_every = r.u64()?;
+        self.since_rebase = r.u64()?;
+        self.since_collision = r.u64()?;
+        self.watchdog.load(r)?;
+        let n = self.sys.n();
+        for i in 0..n {
+            self.cells.remove(i);
+        }
+        for i in 0..n {
+            let x = self.sys.position_at(i, self.now);
+            let x = [
+                crate::system::wrap(x[0], self.sys.l[0]),
+                crate::system::wrap(x[1], self.sys.l[1]),
+            ];
+            let c = self.cells.cell_of(x);
+            self.cells.insert(i, c);
+        }
+        self.predict_all();
+        Ok(())
+    }
+
     /// Absolute simulation time.
     pub fn time(&self) -> f64 {
         self.sys.time_offset + self.now

@@ -56,4 +56,7 @@ pub enum RunError {
         /// The particles involved and the rate that triggered the watchdog.
         what: String,
     },
+    /// A checkpoint could not be written, or does not fit the scene it is resumed with.
+    #[error("checkpoint: {0}")]
+    Checkpoint(String),
 }

@@ -9,6 +9,7 @@
 
 pub mod bench;
 pub mod cells;
+pub mod checkpoint;
 pub mod engine;
 pub mod error;
 pub mod golden;

@@ -213,6 +213,35 @@ impl Observer for Profiles {
     }
 }
 
+impl crate::checkpoint::Persist for Profiles {
+    fn save(&self, w: &mut crate::checkpoint::Writer) {
+        w.tag(b"PROF");
+        w.u64(self.slices as u64);
+        w.f64(self.next);
+        w.f64(self.interval);
+        self.acc.save(w);
+        self.cluster.save(w);
+    }
+    fn load(
+        &mut self,
+        r: &mut crate::checkpoint::Reader,
+    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        r.tag(b"PROF")?;
+        let slices = r.u64()? as usize;
+        if slices != self.slices {
+            return Err(crate::checkpoint::CheckpointError::Mismatch(format!(
+                "profiles with {slices} slices, the scene has {}",
+                self.slices
+            )));
+        }
+        self.next = r.f64()?;
+        self.interval = r.f64()?;
+        self.acc.load(r)?;
+        self.cluster.load(r)?;
+        Ok(())
+    }
+}
+
 /// Records every physical event (for the reference tests and debugging).
 #[derive(Clone, Debug, Default)]
 pub struct EventLog {

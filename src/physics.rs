@@ -4,6 +4,7 @@
 //! exactly the effects it names and an absent effect is a zero-sized no-op that the
 //! compiler removes from the hot loop (static dispatch, no run-time flags).
 
+use crate::checkpoint::{CheckpointError, Reader, Writer};
 use crate::kinematics::{bath_speed, kinetic_energy};
 use crate::scene::{BathLine, SignMode};
 use rand::{Rng, SeedableRng};
@@ -21,6 +22,15 @@ pub trait PairRule {
     /// Collisions the rule made elastic although `r < 1` (TC model).
     fn elastic_overrides(&self) -> u64 {
         0
+    }
+    /// Appends the rule's state to a checkpoint (stateless rules write nothing).
+    fn save(&self, _w: &mut Writer) {}
+    /// Restores what [`PairRule::save`] wrote.
+    ///
+    /// # Errors
+    /// If the saved state does not fit.
+    fn load(&mut self, _r: &mut Reader) -> Result<(), CheckpointError> {
+        Ok(())
     }
 }
 
@@ -107,6 +117,17 @@ impl PairRule for Tc {
     fn elastic_overrides(&self) -> u64 {
         self.overrides
     }
+    fn save(&self, w: &mut Writer) {
+        w.tag(b"TCMO");
+        w.f64s(&self.last);
+        w.u64(self.overrides);
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
+        r.tag(b"TCMO")?;
+        self.last = r.f64s("TC last-collision times", Some(self.last.len()))?;
+        self.overrides = r.u64()?;
+        Ok(())
+    }
 }
 
 /// Result of a bath reset: the energy it injected (may be negative).
@@ -131,6 +152,15 @@ pub trait Baths {
     fn after_collision(&mut self, i: usize, mass: f64, v: &mut [f64; 2]) -> Option<EnergyChange>;
     /// Index of the slab (region between consecutive lines) that particle `i` belongs to.
     fn slab(&self, i: usize) -> usize;
+    /// Appends the per-particle state and the random stream's position to a checkpoint.
+    fn save(&self, _w: &mut Writer) {}
+    /// Restores what [`Baths::save`] wrote.
+    ///
+    /// # Errors
+    /// If the saved state does not fit.
+    fn load(&mut self, _r: &mut Reader) -> Result<(), CheckpointError> {
+        Ok(())
+    }
 }
 
 /// No baths: every method is a no-op.
@@ -343,6 +373,42 @@ impl Baths for Lines {
 
     fn slab(&self, i: usize) -> usize {
         self.slab[i] as usize
+    }
+
+    fn save(&self, w: &mut Writer) {
+        w.tag(b"LINE");
+        w.u32s(&self.slab);
+        w.f64s(&self.zeta);
+        w.u64(self.resets);
+        // The stream is identified by seed and stream number; its position is a 128-bit
+        // word offset (rand_chacha's get/set_word_pos restore it exactly).
+        for c in self.rng.get_seed().chunks_exact(8) {
+            w.u64(u64::from_le_bytes(c.try_into().expect("8 bytes")));
+        }
+        w.u64(self.rng.get_stream());
+        let pos = self.rng.get_word_pos();
+        w.u64(pos as u64);
+        w.u64((pos >> 64) as u64);
+    }
+
+    fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
+        r.tag(b"LINE")?;
+        let n = self.slab.len();
+        self.slab = r.u32s("bath slab indices", Some(n))?;
+        self.zeta = r.f64s("bath heights", Some(n))?;
+        self.resets = r.u64()?;
+        let mut seed = [0u8; 32];
+        for c in seed.chunks_exact_mut(8) {
+            c.copy_from_slice(&r.u64()?.to_le_bytes());
+        }
+        let stream = r.u64()?;
+        let lo = r.u64()? as u128;
+        let hi = r.u64()? as u128;
+        let mut rng = ChaCha8Rng::from_seed(seed);
+        rng.set_stream(stream);
+        rng.set_word_pos(lo | (hi << 64));
+        self.rng = rng;
+        Ok(())
     }
 }
 

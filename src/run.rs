@@ -1,6 +1,7 @@
 //! A scene compiled to exactly the effects it names, run through warm-up and
 //! production, with everything the outputs need.
 
+use crate::checkpoint::CheckpointHeader;
 use crate::engine::{Control, Engine, EventCounts, NoObserver, Stop, StopReason};
 use crate::error::RunError;
 use crate::init::initial_particles;
@@ -134,37 +135,7 @@ pub fn run_scene(
     opts: RunOptions,
     ctl: &mut Control,
 ) -> Result<RunOutput, RunError> {
-    let mut scene = scene.clone();
-    if let Some(s) = opts.seed {
-        scene.seed = s;
-    }
-    if let Some(c) = opts.collisions {
-        scene.collisions = c;
-    }
-    if let Some(w) = opts.warmup {
-        scene.warmup_collisions = w;
-    }
-    let n = scene.n();
-    let r = scene.restitution;
-    if scene.lines.is_empty() {
-        match (r < 1.0, scene.tc) {
-            (false, _) => go(&scene, Elastic, NoBaths, ctl),
-            (true, None) => go(&scene, Constant(r), NoBaths, ctl),
-            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), NoBaths, ctl),
-        }
-    } else {
-        let lines = Lines::new(
-            scene.lines.clone(),
-            scene.box_l[1],
-            scene.reset_distance,
-            dynamics_rng(scene.seed),
-        );
-        match (r < 1.0, scene.tc) {
-            (false, _) => go(&scene, Elastic, lines, ctl),
-            (true, None) => go(&scene, Constant(r), lines, ctl),
-            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), lines, ctl),
-        }
-    }
+    run_scene_checkpointed(scene, opts, ctl, &Checkpointing::default())
 }
 
 /// Builds the system of a scene with the given effects.
@@ -206,49 +177,255 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
     e
 }
 
-fn go<P: PairRule, B: Baths>(
+/// Checkpointing of a run: where and how often to write, and what to resume from.
+#[derive(Clone, Debug, Default)]
+pub struct Checkpointing {
+    /// Write a checkpoint to this file (atomically) every `every_seconds` of wall time,
+    /// when the run is interrupted, and at its end.
+    pub write: Option<std::path::PathBuf>,
+    /// Wall seconds between checkpoints (0: after every chunk of 2¹⁸ collisions).
+    pub every_seconds: f64,
+    /// The scene file's text, stored in the checkpoint so that it can be resumed alone.
+    pub scene_text: String,
+    /// Resume from this checkpoint (header and body from [`crate::checkpoint::read_file`]).
+    pub resume: Option<(CheckpointHeader, Vec<u8>)>,
+}
+
+/// Collisions between two looks at the wall clock when checkpointing.
+const CHUNK: u64 = 1 << 18;
+
+/// Runs a scene with checkpoints, or resumes one. A resumed run continues bit-identically
+/// to the run that wrote the checkpoint (see [`crate::checkpoint`]); the summary's event
+/// counts differ only in `events` and `stale` (fresh predictions after the restart).
+///
+/// # Errors
+/// [`RunError`] as [`run_scene`]; [`RunError::Checkpoint`] if the checkpoint does not fit
+/// the scene or cannot be written.
+pub fn run_scene_checkpointed(
     scene: &Scene,
-    rule: P,
-    baths: B,
+    opts: RunOptions,
     ctl: &mut Control,
+    ck: &Checkpointing,
 ) -> Result<RunOutput, RunError> {
-    let sys = build_system(scene, rule, baths)?;
-    let e0 = sys.kinetic_energy();
-    let mut eng = Engine::new(sys, scene.checker);
-    let start = Instant::now();
-    let mut reason = eng.run(
-        Stop {
-            collisions: scene.warmup_collisions,
-            time: None,
-        },
-        &mut NoObserver,
-        ctl,
-    )?;
-    let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
-    let mut prof = Profiles::new(
+    let scene = apply_options(scene, opts);
+    let n = scene.n();
+    let r = scene.restitution;
+    if scene.lines.is_empty() {
+        match (r < 1.0, scene.tc) {
+            (false, _) => go(&scene, Elastic, NoBaths, ctl, ck),
+            (true, None) => go(&scene, Constant(r), NoBaths, ctl, ck),
+            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), NoBaths, ctl, ck),
+        }
+    } else {
+        let lines = Lines::new(
+            scene.lines.clone(),
+            scene.box_l[1],
+            scene.reset_distance,
+            dynamics_rng(scene.seed),
+        );
+        match (r < 1.0, scene.tc) {
+            (false, _) => go(&scene, Elastic, lines, ctl, ck),
+            (true, None) => go(&scene, Constant(r), lines, ctl, ck),
+            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), lines, ctl, ck),
+        }
+    }
+}
+
+fn apply_options(scene: &Scene, opts: RunOptions) -> Scene {
+    let mut scene = scene.clone();
+    if let Some(s) = opts.seed {
+        scene.seed = s;
+    }
+    if let Some(c) = opts.collisions {
+        scene.collisions = c;
+    }
+    if let Some(w) = opts.warmup {
+        scene.warmup_collisions = w;
+    }
+    scene
+}
+
+const PHASE_WARMUP: u64 = 0;
+const PHASE_PRODUCTION: u64 = 1;
+
+fn new_profiles(scene: &Scene, start: f64) -> Profiles {
+    Profiles::new(
         scene.slices,
         scene.box_l[1],
         scene.species.iter().map(|s| s.mass).collect(),
         scene.species.iter().map(|s| s.count).collect(),
-        eng.now,
+        start,
         scene.sample_interval,
     )
     .with_geometry(
         scene.box_l[0],
         scene.species.iter().map(|s| s.radius).collect(),
         16,
-    );
-    if reason == StopReason::Collisions {
-        reason = eng.run(
-            Stop {
-                collisions: scene.warmup_collisions + scene.collisions,
-                time: None,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn write_checkpoint<P: PairRule, B: Baths>(
+    path: &std::path::Path,
+    scene: &Scene,
+    text: &str,
+    eng: &Engine<P, B>,
+    prof: &Profiles,
+    phase: u64,
+    e0: f64,
+    wall: f64,
+    reason: &str,
+) -> Result<(), RunError> {
+    use crate::checkpoint::{Persist, Writer, encode};
+    let mut w = Writer::default();
+    w.tag(b"RUN1");
+    w.f64(e0);
+    w.u64(phase);
+    eng.save(&mut w);
+    if phase == PHASE_PRODUCTION {
+        prof.save(&mut w);
+    }
+    let header = CheckpointHeader {
+        version: VERSION.into(),
+        commit: COMMIT.into(),
+        scene: scene.name.clone(),
+        scene_text: text.to_string(),
+        seed: scene.seed,
+        warmup_collisions: scene.warmup_collisions,
+        collisions: scene.collisions,
+        phase: if phase == PHASE_WARMUP {
+            "warmup"
+        } else {
+            "production"
+        }
+        .into(),
+        collisions_done: eng.sys.tally.collisions,
+        sim_time: eng.time(),
+        wall_seconds: wall,
+        reason: reason.into(),
+    };
+    crate::output::write_atomic(path, &encode(&header, &w.into_bytes()))
+        .map_err(|e| RunError::Checkpoint(format!("cannot write {}: {e}", path.display())))
+}
+
+fn go<P: PairRule, B: Baths>(
+    scene: &Scene,
+    rule: P,
+    baths: B,
+    ctl: &mut Control,
+    ck: &Checkpointing,
+) -> Result<RunOutput, RunError> {
+    let sys = build_system(scene, rule, baths)?;
+    let mut e0 = sys.kinetic_energy();
+    let mut eng = Engine::new(sys, scene.checker);
+    let mut phase = PHASE_WARMUP;
+    let mut prof = new_profiles(scene, 0.0);
+    let mut wall_before = 0.0;
+    if let Some((header, body)) = &ck.resume {
+        use crate::checkpoint::{Persist, Reader};
+        let bad = |e: crate::checkpoint::CheckpointError| RunError::Checkpoint(e.to_string());
+        let mut r = Reader::new(body);
+        r.tag(b"RUN1").map_err(bad)?;
+        e0 = r.f64().map_err(bad)?;
+        phase = r.u64().map_err(bad)?;
+        eng.load(&mut r).map_err(bad)?;
+        if phase == PHASE_PRODUCTION {
+            prof.load(&mut r).map_err(bad)?;
+        }
+        if !r.finished() {
+            return Err(RunError::Checkpoint(
+                "the checkpoint holds more state than this scene uses (other effects?)".into(),
+            ));
+        }
+        wall_before = header.wall_seconds;
+        if phase == PHASE_PRODUCTION && header.warmup_collisions != scene.warmup_collisions {
+            return Err(RunError::Checkpoint(format!(
+                "the checkpoint's production started after {} warm-up collisions, the run asks for {}",
+                header.warmup_collisions, scene.warmup_collisions
+            )));
+        }
+    }
+    let start = Instant::now();
+    let mut last_ck = Instant::now();
+    let chunked = ck.write.is_some();
+    let mut reason;
+    loop {
+        let total = scene.warmup_collisions + scene.collisions;
+        let done = eng.sys.tally.collisions;
+        if phase == PHASE_WARMUP && done >= scene.warmup_collisions {
+            if done >= total {
+                // Nothing to sample (a warm-up-only run): stay in the warm-up phase, so
+                // that a checkpoint of it can be resumed with a longer warm-up.
+                reason = StopReason::Collisions;
+                break;
+            }
+            phase = PHASE_PRODUCTION;
+            prof = new_profiles(scene, eng.now);
+        }
+        let target = if phase == PHASE_WARMUP {
+            scene.warmup_collisions
+        } else {
+            total
+        };
+        let stop = Stop {
+            collisions: if chunked {
+                target.min(done.saturating_add(CHUNK))
+            } else {
+                target
             },
-            &mut prof,
-            ctl,
+            time: None,
+        };
+        reason = if phase == PHASE_WARMUP {
+            eng.run(stop, &mut NoObserver, ctl)?
+        } else {
+            eng.run(stop, &mut prof, ctl)?
+        };
+        if reason != StopReason::Collisions {
+            break;
+        }
+        if let Some(path) = &ck.write
+            && eng.sys.tally.collisions < target
+            && last_ck.elapsed().as_secs_f64() >= ck.every_seconds
+        {
+            let wall = wall_before + start.elapsed().as_secs_f64();
+            write_checkpoint(
+                path,
+                scene,
+                &ck.scene_text,
+                &eng,
+                &prof,
+                phase,
+                e0,
+                wall,
+                "interval",
+            )?;
+            last_ck = Instant::now();
+        }
+        if phase == PHASE_PRODUCTION && eng.sys.tally.collisions >= total {
+            break;
+        }
+    }
+    if let Some(path) = &ck.write {
+        let wall = wall_before + start.elapsed().as_secs_f64();
+        let why = if reason == StopReason::Interrupted {
+            "interrupt"
+        } else {
+            "end"
+        };
+        write_checkpoint(
+            path,
+            scene,
+            &ck.scene_text,
+            &eng,
+            &prof,
+            phase,
+            e0,
+            wall,
+            why,
         )?;
     }
-    let wall = start.elapsed().as_secs_f64();
+    let wall = wall_before + start.elapsed().as_secs_f64();
+    let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
     if scene.checker != crate::scene::Checker::Off {
         eng.check_all()?;
     }

@@ -26,6 +26,14 @@ impl NeumaierSum {
     pub fn value(&self) -> f64 {
         self.sum + self.comp
     }
+    /// The running sum and its compensation term (for checkpoints).
+    pub fn parts(&self) -> (f64, f64) {
+        (self.sum, self.comp)
+    }
+    /// Rebuilds a sum from [`NeumaierSum::parts`].
+    pub fn from_parts(sum: f64, comp: f64) -> Self {
+        NeumaierSum { sum, comp }
+    }
 }
 
 /// Mean and standard error of a series of equally weighted block values.
@@ -153,5 +161,48 @@ impl BlockAccumulator {
     /// Samples in complete blocks.
     pub fn samples(&self) -> usize {
         self.blocks.len() * self.block_size
+    }
+}
+
+impl crate::checkpoint::Persist for BlockAccumulator {
+    fn save(&self, w: &mut crate::checkpoint::Writer) {
+        w.tag(b"BLCK");
+        w.u64(self.dim as u64);
+        w.u64(self.target as u64);
+        w.u64(self.block_size as u64);
+        w.u64(self.in_current as u64);
+        w.f64s(&self.current);
+        w.u64(self.blocks.len() as u64);
+        for b in &self.blocks {
+            w.f64s(b);
+        }
+    }
+    fn load(
+        &mut self,
+        r: &mut crate::checkpoint::Reader,
+    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        r.tag(b"BLCK")?;
+        let dim = r.u64()? as usize;
+        let target = r.u64()? as usize;
+        if dim != self.dim || target != self.target {
+            return Err(crate::checkpoint::CheckpointError::Mismatch(format!(
+                "block accumulator of {dim} values and {target} blocks, the scene needs {} and {}",
+                self.dim, self.target
+            )));
+        }
+        self.block_size = r.u64()? as usize;
+        self.in_current = r.u64()? as usize;
+        self.current = r.f64s("block sums", Some(dim))?;
+        let nb = r.u64()? as usize;
+        if nb > 2 * target {
+            return Err(crate::checkpoint::CheckpointError::Mismatch(format!(
+                "{nb} blocks, at most {} expected",
+                2 * target
+            )));
+        }
+        self.blocks = (0..nb)
+            .map(|_| r.f64s("block sums", Some(dim)))
+            .collect::<Result<_, _>>()?;
+        Ok(())
     }
 }

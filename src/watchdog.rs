@@ -112,3 +112,42 @@ impl Watchdog {
         }
     }
 }
+
+impl crate::checkpoint::Persist for Watchdog {
+    fn save(&self, w: &mut crate::checkpoint::Writer) {
+        w.tag(b"WDOG");
+        w.u64(self.window);
+        w.u64(self.in_window);
+        w.f64(self.window_start);
+        w.u64(self.first.is_some() as u64);
+        w.f64(self.first.unwrap_or(0.0));
+        w.u64(self.total);
+        w.u64(self.zero_run);
+        w.f64(self.last_t);
+        w.u64(self.ring_pos as u64);
+        for &(a, b) in &self.ring {
+            w.u32(a);
+            w.u32(b);
+        }
+    }
+    fn load(
+        &mut self,
+        r: &mut crate::checkpoint::Reader,
+    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        r.tag(b"WDOG")?;
+        self.window = r.u64()?;
+        self.in_window = r.u64()?;
+        self.window_start = r.f64()?;
+        let has_first = r.u64()? != 0;
+        let first = r.f64()?;
+        self.first = has_first.then_some(first);
+        self.total = r.u64()?;
+        self.zero_run = r.u64()?;
+        self.last_t = r.f64()?;
+        self.ring_pos = (r.u64()? as usize) % RING;
+        for slot in &mut self.ring {
+            *slot = (r.u32()?, r.u32()?);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,251 @@
+//! Restart from a checkpoint continues bit-identically to a run that never stopped
+//! (issue 7). Exact comparisons: every particle's position, velocity and time, the
+//! energy budget's compensated sums, the profiles and their block errors.
+
+use granular_edmd::checkpoint::read_file;
+use granular_edmd::engine::{Control, StopReason};
+use granular_edmd::run::{Checkpointing, RunOptions, RunOutput, run_scene, run_scene_checkpointed};
+use granular_edmd::scene::Scene;
+use std::sync::atomic::AtomicBool;
+
+/// The paper's mixture with both bath lines (random sign), r = 0.8 with the TC model,
+/// so that every kind of saved state is exercised: particles, the TC times, the bath
+/// slabs and heights, the random stream's position, the profiles' blocks, the
+/// rebasing schedule (every 200 N = 259 200 events).
+const SCENE: &str = r#"
+version = 1
+seed = 7
+[box]
+lx = 160.0
+ly = 160.0
+[[species]]
+name = "small"
+radius = 1.0
+count = 1176
+[[species]]
+name = "large"
+radius = 2.0
+count = 120
+[collisions]
+restitution = 0.8
+tc = 1e-4
+[baths]
+sign = "random"
+[[baths.line]]
+z = 30.0
+temperature = 3.0
+[[baths.line]]
+z = 110.0
+temperature = 1.0
+[run]
+warmup_collisions = 200_000
+collisions = 600_000
+sample_interval = 0.5
+[profiles]
+slices = 40
+"#;
+
+fn scene() -> Scene {
+    Scene::from_toml(SCENE, "restart").unwrap()
+}
+
+fn physics_of(o: &RunOutput) -> serde_json::Value {
+    let mut v = serde_json::to_value(&o.summary).unwrap();
+    let m = v.as_object_mut().unwrap();
+    // Timing, and the two counts that depend on how predictions were scheduled (a
+    // restart predicts afresh, so it has no stale events pending): not physics.
+    for k in [
+        "wall_seconds",
+        "collisions_per_second",
+        "events_per_second",
+        "events",
+    ] {
+        m.remove(k);
+    }
+    let ec = m.get_mut("event_counts").unwrap().as_object_mut().unwrap();
+    ec.remove("events");
+    ec.remove("stale");
+    v
+}
+
+fn assert_identical(a: &RunOutput, b: &RunOutput) {
+    assert_eq!(physics_of(a), physics_of(b));
+    assert_eq!(a.final_particles.len(), b.final_particles.len());
+    for (p, q) in a.final_particles.iter().zip(&b.final_particles) {
+        for k in 0..2 {
+            assert_eq!(p.x[k].to_bits(), q.x[k].to_bits());
+            assert_eq!(p.v[k].to_bits(), q.v[k].to_bits());
+        }
+        assert_eq!(p.count, q.count);
+    }
+    assert_eq!(a.profiles.len(), b.profiles.len());
+    for (r, s) in a.profiles.iter().zip(&b.profiles) {
+        for (x, y) in [
+            (r.density, s.density),
+            (r.density_se, s.density_se),
+            (r.temperature, s.temperature),
+            (r.temperature_se, s.temperature_se),
+        ] {
+            assert_eq!(x.to_bits(), y.to_bits(), "profile row {r:?} vs {s:?}");
+        }
+    }
+}
+
+fn resume(path: &std::path::Path, collisions: Option<u64>) -> RunOutput {
+    let (header, body) = read_file(path).unwrap();
+    let s = Scene::from_toml(&header.scene_text, "restart").unwrap();
+    let ck = Checkpointing {
+        resume: Some((header.clone(), body)),
+        ..Checkpointing::default()
+    };
+    let opts = RunOptions {
+        seed: Some(header.seed),
+        warmup: Some(header.warmup_collisions),
+        collisions: collisions.or(Some(header.collisions)),
+    };
+    run_scene_checkpointed(&s, opts, &mut Control::none(), &ck).unwrap()
+}
+
+#[test]
+fn restart_in_production_and_in_warmup_is_bit_identical() {
+    let s = scene();
+    let straight = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    assert_eq!(straight.summary.stop_reason, StopReason::Collisions);
+    assert!(straight.summary.event_counts.rebases >= 2);
+    assert!(straight.summary.tc_elastic > 0 && straight.summary.resets > 0);
+    let dir = tempdir("restart");
+    for stop_at in [350_000u64, 120_000] {
+        // Stop early (production, then warm-up), write the end-of-run checkpoint, resume
+        // to the full length in a fresh process state.
+        let path = dir.join(format!("ck-{stop_at}.edmd"));
+        let ck = Checkpointing {
+            write: Some(path.clone()),
+            every_seconds: f64::INFINITY,
+            scene_text: SCENE.into(),
+            resume: None,
+        };
+        let (warmup, prod) = if stop_at > 200_000 {
+            (None, Some(stop_at - 200_000))
+        } else {
+            (Some(stop_at), Some(0))
+        };
+        let first = run_scene_checkpointed(
+            &s,
+            RunOptions {
+                seed: None,
+                warmup,
+                collisions: prod,
+            },
+            &mut Control::none(),
+            &ck,
+        )
+        .unwrap();
+        assert_eq!(first.summary.collisions, stop_at);
+        let (h, _) = read_file(&path).unwrap();
+        assert_eq!(h.collisions_done, stop_at);
+        let resumed = if stop_at > 200_000 {
+            resume(&path, Some(600_000))
+        } else {
+            // A warm-up checkpoint: resume with the scene's own targets.
+            let (header, body) = read_file(&path).unwrap();
+            let ck = Checkpointing {
+                resume: Some((header, body)),
+                ..Checkpointing::default()
+            };
+            run_scene_checkpointed(&s, RunOptions::default(), &mut Control::none(), &ck).unwrap()
+        };
+        assert_identical(&straight, &resumed);
+    }
+}
+
+#[test]
+fn interrupt_writes_a_checkpoint_that_resumes_bit_identically() {
+    let s = scene();
+    let straight = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    let dir = tempdir("interrupt");
+    let path = dir.join("ck.edmd");
+    let ck = Checkpointing {
+        write: Some(path.clone()),
+        every_seconds: 0.0,
+        scene_text: SCENE.into(),
+        resume: None,
+    };
+    // The flag is seen at the engine's first look (after 2^16 events): an interrupt in
+    // the middle of a chunk, not at a collision target.
+    let flag = AtomicBool::new(true);
+    let mut ctl = Control {
+        interrupt: Some(&flag),
+        progress: None,
+    };
+    let first = run_scene_checkpointed(&s, RunOptions::default(), &mut ctl, &ck).unwrap();
+    assert_eq!(first.summary.stop_reason, StopReason::Interrupted);
+    let (h, _) = read_file(&path).unwrap();
+    assert_eq!(h.reason, "interrupt");
+    assert!(h.collisions_done > 0 && h.collisions_done < 200_000);
+    let resumed = resume(&path, None);
+    assert_identical(&straight, &resumed);
+}
+
+#[test]
+fn broken_checkpoints_are_refused_with_a_reason() {
+    let s = scene();
+    let dir = tempdir("broken");
+    let path = dir.join("ck.edmd");
+    let ck = Checkpointing {
+        write: Some(path.clone()),
+        every_seconds: f64::INFINITY,
+        scene_text: SCENE.into(),
+        resume: None,
+    };
+    run_scene_checkpointed(
+        &s,
+        RunOptions {
+            seed: None,
+            warmup: Some(1000),
+            collisions: Some(1000),
+        },
+        &mut Control::none(),
+        &ck,
+    )
+    .unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    // Truncated.
+    let cut = dir.join("cut.edmd");
+    std::fs::write(&cut, &bytes[..bytes.len() - 100]).unwrap();
+    let e = read_file(&cut).unwrap_err().to_string();
+    assert!(e.contains("truncated") || e.contains("checksum"), "{e}");
+    // One flipped bit in the body.
+    let mut flipped = bytes.clone();
+    let k = bytes.len() - 500;
+    flipped[k] ^= 1;
+    let f = dir.join("flip.edmd");
+    std::fs::write(&f, &flipped).unwrap();
+    let e = read_file(&f).unwrap_err().to_string();
+    assert!(e.contains("checksum"), "{e}");
+    // Not a checkpoint.
+    let e = read_file(std::path::Path::new("Cargo.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not an edmd checkpoint"), "{e}");
+    // A checkpoint resumed with another scene (elastic, no TC: other effects).
+    let (header, body) = read_file(&path).unwrap();
+    let other = Scene::from_toml(
+        &SCENE.replace("restitution = 0.8\ntc = 1e-4", "restitution = 1.0"),
+        "x",
+    )
+    .unwrap();
+    let ck = Checkpointing {
+        resume: Some((header, body)),
+        ..Checkpointing::default()
+    };
+    let e = run_scene_checkpointed(&other, RunOptions::default(), &mut Control::none(), &ck)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("checkpoint"), "{e}");
+}
+
+fn tempdir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("edmd-restart-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
