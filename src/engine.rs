@@ -229,12 +229,14 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         w.u64(self.rebase_every);
         w.u64(self.since_rebase);
         w.u64(self.since_collision);
+        // Cell membership: derived from the positions except for a particle that sits
+        // exactly on a cell boundary, where it records which side the run put it on.
+        w.u32s(&self.cells.cell);
         self.watchdog.save(w);
     }
 
     /// Restores what [`Engine::save`] wrote into an engine built from the same scene,
-    /// then rebuilds the cells from the virtual positions at the saved time and predicts
-    /// every event afresh. Because each predicted time is a pure function of the stored
+    /// then refills the cells and predicts every event afresh from the saved time. Because each predicted time is a pure function of the stored
     /// states, the run continues with the same physical events, bit for bit. (Only the
     /// count of stale events can differ: fresh predictions have none pending.)
     ///
@@ -263,19 +265,20 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         self.rebase_every = r.u64()?;
         self.since_rebase = r.u64()?;
         self.since_collision = r.u64()?;
-        self.watchdog.load(r)?;
         let n = self.sys.n();
+        let cell = r.u32s("cell indices", Some(n))?;
+        let ncell = self.cells.nc[0] * self.cells.nc[1];
+        if let Some(c) = cell.iter().find(|&&c| c as usize >= ncell) {
+            return Err(crate::checkpoint::CheckpointError::Mismatch(format!(
+                "cell index {c} outside the scene's {ncell} cells"
+            )));
+        }
+        self.watchdog.load(r)?;
         for i in 0..n {
             self.cells.remove(i);
         }
-        for i in 0..n {
-            let x = self.sys.position_at(i, self.now);
-            let x = [
-                crate::system::wrap(x[0], self.sys.l[0]),
-                crate::system::wrap(x[1], self.sys.l[1]),
-            ];
-            let c = self.cells.cell_of(x);
-            self.cells.insert(i, c);
+        for (i, &c) in cell.iter().enumerate() {
+            self.cells.insert(i, c as usize);
         }
         self.predict_all();
         Ok(())

@@ -59,4 +59,7 @@ pub enum RunError {
     /// A checkpoint could not be written, or does not fit the scene it is resumed with.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// An output written during the run (frames) could not be written.
+    #[error("output: {0}")]
+    Output(String),
 }

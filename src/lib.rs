@@ -25,6 +25,7 @@ pub mod reference;
 pub mod run;
 pub mod scene;
 pub mod stats;
+pub mod sweep;
 pub mod system;
 pub mod theory;
 pub mod validate;

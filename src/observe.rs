@@ -281,3 +281,270 @@ impl<A: Observer, B: Observer> Observer for Both<'_, A, B> {
         self.1.rebase(offset);
     }
 }
+
+/// Extended XYZ frames (readable by OVITO and ASE) every `interval` of simulated time:
+/// per disk `species x y z radius vx vy vz` with `z = vz = 0`, the box as `Lattice`,
+/// periodic in x and y, and the absolute time in the comment line. Frames are written to
+/// `.NAME.partial` beside the target and renamed into place by [`XyzFrames::finish`].
+#[derive(Debug)]
+pub struct XyzFrames {
+    next: f64,
+    interval: f64,
+    offset: f64,
+    names: Vec<String>,
+    l: [f64; 2],
+    /// `key=value` pairs added to every comment line (provenance).
+    info: String,
+    path: std::path::PathBuf,
+    partial: std::path::PathBuf,
+    file: Option<std::io::BufWriter<std::fs::File>>,
+    bytes: u64,
+    frames: u64,
+    error: Option<String>,
+}
+
+impl XyzFrames {
+    /// Frames from time `start` (engine frame) on; `offset` is the engine's time offset,
+    /// so that frames carry absolute times.
+    ///
+    /// # Errors
+    /// If the file cannot be created.
+    pub fn create(
+        path: &std::path::Path,
+        interval: f64,
+        start: f64,
+        offset: f64,
+        names: Vec<String>,
+        l: [f64; 2],
+        info: String,
+    ) -> std::io::Result<Self> {
+        let partial = partial_path(path);
+        // Fail early if the folder is not writable; the file itself is opened (and
+        // truncated) at the first frame, so a resumed run keeps the frames it continues.
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        if std::fs::metadata(dir)?.permissions().readonly() {
+            return Err(std::io::Error::other(format!(
+                "{} is read-only",
+                dir.display()
+            )));
+        }
+        Ok(XyzFrames {
+            next: start,
+            interval,
+            offset,
+            names,
+            l,
+            info,
+            path: path.to_path_buf(),
+            partial,
+            file: None,
+            bytes: 0,
+            frames: 0,
+            error: None,
+        })
+    }
+
+    /// A frame writer that writes nothing (to read past a saved section).
+    pub fn placeholder() -> Self {
+        XyzFrames {
+            next: f64::INFINITY,
+            interval: 1.0,
+            offset: 0.0,
+            names: vec![],
+            l: [1.0, 1.0],
+            info: String::new(),
+            path: Default::default(),
+            partial: Default::default(),
+            file: None,
+            bytes: 0,
+            frames: 0,
+            error: None,
+        }
+    }
+
+    /// Reads past a saved section without touching any file.
+    ///
+    /// # Errors
+    /// If the section is malformed.
+    pub fn skip(
+        &mut self,
+        r: &mut crate::checkpoint::Reader,
+    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        r.tag(b"XYZ1")?;
+        for _ in 0..5 {
+            r.u64()?;
+        }
+        Ok(())
+    }
+
+    /// Flushes buffered frames to disk.
+    ///
+    /// # Errors
+    /// The first I/O error, naming the file.
+    pub fn sync(&mut self) -> Result<(), String> {
+        use std::io::Write;
+        if let Some(e) = &self.error {
+            return Err(e.clone());
+        }
+        if let Some(f) = self.file.as_mut() {
+            f.flush()
+                .and_then(|_| f.get_ref().sync_data())
+                .map_err(|e| format!("{}: {e}", self.partial.display()))?;
+        }
+        Ok(())
+    }
+
+    /// Frames written.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// Flushes and renames the frames into place; returns the first write error, if any.
+    ///
+    /// # Errors
+    /// The first I/O error of the run, naming the file.
+    pub fn finish(&mut self) -> Result<(), String> {
+        use std::io::Write;
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        match self.file.take() {
+            Some(mut f) => f
+                .flush()
+                .and_then(|_| f.get_ref().sync_all())
+                .map_err(|e| format!("{}: {e}", self.partial.display()))?,
+            None => {
+                if !self.partial.exists() {
+                    // No frame fell into the run: an empty file says so.
+                    std::fs::File::create(&self.partial)
+                        .map_err(|e| format!("{}: {e}", self.partial.display()))?;
+                }
+            }
+        }
+        std::fs::rename(&self.partial, &self.path)
+            .map_err(|e| format!("{}: {e}", self.path.display()))
+    }
+}
+
+fn partial_path(path: &std::path::Path) -> std::path::PathBuf {
+    let name = path
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.partial"))
+}
+
+impl Observer for XyzFrames {
+    #[inline(always)]
+    fn next_due(&self) -> f64 {
+        self.next
+    }
+
+    fn sample(&mut self, p: &[Particle], t: f64) {
+        use std::io::Write;
+        self.next = t + self.interval;
+        if self.error.is_some() || self.names.is_empty() {
+            return;
+        }
+        if self.file.is_none() {
+            match std::fs::File::create(&self.partial) {
+                Ok(f) => self.file = Some(std::io::BufWriter::new(f)),
+                Err(e) => {
+                    self.error = Some(format!("{}: {e}", self.partial.display()));
+                    return;
+                }
+            }
+        }
+        let f = self.file.as_mut().expect("opened above");
+        let mut s = String::with_capacity(64 * p.len() + 200);
+        s.push_str(&format!(
+            "{}\nLattice=\"{} 0 0 0 {} 0 0 0 1\" Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3 Time={:.17e} pbc=\"T T F\" {}\n",
+            p.len(),
+            self.l[0],
+            self.l[1],
+            self.offset + t,
+            self.info
+        ));
+        for q in p {
+            let x = wrap(q.x[0] + q.v[0] * (t - q.t), self.l[0]);
+            let y = wrap(q.x[1] + q.v[1] * (t - q.t), self.l[1]);
+            s.push_str(&format!(
+                "{} {x:.10} {y:.10} 0 {} {:.10e} {:.10e} 0\n",
+                self.names[q.species as usize], q.radius, q.v[0], q.v[1]
+            ));
+        }
+        match f.write_all(s.as_bytes()) {
+            Ok(()) => {
+                self.bytes += s.len() as u64;
+                self.frames += 1;
+            }
+            Err(e) => self.error = Some(format!("{}: {e}", self.partial.display())),
+        }
+    }
+
+    fn rebase(&mut self, offset: f64) {
+        self.next -= offset;
+        self.offset += offset;
+    }
+}
+
+impl crate::checkpoint::Persist for XyzFrames {
+    fn save(&self, w: &mut crate::checkpoint::Writer) {
+        w.tag(b"XYZ1");
+        w.f64(self.next);
+        w.f64(self.interval);
+        w.f64(self.offset);
+        w.u64(self.bytes);
+        w.u64(self.frames);
+    }
+    /// Continues the frames of the saved run: the file written so far (renamed into place
+    /// at the end of that segment) is cut to the frames the checkpoint covers.
+    fn load(
+        &mut self,
+        r: &mut crate::checkpoint::Reader,
+    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        use crate::checkpoint::CheckpointError;
+        r.tag(b"XYZ1")?;
+        self.next = r.f64()?;
+        self.interval = r.f64()?;
+        self.offset = r.f64()?;
+        let bytes = r.u64()?;
+        self.frames = r.u64()?;
+        // A cleanly ended segment renamed its frames into place; a crashed one left them
+        // in the partial file.
+        let src = if self.path.exists() {
+            self.path.clone()
+        } else {
+            self.partial.clone()
+        };
+        let have = std::fs::metadata(&src).map(|m| m.len()).unwrap_or(0);
+        if have < bytes {
+            return Err(CheckpointError::Mismatch(format!(
+                "the checkpoint continues {} with {bytes} bytes of frames, the file has {have}",
+                self.path.display()
+            )));
+        }
+        self.file = None;
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&src)
+            .and_then(|f| f.set_len(bytes).map(|_| f))
+            .and_then(|f| {
+                if src != self.partial {
+                    std::fs::rename(&src, &self.partial)?;
+                }
+                Ok(f)
+            })
+            .map_err(|e| CheckpointError::Mismatch(format!("{}: {e}", src.display())))?;
+        use std::io::Seek;
+        let mut f = f;
+        f.seek(std::io::SeekFrom::End(0))
+            .map_err(|e| CheckpointError::Mismatch(e.to_string()))?;
+        self.file = Some(std::io::BufWriter::new(f));
+        self.bytes = bytes;
+        Ok(())
+    }
+}

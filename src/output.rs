@@ -102,13 +102,66 @@ pub fn snapshot_svg(scene: &Scene, out: &RunOutput) -> String {
     s
 }
 
-/// Writes `summary.json`, `profiles.csv` and `snapshot.svg` into `dir`.
+/// One row of `species.csv`.
+#[derive(serde::Serialize)]
+struct SpeciesRow<'a> {
+    species: &'a str,
+    count: usize,
+    radius: f64,
+    mass: f64,
+    temperature: f64,
+    temperature_se: f64,
+    final_kinetic_energy: f64,
+}
+
+/// `species.csv`: one row per species (count, radius, mass, time-averaged temperature
+/// with its block SE, final kinetic energy).
+pub fn species_csv(scene: &Scene, out: &RunOutput) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for s in &scene.species {
+        let t = out.summary.temperature_by_species.get(&s.name);
+        w.serialize(SpeciesRow {
+            species: &s.name,
+            count: s.count,
+            radius: s.radius,
+            mass: s.mass,
+            temperature: t.map_or(f64::NAN, |t| t.mean),
+            temperature_se: t.map_or(f64::NAN, |t| t.se),
+            final_kinetic_energy: out
+                .summary
+                .kinetic_energy_by_species
+                .get(&s.name)
+                .copied()
+                .unwrap_or(f64::NAN),
+        })
+        .expect("serialising a species row to memory cannot fail");
+    }
+    w.into_inner().expect("in-memory CSV writer")
+}
+
+/// `profiles.json`: the profile rows with the run's provenance.
+pub fn profiles_json(out: &RunOutput) -> Vec<u8> {
+    let s = &out.summary;
+    let v = serde_json::json!({
+        "schema": "granular-edmd profiles v1: rows as in profiles.csv (README, Output files)",
+        "scene": s.scene, "seed": s.seed, "version": s.version, "commit": s.commit,
+        "collisions": s.collisions, "profile_samples": s.profile_samples,
+        "rows": out.profiles,
+    });
+    serde_json::to_vec_pretty(&v).expect("profile rows serialise")
+}
+
+/// Writes `summary.json`, `profiles.csv`, `profiles.json`, `species.csv` and
+/// `snapshot.svg` into `dir`, each atomically; `summary.json` last, so its presence
+/// means the set is complete.
 ///
 /// # Errors
 /// Any I/O error, naming the file.
 pub fn write_outputs(dir: &Path, scene: &Scene, out: &RunOutput) -> std::io::Result<()> {
     let json = serde_json::to_vec_pretty(&out.summary).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("profiles.csv"), &profiles_csv(&out.profiles))?;
+    write_atomic(&dir.join("profiles.json"), &profiles_json(out))?;
+    write_atomic(&dir.join("species.csv"), &species_csv(scene, out))?;
     write_atomic(
         &dir.join("snapshot.svg"),
         snapshot_svg(scene, out).as_bytes(),

@@ -318,31 +318,71 @@ pub fn load_all(dir: &Path) -> Result<Vec<GoldenFile>, String> {
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
-/// Draws a Fig. 2/3-style figure: density (top) and temperature (bottom), small disks
-/// left, large right, one curve per case.
+/// Figs. 2 and 3 of the paper from golden files: density (relative to the mean) and
+/// temperature profiles of both species.
 ///
 /// # Errors
-/// Drawing or I/O errors.
+/// Any plotting error.
 pub fn profile_figure(
     goldens: &[&GoldenFile],
     labels: &[String],
     title: &str,
     path: &Path,
 ) -> Res<()> {
-    let root = SVGBackend::new(path, (1000, 760)).into_drawing_area();
+    let series: Vec<(String, Vec<ProfileRow>)> = goldens
+        .iter()
+        .zip(labels)
+        .map(|(g, l)| (l.clone(), g.profiles.clone()))
+        .collect();
+    profiles_figure(&series, title, &[15.0, 55.0], path)
+}
+
+/// A figure like the paper's Figs. 2–3 from any profile tables: one column per species,
+/// density `ρ/⟨ρ⟩` on top, temperature `m⟨v²⟩/2` below, one curve per series, the
+/// periodic end point repeated, vertical marks at `lines` (bath lines, in `Z` units).
+/// SVG only: text is left to the viewer, so no system font is needed.
+///
+/// # Errors
+/// Any plotting error, or tables without rows.
+pub fn profiles_figure(
+    series: &[(String, Vec<ProfileRow>)],
+    title: &str,
+    lines: &[f64],
+    path: &Path,
+) -> Res<()> {
+    let mut names: Vec<String> = Vec::new();
+    for (_, rows) in series {
+        for r in rows {
+            if !names.contains(&r.species) {
+                names.push(r.species.clone());
+            }
+        }
+    }
+    if names.is_empty() {
+        return Err("no profile rows to plot".into());
+    }
+    let first = series
+        .iter()
+        .flat_map(|s| s.1.first())
+        .next()
+        .ok_or("no profile rows to plot")?;
+    let zmax = series
+        .iter()
+        .flat_map(|s| s.1.iter().map(|r| r.z_paper))
+        .fold(0.0, f64::max)
+        + first.z_paper;
+    let ncol = names.len();
+    let root = SVGBackend::new(path, (500 * ncol as u32, 760)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 20))?;
-    let panels = root.split_evenly((2, 2));
+    let panels = root.split_evenly((2, ncol));
     let colors = [RED, BLUE, GREEN, MAGENTA, BLACK, CYAN];
-    for (p, (sp, qty)) in
-        panels
+    for (pi, p) in panels.iter().enumerate() {
+        let (qty, sp) = (pi / ncol, &names[pi % ncol]);
+        let curves: Vec<Vec<(f64, f64)>> = series
             .iter()
-            .zip([("small", 0), ("large", 0), ("small", 1), ("large", 1)])
-    {
-        let series: Vec<Vec<(f64, f64)>> = goldens
-            .iter()
-            .map(|g| {
-                let mut v: Vec<(f64, f64)> = species(&g.profiles, sp)
+            .map(|(_, rows)| {
+                let mut v: Vec<(f64, f64)> = species(rows, sp)
                     .iter()
                     .map(|r| {
                         (
@@ -354,15 +394,17 @@ pub fn profile_figure(
                             },
                         )
                     })
+                    .filter(|x| x.1.is_finite())
                     .collect();
-                // Z = 0 and 80 are the same point (periodic).
-                if let (Some(f), Some(_)) = (v.first().copied(), v.last()) {
-                    v.push((f.0 + 80.0, f.1));
+                // Z = 0 and Z = zmax are the same point (periodic).
+                if let Some(f) = v.first().copied() {
+                    v.push((f.0 + zmax, f.1));
                 }
                 v
             })
             .collect();
-        let ymax = series.iter().flatten().map(|x| x.1).fold(0.0, f64::max) * 1.05;
+        let ymax = curves.iter().flatten().map(|x| x.1).fold(0.0, f64::max) * 1.05;
+        let ymax = if ymax > 0.0 { ymax } else { 1.0 };
         let ylab = if qty == 0 {
             "ρ / ⟨ρ⟩"
         } else {
@@ -373,20 +415,20 @@ pub fn profile_figure(
             .x_label_area_size(35)
             .y_label_area_size(50)
             .caption(format!("{sp} disks"), ("sans-serif", 15))
-            .build_cartesian_2d(0.0..80.0, 0.0..ymax)?;
+            .build_cartesian_2d(0.0..zmax, 0.0..ymax)?;
         c.configure_mesh()
             .x_desc("Z = z/(2a)")
             .y_desc(ylab)
             .draw()?;
-        for (k, s) in series.iter().enumerate() {
+        for (k, s) in curves.iter().enumerate() {
             let col = colors[k % colors.len()];
             c.draw_series(LineSeries::new(s.iter().copied(), col.stroke_width(2)))?
-                .label(labels[k].clone())
+                .label(series[k].0.clone())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
                 });
         }
-        for zl in [15.0, 55.0] {
+        for &zl in lines {
             c.draw_series(LineSeries::new(vec![(zl, 0.0), (zl, ymax)], BLACK.mix(0.3)))?;
         }
         c.configure_series_labels()

@@ -5,7 +5,7 @@ use crate::checkpoint::CheckpointHeader;
 use crate::engine::{Control, Engine, EventCounts, NoObserver, Stop, StopReason};
 use crate::error::RunError;
 use crate::init::initial_particles;
-use crate::observe::{ProfileRow, Profiles};
+use crate::observe::{Both, ProfileRow, Profiles, XyzFrames};
 use crate::physics::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng};
 use crate::scene::Scene;
 use crate::stats::MeanSe;
@@ -207,14 +207,30 @@ pub fn run_scene_checkpointed(
     ctl: &mut Control,
     ck: &Checkpointing,
 ) -> Result<RunOutput, RunError> {
+    run_scene_full(scene, opts, ctl, ck, None)
+}
+
+/// [`run_scene_checkpointed`] with extended XYZ frames written to `xyz.0` every `xyz.1`
+/// of simulated time during production (an observer beside the profiles; absent, it is
+/// not compiled into the loop).
+///
+/// # Errors
+/// As [`run_scene_checkpointed`]; [`RunError::Output`] if the frames cannot be written.
+pub fn run_scene_full(
+    scene: &Scene,
+    opts: RunOptions,
+    ctl: &mut Control,
+    ck: &Checkpointing,
+    xyz: Option<&(std::path::PathBuf, f64)>,
+) -> Result<RunOutput, RunError> {
     let scene = apply_options(scene, opts);
     let n = scene.n();
     let r = scene.restitution;
     if scene.lines.is_empty() {
         match (r < 1.0, scene.tc) {
-            (false, _) => go(&scene, Elastic, NoBaths, ctl, ck),
-            (true, None) => go(&scene, Constant(r), NoBaths, ctl, ck),
-            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), NoBaths, ctl, ck),
+            (false, _) => go(&scene, Elastic, NoBaths, ctl, ck, xyz),
+            (true, None) => go(&scene, Constant(r), NoBaths, ctl, ck, xyz),
+            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), NoBaths, ctl, ck, xyz),
         }
     } else {
         let lines = Lines::new(
@@ -224,9 +240,9 @@ pub fn run_scene_checkpointed(
             dynamics_rng(scene.seed),
         );
         match (r < 1.0, scene.tc) {
-            (false, _) => go(&scene, Elastic, lines, ctl, ck),
-            (true, None) => go(&scene, Constant(r), lines, ctl, ck),
-            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), lines, ctl, ck),
+            (false, _) => go(&scene, Elastic, lines, ctl, ck, xyz),
+            (true, None) => go(&scene, Constant(r), lines, ctl, ck, xyz),
+            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), lines, ctl, ck, xyz),
         }
     }
 }
@@ -271,6 +287,7 @@ fn write_checkpoint<P: PairRule, B: Baths>(
     text: &str,
     eng: &Engine<P, B>,
     prof: &Profiles,
+    xyz: Option<&mut XyzFrames>,
     phase: u64,
     e0: f64,
     wall: f64,
@@ -284,6 +301,15 @@ fn write_checkpoint<P: PairRule, B: Baths>(
     eng.save(&mut w);
     if phase == PHASE_PRODUCTION {
         prof.save(&mut w);
+        match xyz {
+            Some(x) => {
+                // The frames must be on disk before a checkpoint claims them.
+                x.sync().map_err(RunError::Output)?;
+                w.u64(1);
+                x.save(&mut w);
+            }
+            None => w.u64(0),
+        }
     }
     let header = CheckpointHeader {
         version: VERSION.into(),
@@ -314,12 +340,34 @@ fn go<P: PairRule, B: Baths>(
     baths: B,
     ctl: &mut Control,
     ck: &Checkpointing,
+    xyz_opt: Option<&(std::path::PathBuf, f64)>,
 ) -> Result<RunOutput, RunError> {
     let sys = build_system(scene, rule, baths)?;
     let mut e0 = sys.kinetic_energy();
     let mut eng = Engine::new(sys, scene.checker);
     let mut phase = PHASE_WARMUP;
     let mut prof = new_profiles(scene, 0.0);
+    let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
+    let make_xyz = |start: f64, offset: f64| -> Result<Option<XyzFrames>, RunError> {
+        xyz_opt
+            .map(|(path, dt)| {
+                XyzFrames::create(
+                    path,
+                    *dt,
+                    start,
+                    offset,
+                    names.clone(),
+                    scene.box_l,
+                    format!(
+                        "edmd_version={VERSION} edmd_commit={COMMIT} scene={:?} seed={}",
+                        scene.name, scene.seed
+                    ),
+                )
+                .map_err(|e| RunError::Output(format!("{}: {e}", path.display())))
+            })
+            .transpose()
+    };
+    let mut xyz: Option<XyzFrames> = None;
     let mut wall_before = 0.0;
     if let Some((header, body)) = &ck.resume {
         use crate::checkpoint::{Persist, Reader};
@@ -331,6 +379,17 @@ fn go<P: PairRule, B: Baths>(
         eng.load(&mut r).map_err(bad)?;
         if phase == PHASE_PRODUCTION {
             prof.load(&mut r).map_err(bad)?;
+            let has_xyz = r.u64().map_err(bad)? != 0;
+            xyz = make_xyz(eng.now, eng.sys.time_offset)?;
+            match (has_xyz, xyz.as_mut()) {
+                (true, Some(x)) => x.load(&mut r).map_err(bad)?,
+                (true, None) => {
+                    // Frames were written before; this segment writes none.
+                    let mut skip = XyzFrames::placeholder();
+                    skip.skip(&mut r).map_err(bad)?;
+                }
+                (false, _) => {}
+            }
         }
         if !r.finished() {
             return Err(RunError::Checkpoint(
@@ -361,6 +420,7 @@ fn go<P: PairRule, B: Baths>(
             }
             phase = PHASE_PRODUCTION;
             prof = new_profiles(scene, eng.now);
+            xyz = make_xyz(eng.now, eng.sys.time_offset)?;
         }
         let target = if phase == PHASE_WARMUP {
             scene.warmup_collisions
@@ -375,10 +435,10 @@ fn go<P: PairRule, B: Baths>(
             },
             time: None,
         };
-        reason = if phase == PHASE_WARMUP {
-            eng.run(stop, &mut NoObserver, ctl)?
-        } else {
-            eng.run(stop, &mut prof, ctl)?
+        reason = match (phase == PHASE_WARMUP, xyz.as_mut()) {
+            (true, _) => eng.run(stop, &mut NoObserver, ctl)?,
+            (false, None) => eng.run(stop, &mut prof, ctl)?,
+            (false, Some(x)) => eng.run(stop, &mut Both(&mut prof, x), ctl)?,
         };
         if reason != StopReason::Collisions {
             break;
@@ -394,6 +454,7 @@ fn go<P: PairRule, B: Baths>(
                 &ck.scene_text,
                 &eng,
                 &prof,
+                xyz.as_mut(),
                 phase,
                 e0,
                 wall,
@@ -418,14 +479,17 @@ fn go<P: PairRule, B: Baths>(
             &ck.scene_text,
             &eng,
             &prof,
+            xyz.as_mut(),
             phase,
             e0,
             wall,
             why,
         )?;
     }
+    if let Some(x) = xyz.as_mut() {
+        x.finish().map_err(RunError::Output)?;
+    }
     let wall = wall_before + start.elapsed().as_secs_f64();
-    let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
     if scene.checker != crate::scene::Checker::Off {
         eng.check_all()?;
     }

@@ -166,6 +166,10 @@ fn ctrl_c_stops_cleanly_and_leaves_complete_outputs() {
             d.to_str().unwrap(),
             "--collisions",
             "1000000000",
+            "--xyz-every",
+            "50",
+            "--warmup",
+            "0",
         ])
         .stderr(std::process::Stdio::piped())
         .stdout(std::process::Stdio::piped())
@@ -189,4 +193,37 @@ fn ctrl_c_stops_cleanly_and_leaves_complete_outputs() {
         let name = e.unwrap().file_name().to_string_lossy().into_owned();
         assert!(!name.contains(".tmp"), "left {name}");
     }
+    // The checkpoint written at Ctrl-C resumes; the run is extended to a few more
+    // collisions (it had 1e9 to go) and the frames continue in the same file.
+    let (h, _) = granular_edmd::checkpoint::read_file(&d.join("checkpoint.edmd")).unwrap();
+    assert_eq!(h.reason, "interrupt");
+    let frames_before = std::fs::read_to_string(d.join("frames.xyz"))
+        .unwrap()
+        .lines()
+        .count();
+    let extra = h.collisions_done + 200_000 - h.warmup_collisions;
+    let o = edmd(&[
+        "run",
+        "--resume",
+        d.join("checkpoint.edmd").to_str().unwrap(),
+        "--collisions",
+        &extra.to_string(),
+        "--xyz-every",
+        "50",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("resuming fig2-r0.95"));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["stop_reason"], "collisions");
+    assert_eq!(s["collisions"], h.collisions_done + 200_000);
+    let frames_after = std::fs::read_to_string(d.join("frames.xyz"))
+        .unwrap()
+        .lines()
+        .count();
+    assert!(frames_after > frames_before && frames_after.is_multiple_of(1298));
+    // A file that is not a checkpoint is a usage error.
+    let o = edmd(&["run", "--resume", "Cargo.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not an edmd checkpoint"));
 }

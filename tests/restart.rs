@@ -249,3 +249,99 @@ fn tempdir(name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+#[test]
+fn xyz_frames_are_extended_xyz_and_continue_across_a_restart() {
+    use granular_edmd::run::run_scene_full;
+    let s = scene();
+    let dir = tempdir("xyz");
+    let straight_path = dir.join("straight.xyz");
+    let dt = 20.0;
+    let straight = run_scene_full(
+        &s,
+        RunOptions::default(),
+        &mut Control::none(),
+        &Checkpointing::default(),
+        Some(&(straight_path.clone(), dt)),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(&straight_path).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let n = 1296;
+    assert!(lines.len().is_multiple_of(n + 2));
+    let frames = lines.len() / (n + 2);
+    assert!(frames >= 3, "{frames} frames");
+    let mut last_time = f64::NEG_INFINITY;
+    for f in 0..frames {
+        let head = &lines[f * (n + 2)..f * (n + 2) + 2];
+        assert_eq!(head[0], "1296");
+        assert!(head[1].starts_with("Lattice=\"160 0 0 0 160 0 0 0 1\" Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3 Time="));
+        assert!(head[1].contains("edmd_commit=") && head[1].contains("seed=7"));
+        let t: f64 = head[1]
+            .split("Time=")
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        if f > 0 {
+            assert!(
+                (t - last_time - dt).abs() < 1e-9 * t,
+                "frame spacing {}",
+                t - last_time
+            );
+        }
+        last_time = t;
+        for l in &lines[f * (n + 2) + 2..(f + 1) * (n + 2)] {
+            let c: Vec<&str> = l.split(' ').collect();
+            assert_eq!(c.len(), 8, "{l}");
+            assert!(c[0] == "small" || c[0] == "large");
+            let x: f64 = c[1].parse().unwrap();
+            let y: f64 = c[2].parse().unwrap();
+            assert!((0.0..160.0).contains(&x) && (0.0..160.0).contains(&y));
+            let r: f64 = c[4].parse().unwrap();
+            assert_eq!(r, if c[0] == "small" { 1.0 } else { 2.0 });
+        }
+    }
+    // Stop at 500 000 collisions with a checkpoint, resume with frames to the end: the
+    // frames file is byte-identical to the straight run's.
+    let resumed_path = dir.join("resumed.xyz");
+    let ck_path = dir.join("ck.edmd");
+    let ck = Checkpointing {
+        write: Some(ck_path.clone()),
+        every_seconds: f64::INFINITY,
+        scene_text: SCENE.into(),
+        resume: None,
+    };
+    run_scene_full(
+        &s,
+        RunOptions {
+            collisions: Some(300_000),
+            ..RunOptions::default()
+        },
+        &mut Control::none(),
+        &ck,
+        Some(&(resumed_path.clone(), dt)),
+    )
+    .unwrap();
+    let (header, body) = read_file(&ck_path).unwrap();
+    let ck = Checkpointing {
+        resume: Some((header, body)),
+        ..Checkpointing::default()
+    };
+    let resumed = run_scene_full(
+        &s,
+        RunOptions::default(),
+        &mut Control::none(),
+        &ck,
+        Some(&(resumed_path.clone(), dt)),
+    )
+    .unwrap();
+    assert_identical(&straight, &resumed);
+    assert_eq!(
+        std::fs::read(&straight_path).unwrap(),
+        std::fs::read(&resumed_path).unwrap()
+    );
+}

@@ -78,7 +78,16 @@ fn every_good_scene_loads_and_runs() {
 fn the_shipped_scenes_load() {
     for entry in std::fs::read_dir("scenes").unwrap() {
         let path = entry.unwrap().path();
+        if path.is_dir() {
+            continue;
+        }
         Scene::from_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    }
+    // The sweeps shipped with them expand into valid tasks.
+    for entry in std::fs::read_dir("scenes/sweeps").unwrap() {
+        let path = entry.unwrap().path();
+        granular_edmd::sweep::Sweep::from_file(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     }
     let s = Scene::from_file(Path::new("scenes/fig2-r0.95.toml")).unwrap();
     assert_eq!(s.n(), 1296);

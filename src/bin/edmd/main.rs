@@ -2,14 +2,32 @@
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
-use granular_edmd::engine::{Control, StopReason};
-use granular_edmd::output::write_outputs;
+use granular_edmd::engine::Control;
 use granular_edmd::run::{RunOptions, run_scene};
 use granular_edmd::scene::Scene;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
+
+mod plotcmd;
+mod runcmd;
+
+/// Log lines (`tracing`) on stderr: plain text without colours when stderr is not a
+/// terminal (batch jobs); the level from `EDMD_LOG` (error, warn, info, debug; default info).
+fn init_logging() {
+    let level = match std::env::var("EDMD_LOG").as_deref() {
+        Ok("error") => tracing::Level::ERROR,
+        Ok("warn") => tracing::Level::WARN,
+        Ok("debug") => tracing::Level::DEBUG,
+        _ => tracing::Level::INFO,
+    };
+    let _ = tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::stderr().is_terminal())
+        .with_max_level(level)
+        .with_target(false)
+        .try_init();
+}
 
 #[derive(Parser)]
 #[command(
@@ -24,26 +42,24 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Run a scene and write summary.json, profiles.csv and snapshot.svg.
-    Run {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        /// Output folder.
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
-        /// Seed (overrides the scene's).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Production collisions (overrides the scene's).
-        #[arg(long)]
-        collisions: Option<u64>,
-        /// Warm-up collisions (overrides the scene's).
-        #[arg(long)]
-        warmup: Option<u64>,
-        /// Overwrite outputs that already exist.
-        #[arg(long)]
-        force: bool,
+    /// Run a scene (or tasks of a sweep, or resume a checkpoint) and write summary.json,
+    /// profiles.csv, profiles.json, species.csv, snapshot.svg and a checkpoint.
+    Run(runcmd::RunArgs),
+    /// Sweeps: expand a grid into tasks, run them.
+    Sweep {
+        #[command(subcommand)]
+        cmd: runcmd::SweepCmd,
     },
+    /// Collect a sweep's task folders into one CSV per observable.
+    Merge {
+        /// Root of the task folders.
+        root: PathBuf,
+        /// Folder for the merged CSVs (default ROOT/merged).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Plot profiles (profiles.csv of runs, or a merged profiles.csv) like the paper's figures.
+    Plot(plotcmd::PlotArgs),
     /// Golden profiles of the paper's nine cases: rebuild them, or check fresh runs against them.
     Golden {
         /// Rebuild golden/*.json (long: tens of minutes).
@@ -155,15 +171,12 @@ impl From<anyhow::Error> for ExitError {
 
 fn main() {
     let cli = Cli::parse();
+    init_logging();
     let res = match cli.cmd {
-        Cmd::Run {
-            scene,
-            out,
-            seed,
-            collisions,
-            warmup,
-            force,
-        } => cmd_run(&scene, &out, seed, collisions, warmup, force),
+        Cmd::Run(a) => runcmd::cmd_run(a),
+        Cmd::Sweep { cmd } => runcmd::cmd_sweep(cmd),
+        Cmd::Merge { root, out } => runcmd::cmd_merge(&root, out.as_deref()),
+        Cmd::Plot(a) => plotcmd::cmd_plot(a),
         Cmd::Golden {
             regenerate,
             check,
@@ -217,76 +230,6 @@ fn main() {
             std::process::exit(1);
         }
     }
-}
-
-fn cmd_run(
-    scene_path: &Path,
-    out: &Path,
-    seed: Option<u64>,
-    collisions: Option<u64>,
-    warmup: Option<u64>,
-    force: bool,
-) -> Result<(), ExitError> {
-    let scene = load_scene(scene_path)?;
-    prepare_out(out, force).map_err(|e| ExitError::Usage(format!("{e:#}")))?;
-    let interrupted = Arc::new(AtomicBool::new(false));
-    {
-        let f = interrupted.clone();
-        let _ = ctrlc::set_handler(move || f.store(true, Ordering::Relaxed));
-    }
-    let total = warmup.unwrap_or(scene.warmup_collisions) + collisions.unwrap_or(scene.collisions);
-    let bar = if std::io::stderr().is_terminal() {
-        let b = indicatif::ProgressBar::new(total);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} collisions  {per_sec}  eta {eta}",
-            )
-            .expect("static template"),
-        );
-        Some(b)
-    } else {
-        None
-    };
-    let mut progress = |c: u64| {
-        if let Some(b) = &bar {
-            b.set_position(c);
-        }
-    };
-    let mut ctl = Control {
-        interrupt: Some(&interrupted),
-        progress: Some(&mut progress),
-    };
-    let opts = RunOptions {
-        seed,
-        collisions,
-        warmup,
-    };
-    let result = run_scene(&scene, opts, &mut ctl).map_err(|e| ExitError::Failure(e.into()))?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
-    write_outputs(out, &scene, &result)
-        .map_err(|e| ExitError::Failure(anyhow::Error::new(e).context("writing outputs")))?;
-    let s = &result.summary;
-    if s.stop_reason == StopReason::Interrupted {
-        eprintln!(
-            "interrupted after {} collisions; the outputs in {} cover the run up to then",
-            s.collisions,
-            out.display()
-        );
-    }
-    println!(
-        "{}: {} collisions, {} events in {:.2} s ({:.3e} collisions/s, {:.3e} events/s); energy budget residual {:.2e}; outputs in {}",
-        s.scene,
-        s.collisions,
-        s.events,
-        s.wall_seconds,
-        s.collisions_per_second,
-        s.events_per_second,
-        s.energy.relative_residual,
-        out.display()
-    );
-    Ok(())
 }
 
 fn parallel<T: Send>(items: &[String], jobs: usize, f: impl Fn(usize, &str) -> T + Sync) -> Vec<T> {

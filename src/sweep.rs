@@ -1,0 +1,877 @@
+//! Sweeps: a grid of scenes and parameters expanded into a deterministic task list, run
+//! one task at a time (a Slurm array, GNU parallel, `--shard`, or threads), each into its
+//! own output folder, then merged into one CSV per observable.
+//!
+//! # Sweep file (TOML)
+//! ```toml
+//! version = 1
+//! [sweep]
+//! name = "paper"                       # names the output folder by default
+//! scenes = ["../scenes/fig2-r1.00.toml", "../scenes/fig2-r0.95.toml"]  # relative to this file
+//! base_seed = 1000
+//! replicas = 2                         # independent runs per grid point
+//! [grid]                               # optional; every list multiplies the task count
+//! restitution = [0.95, 0.9]            # collisions.restitution
+//! temperature_ratio = [1.0, 3.0]       # T2/T1: the first line's temperature over the second's
+//! tc = [1e-5]                          # collisions.tc
+//! n = [1296, 5184]                     # total disks; counts, box and line heights scaled, ν kept
+//! collisions = [1e7]                   # run.collisions
+//! warmup = [1e6]                       # run.warmup_collisions
+//! ```
+//! Tasks are the product `scenes × grid (in the order written above) × replicas`, the
+//! last factor varying fastest. Task `k` gets the seed `derive_seed(base_seed, k)`: the
+//! first word of ChaCha8 seeded by `base_seed` on stream `k`. Seeds depend on the task
+//! index only, never on how tasks are distributed.
+
+use crate::error::SceneError;
+use crate::scene::Scene;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Parameters a grid can vary, in their canonical order.
+pub const PARAMS: [&str; 6] = [
+    "restitution",
+    "temperature_ratio",
+    "tc",
+    "n",
+    "collisions",
+    "warmup",
+];
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweepFile {
+    version: u32,
+    sweep: RawSweep,
+    grid: Option<RawGrid>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    name: Option<String>,
+    scenes: Vec<String>,
+    base_seed: Option<u64>,
+    replicas: Option<u64>,
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawGrid {
+    restitution: Option<Vec<f64>>,
+    temperature_ratio: Option<Vec<f64>>,
+    tc: Option<Vec<f64>>,
+    n: Option<Vec<f64>>,
+    collisions: Option<Vec<f64>>,
+    warmup: Option<Vec<f64>>,
+}
+
+/// A validated sweep.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    /// Name (defaults to the file stem).
+    pub name: String,
+    /// Scene files, resolved against the sweep file's folder.
+    pub scenes: Vec<PathBuf>,
+    /// Scene files as written in the sweep file (used in the task list).
+    pub scene_names: Vec<String>,
+    /// Base seed of the seed derivation.
+    pub base_seed: u64,
+    /// Runs per grid point.
+    pub replicas: u64,
+    /// Varied parameters and their values, in [`PARAMS`] order.
+    pub grid: Vec<(String, Vec<f64>)>,
+    /// The scene texts, read once.
+    texts: Vec<String>,
+}
+
+/// One task of a sweep.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Task {
+    /// Task index, from 0.
+    pub task: usize,
+    /// Scene file, as written in the sweep file.
+    pub scene: String,
+    /// Parameter values of the grid, in [`PARAMS`] order.
+    pub params: Vec<(String, f64)>,
+    /// Replica index.
+    pub replica: u64,
+    /// Derived seed.
+    pub seed: u64,
+    /// FNV-1a 64 of the task's scene text after the parameters were applied and of the
+    /// seed: two tasks with the same hash run the same simulation.
+    pub hash: String,
+}
+
+/// Seed of task `k`: the first 64-bit word of ChaCha8 seeded by `base` on stream `k`.
+pub fn derive_seed(base: u64, k: usize) -> u64 {
+    let mut r = ChaCha8Rng::seed_from_u64(base);
+    r.set_stream(k as u64);
+    r.next_u64()
+}
+
+fn err(field: impl Into<String>, reason: impl Into<String>) -> SceneError {
+    SceneError::Field {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+/// Whether a TOML text is a sweep file (has a `[sweep]` table).
+pub fn is_sweep(text: &str) -> bool {
+    text.parse::<toml::Table>()
+        .map(|t| t.contains_key("sweep"))
+        .unwrap_or(false)
+}
+
+impl Sweep {
+    /// Reads and validates a sweep file, and every scene it names.
+    ///
+    /// # Errors
+    /// [`SceneError`] naming the field (`sweep.scenes[1]`, `grid.restitution[0]`, …).
+    pub fn from_file(path: &Path) -> Result<Sweep, SceneError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::Parse(format!("cannot read {}: {e}", path.display())))?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "sweep".into());
+        let base = path.parent().unwrap_or(Path::new("."));
+        Sweep::from_toml(&text, &stem, base)
+    }
+
+    /// Parses a sweep; scene paths are resolved against `base`.
+    ///
+    /// # Errors
+    /// As [`Sweep::from_file`].
+    pub fn from_toml(text: &str, default_name: &str, base: &Path) -> Result<Sweep, SceneError> {
+        let raw: RawSweepFile = toml::from_str(text).map_err(|e| {
+            let at = e
+                .span()
+                .map(|s| {
+                    let before = &text[..s.start.min(text.len())];
+                    format!(
+                        "line {}, column {}: ",
+                        before.matches('\n').count() + 1,
+                        before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1
+                    )
+                })
+                .unwrap_or_default();
+            SceneError::Parse(format!("{at}{}", e.message().trim_end()))
+        })?;
+        if raw.version != 1 {
+            return Err(err(
+                "version",
+                format!(
+                    "this build reads sweep version 1, the file says {}",
+                    raw.version
+                ),
+            ));
+        }
+        if raw.sweep.scenes.is_empty() {
+            return Err(err("sweep.scenes", "name at least one scene file"));
+        }
+        let replicas = raw.sweep.replicas.unwrap_or(1);
+        if replicas == 0 {
+            return Err(err("sweep.replicas", "must be at least 1"));
+        }
+        let g = raw.grid.unwrap_or_default();
+        let mut grid = Vec::new();
+        for (name, vals) in [
+            ("restitution", g.restitution),
+            ("temperature_ratio", g.temperature_ratio),
+            ("tc", g.tc),
+            ("n", g.n),
+            ("collisions", g.collisions),
+            ("warmup", g.warmup),
+        ] {
+            if let Some(v) = vals {
+                if v.is_empty() {
+                    return Err(err(
+                        format!("grid.{name}"),
+                        "an empty list would make no tasks; remove the key instead",
+                    ));
+                }
+                for (k, x) in v.iter().enumerate() {
+                    let f = format!("grid.{name}[{k}]");
+                    if !x.is_finite() {
+                        return Err(err(f, format!("must be finite, got {x}")));
+                    }
+                    let integral = matches!(name, "n" | "collisions" | "warmup");
+                    if integral && (x.fract() != 0.0 || *x < 0.0 || *x > 1e15) {
+                        return Err(err(f, format!("must be a whole number ≥ 0, got {x}")));
+                    }
+                    if name == "n" && *x < 1.0 {
+                        return Err(err(f, "must be at least 1"));
+                    }
+                }
+                grid.push((name.to_string(), v));
+            }
+        }
+        let mut scenes = Vec::new();
+        let mut texts = Vec::new();
+        for (k, s) in raw.sweep.scenes.iter().enumerate() {
+            let p = base.join(s);
+            let t = std::fs::read_to_string(&p).map_err(|e| {
+                err(
+                    format!("sweep.scenes[{k}]"),
+                    format!("cannot read {}: {e}", p.display()),
+                )
+            })?;
+            Scene::from_toml(&t, "scene").map_err(|e| {
+                err(
+                    format!("sweep.scenes[{k}]"),
+                    format!("{}: {e}", p.display()),
+                )
+            })?;
+            scenes.push(p);
+            texts.push(t);
+        }
+        let sw = Sweep {
+            name: raw.sweep.name.unwrap_or_else(|| default_name.to_string()),
+            scenes,
+            scene_names: raw.sweep.scenes,
+            base_seed: raw.sweep.base_seed.unwrap_or(1),
+            replicas,
+            grid,
+            texts,
+        };
+        // Every task's scene must validate: report the first that does not, by task.
+        for t in sw.tasks() {
+            sw.task_scene(&t)?;
+        }
+        Ok(sw)
+    }
+
+    /// Number of tasks.
+    pub fn len(&self) -> usize {
+        self.scenes.len()
+            * self.grid.iter().map(|g| g.1.len()).product::<usize>()
+            * self.replicas as usize
+    }
+
+    /// Whether the sweep has no tasks (never, once validated).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The task list, in index order.
+    pub fn tasks(&self) -> Vec<Task> {
+        let mut out = Vec::with_capacity(self.len());
+        let mut k = 0;
+        for (si, sname) in self.scene_names.iter().enumerate() {
+            let mut combos: Vec<Vec<(String, f64)>> = vec![vec![]];
+            for (name, vals) in &self.grid {
+                combos = combos
+                    .into_iter()
+                    .flat_map(|c| {
+                        vals.iter().map(move |v| {
+                            let mut c = c.clone();
+                            c.push((name.clone(), *v));
+                            c
+                        })
+                    })
+                    .collect();
+            }
+            for params in combos {
+                for replica in 0..self.replicas {
+                    let seed = derive_seed(self.base_seed, k);
+                    let text = apply(&self.texts[si], &params).unwrap_or_default();
+                    let hash = format!(
+                        "{:016x}",
+                        crate::checkpoint::fnv1a(format!("{text}\u{0}{seed}").as_bytes())
+                    );
+                    out.push(Task {
+                        task: k,
+                        scene: sname.clone(),
+                        params: params.clone(),
+                        replica,
+                        seed,
+                        hash,
+                    });
+                    k += 1;
+                }
+            }
+        }
+        out
+    }
+
+    /// The scene of a task and its text (the scene file with the task's parameters
+    /// written in), with the task's seed.
+    ///
+    /// # Errors
+    /// [`SceneError`] naming the task and the field, if the parameters make it invalid.
+    pub fn task_scene(&self, t: &Task) -> Result<(Scene, String), SceneError> {
+        let si = self
+            .scene_names
+            .iter()
+            .position(|s| *s == t.scene)
+            .ok_or_else(|| err("sweep.scenes", format!("no scene `{}`", t.scene)))?;
+        let wrap = |e: SceneError| {
+            err(
+                format!("task {}", t.task),
+                format!("{} with {}: {e}", t.scene, params_text(&t.params)),
+            )
+        };
+        let text = apply(&self.texts[si], &t.params).map_err(wrap)?;
+        let stem = self.scenes[si]
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let mut scene = Scene::from_toml(&text, &stem).map_err(wrap)?;
+        scene.seed = t.seed;
+        Ok((scene, text))
+    }
+
+    /// The task list as CSV: `task, scene, <grid parameters…>, replica, seed, hash`.
+    pub fn plan_csv(&self) -> Vec<u8> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let mut head = vec!["task".to_string(), "scene".into()];
+        head.extend(self.grid.iter().map(|g| g.0.clone()));
+        head.extend(["replica".into(), "seed".into(), "hash".into()]);
+        w.write_record(&head).expect("in-memory CSV");
+        for t in self.tasks() {
+            let mut rec = vec![t.task.to_string(), t.scene.clone()];
+            rec.extend(t.params.iter().map(|p| fmt_num(p.1)));
+            rec.extend([t.replica.to_string(), t.seed.to_string(), t.hash.clone()]);
+            w.write_record(&rec).expect("in-memory CSV");
+        }
+        w.into_inner().expect("in-memory CSV")
+    }
+}
+
+/// A number as written in CSV and scene text: integers without a fraction.
+pub fn fmt_num(x: f64) -> String {
+    if x.fract() == 0.0 && x.abs() < 1e15 {
+        format!("{}", x as i64)
+    } else {
+        format!("{x}")
+    }
+}
+
+/// `restitution = 0.9, n = 1296`.
+pub fn params_text(p: &[(String, f64)]) -> String {
+    if p.is_empty() {
+        return "no grid parameters".into();
+    }
+    p.iter()
+        .map(|(k, v)| format!("{k} = {}", fmt_num(*v)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn table_mut<'a>(t: &'a mut toml::Table, key: &str) -> &'a mut toml::Table {
+    t.entry(key.to_string())
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+        .as_table_mut()
+        .expect("a table (checked by the scene's validation before)")
+}
+
+/// Writes grid parameters into a scene text; the result is validated by the caller.
+fn apply(text: &str, params: &[(String, f64)]) -> Result<String, SceneError> {
+    if params.is_empty() {
+        return Ok(text.to_string());
+    }
+    let mut t: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| SceneError::Parse(e.message().to_string()))?;
+    for (k, v) in params {
+        match k.as_str() {
+            "restitution" => {
+                table_mut(&mut t, "collisions").insert("restitution".into(), (*v).into());
+            }
+            "tc" => {
+                table_mut(&mut t, "collisions").insert("tc".into(), (*v).into());
+            }
+            "collisions" => {
+                table_mut(&mut t, "run").insert("collisions".into(), (*v as i64).into());
+            }
+            "warmup" => {
+                table_mut(&mut t, "run").insert("warmup_collisions".into(), (*v as i64).into());
+            }
+            "temperature_ratio" => {
+                let lines = t
+                    .get_mut("baths")
+                    .and_then(|b| b.get_mut("line"))
+                    .and_then(|l| l.as_array_mut())
+                    .filter(|l| l.len() >= 2)
+                    .ok_or_else(|| {
+                        err(
+                            "grid.temperature_ratio",
+                            "needs a scene with at least two bath lines (T2 is the first, T1 the second)",
+                        )
+                    })?;
+                let t1 = lines[1]
+                    .get("temperature")
+                    .and_then(|x| x.as_float().or(x.as_integer().map(|i| i as f64)))
+                    .ok_or_else(|| err("baths.line[1].temperature", "missing"))?;
+                lines[0]
+                    .as_table_mut()
+                    .expect("a line is a table")
+                    .insert("temperature".into(), (v * t1).into());
+            }
+            "n" => scale_n(&mut t, *v as u64)?,
+            other => return Err(err(format!("grid.{other}"), "unknown parameter")),
+        }
+    }
+    Ok(toml::to_string(&t).expect("a TOML table serialises"))
+}
+
+fn num(v: &toml::Value) -> Option<f64> {
+    v.as_float().or(v.as_integer().map(|i| i as f64))
+}
+
+/// Scales a scene to `n` disks: counts in proportion (largest remainder), box sides and
+/// line heights by `√(n/N₀)`, so the area fraction and the geometry stay (up to the
+/// rounding of the counts).
+fn scale_n(t: &mut toml::Table, n: u64) -> Result<(), SceneError> {
+    let species = t
+        .get_mut("species")
+        .and_then(|s| s.as_array_mut())
+        .ok_or_else(|| err("species", "missing"))?;
+    let counts: Vec<f64> = species
+        .iter()
+        .map(|s| s.get("count").and_then(num).unwrap_or(0.0))
+        .collect();
+    let n0: f64 = counts.iter().sum();
+    if n < counts.len() as u64 {
+        return Err(err(
+            "grid.n",
+            format!("{n} disks cannot hold {} species", counts.len()),
+        ));
+    }
+    let ratio = n as f64 / n0;
+    let exact: Vec<f64> = counts.iter().map(|c| c * ratio).collect();
+    let mut new: Vec<u64> = exact.iter().map(|x| (x.floor() as u64).max(1)).collect();
+    let mut order: Vec<usize> = (0..new.len()).collect();
+    order.sort_by(|&a, &b| (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor())));
+    let mut k = 0;
+    while new.iter().sum::<u64>() < n {
+        new[order[k % order.len()]] += 1;
+        k += 1;
+    }
+    for (s, c) in species.iter_mut().zip(&new) {
+        s.as_table_mut()
+            .expect("a species is a table")
+            .insert("count".into(), (*c as i64).into());
+    }
+    let f = ratio.sqrt();
+    let bx = table_mut(t, "box");
+    for key in ["lx", "ly"] {
+        if let Some(l) = bx.get(key).and_then(num) {
+            bx.insert(key.into(), (l * f).into());
+        }
+    }
+    if let Some(lines) = t
+        .get_mut("baths")
+        .and_then(|b| b.get_mut("line"))
+        .and_then(|l| l.as_array_mut())
+    {
+        for l in lines {
+            let l = l.as_table_mut().expect("a line is a table");
+            if let Some(z) = l.get("z").and_then(num) {
+                l.insert("z".into(), (z * f).into());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Which tasks a shard `m/n` runs: every `n`-th task from `m` (0 ≤ m < n).
+///
+/// # Errors
+/// A message naming `--shard` if the text is not `m/n` with `0 ≤ m < n`.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("--shard `{s}`: expected m/n with 0 ≤ m < n, e.g. 0/4");
+    let (a, b) = s.split_once('/').ok_or_else(bad)?;
+    let m: usize = a.trim().parse().map_err(|_| bad())?;
+    let n: usize = b.trim().parse().map_err(|_| bad())?;
+    if n == 0 || m >= n {
+        return Err(bad());
+    }
+    Ok((m, n))
+}
+
+/// Folder of task `k` under the sweep's output root.
+pub fn task_dir(root: &Path, k: usize) -> PathBuf {
+    root.join(format!("task-{k:05}"))
+}
+
+/// A sweep task that could not be run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// The sweep or a task's scene is not valid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The run failed.
+    #[error("task {task}: {source}")]
+    Run {
+        /// Task index.
+        task: usize,
+        /// The failure.
+        source: crate::error::RunError,
+    },
+    /// Output could not be written, or the folder holds something else.
+    #[error("task {task}: {what}")]
+    Output {
+        /// Task index.
+        task: usize,
+        /// What went wrong.
+        what: String,
+    },
+    /// A task index outside the sweep.
+    #[error("task {0} does not exist: the sweep has {1} tasks (0 to {max})", max = .1.saturating_sub(1))]
+    NoTask(usize, usize),
+}
+
+/// What happened to a task.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TaskOutcome {
+    /// Its output existed (same hash): nothing was run.
+    Skipped,
+    /// Run to the end and moved into place.
+    Done,
+    /// Resumed from the checkpoint of an earlier, interrupted attempt and run to the end.
+    Resumed,
+    /// Interrupted: the partial folder holds outputs so far and a checkpoint.
+    Interrupted,
+}
+
+/// The record of a task written next to its outputs (`task.json`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct TaskRecord {
+    /// Sweep name.
+    pub sweep: String,
+    /// Base seed.
+    pub base_seed: u64,
+    /// The task.
+    #[serde(flatten)]
+    pub task: Task,
+}
+
+/// Runs task `t` of `sw` into `root/task-NNNNN/`. Work happens in `task-NNNNN.partial/`
+/// (outputs and a checkpoint every `checkpoint_every` wall seconds), renamed into place
+/// at the end, so a finished folder is always complete. A task whose folder exists with
+/// the same hash is skipped; a partial folder with a checkpoint is resumed.
+///
+/// # Errors
+/// [`SweepError`] naming the task.
+pub fn run_task(
+    sw: &Sweep,
+    t: &Task,
+    root: &Path,
+    ctl: &mut crate::engine::Control,
+    checkpoint_every: f64,
+) -> Result<TaskOutcome, SweepError> {
+    use crate::run::{Checkpointing, RunOptions, run_scene_checkpointed};
+    let out_err = |what: String| SweepError::Output { task: t.task, what };
+    let done = task_dir(root, t.task);
+    let record = TaskRecord {
+        sweep: sw.name.clone(),
+        base_seed: sw.base_seed,
+        task: t.clone(),
+    };
+    if done.join("summary.json").exists() {
+        let old: TaskRecord = std::fs::read(done.join("task.json"))
+            .ok()
+            .and_then(|b| serde_json::from_slice(&b).ok())
+            .ok_or_else(|| {
+                out_err(format!(
+                    "{} holds a run without a readable task.json; move it away",
+                    done.display()
+                ))
+            })?;
+        if old.task.hash != t.hash {
+            return Err(out_err(format!(
+                "{} holds another task (hash {} of {}, this is {}): choose another --out",
+                done.display(),
+                old.task.hash,
+                old.sweep,
+                t.hash
+            )));
+        }
+        return Ok(TaskOutcome::Skipped);
+    }
+    let (scene, text) = sw.task_scene(t)?;
+    let work = root.join(format!("task-{:05}.partial", t.task));
+    std::fs::create_dir_all(&work)
+        .map_err(|e| out_err(format!("cannot create {}: {e}", work.display())))?;
+    let ck_path = work.join("checkpoint.edmd");
+    let mut resume = None;
+    if ck_path.exists()
+        && let Ok((h, body)) = crate::checkpoint::read_file(&ck_path)
+        && h.scene_text == text
+        && h.seed == t.seed
+    {
+        resume = Some((h, body));
+    }
+    let resumed = resume.is_some();
+    let ck = Checkpointing {
+        write: Some(ck_path),
+        every_seconds: checkpoint_every,
+        scene_text: text,
+        resume,
+    };
+    let out =
+        run_scene_checkpointed(&scene, RunOptions::default(), ctl, &ck).map_err(|source| {
+            SweepError::Run {
+                task: t.task,
+                source,
+            }
+        })?;
+    crate::output::write_outputs(&work, &scene, &out)
+        .map_err(|e| out_err(format!("writing outputs: {e}")))?;
+    let json = serde_json::to_vec_pretty(&record).expect("a task record serialises");
+    crate::output::write_atomic(&work.join("task.json"), &json)
+        .map_err(|e| out_err(e.to_string()))?;
+    if out.summary.stop_reason == crate::engine::StopReason::Interrupted {
+        return Ok(TaskOutcome::Interrupted);
+    }
+    std::fs::rename(&work, &done).map_err(|e| {
+        out_err(format!(
+            "cannot move {} to {}: {e}",
+            work.display(),
+            done.display()
+        ))
+    })?;
+    Ok(if resumed {
+        TaskOutcome::Resumed
+    } else {
+        TaskOutcome::Done
+    })
+}
+
+/// What [`merge`] wrote.
+#[derive(Clone, Debug, Default)]
+pub struct MergeReport {
+    /// Tasks merged.
+    pub tasks: usize,
+    /// Partial (unfinished) task folders left out.
+    pub partial: usize,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+}
+
+fn read_json(p: &Path) -> Result<serde_json::Value, String> {
+    let b = std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()))?;
+    serde_json::from_slice(&b).map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// Collects the finished task folders under `root` into one CSV per observable in `out`:
+/// `profiles.csv` (every profile row with its task's parameters), `summary.csv` (one row
+/// per task: run scalars, per-species temperatures, the segregation measure),
+/// `temperatures.csv` (one row per task and species) and `pair_collisions.csv`. The
+/// schemas are in README.md ("Output files").
+///
+/// # Errors
+/// A message naming the folder or file that cannot be read, or tasks of two sweeps.
+pub fn merge(root: &Path, out: &Path) -> Result<MergeReport, String> {
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(root)
+        .map_err(|e| format!("{}: {e}", root.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir())
+        .collect();
+    dirs.sort();
+    let mut rep = MergeReport::default();
+    let mut recs = Vec::new();
+    for d in &dirs {
+        let name = d
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        if !name.starts_with("task-") {
+            continue;
+        }
+        if name.ends_with(".partial") {
+            rep.partial += 1;
+            continue;
+        }
+        let rec: TaskRecord = serde_json::from_value(read_json(&d.join("task.json"))?)
+            .map_err(|e| format!("{}: {e}", d.join("task.json").display()))?;
+        let summary = read_json(&d.join("summary.json"))?;
+        let mut rd = csv::Reader::from_path(d.join("profiles.csv"))
+            .map_err(|e| format!("{}: {e}", d.join("profiles.csv").display()))?;
+        let rows: Vec<crate::observe::ProfileRow> = rd
+            .deserialize()
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("{}: {e}", d.join("profiles.csv").display()))?;
+        recs.push((rec, summary, rows));
+    }
+    if recs.is_empty() {
+        return Err(format!(
+            "{} holds no finished task folders (task-NNNNN)",
+            root.display()
+        ));
+    }
+    let sweep = recs[0].0.sweep.clone();
+    if let Some(r) = recs.iter().find(|r| r.0.sweep != sweep) {
+        return Err(format!(
+            "{} holds tasks of two sweeps (`{sweep}` and `{}`)",
+            root.display(),
+            r.0.sweep
+        ));
+    }
+    recs.sort_by_key(|r| r.0.task.task);
+    let pnames: Vec<String> = recs[0].0.task.params.iter().map(|p| p.0.clone()).collect();
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let key_head = || {
+        let mut h = vec!["task".to_string(), "scene".into()];
+        h.extend(pnames.iter().cloned());
+        h.extend(["replica".into(), "seed".into()]);
+        h
+    };
+    let key = |t: &Task| {
+        let mut v = vec![t.task.to_string(), t.scene.clone()];
+        v.extend(t.params.iter().map(|p| fmt_num(p.1)));
+        v.extend([t.replica.to_string(), t.seed.to_string()]);
+        v
+    };
+    let f = |x: f64| format!("{x}");
+    let mut write = |name: &str, w: csv::Writer<Vec<u8>>| -> Result<(), String> {
+        let p = out.join(name);
+        let bytes = w.into_inner().map_err(|e| e.to_string())?;
+        crate::output::write_atomic(&p, &bytes).map_err(|e| e.to_string())?;
+        rep.files.push(p);
+        Ok(())
+    };
+    // profiles.csv
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut h = key_head();
+    h.extend(
+        [
+            "z_paper",
+            "species",
+            "density",
+            "density_se",
+            "density_rel",
+            "temperature",
+            "temperature_se",
+            "mean_count",
+        ]
+        .map(String::from),
+    );
+    w.write_record(&h).map_err(|e| e.to_string())?;
+    for (rec, _, rows) in &recs {
+        for r in rows {
+            let mut v = key(&rec.task);
+            v.extend([
+                f(r.z_paper),
+                r.species.clone(),
+                f(r.density),
+                f(r.density_se),
+                f(r.density_rel),
+                f(r.temperature),
+                f(r.temperature_se),
+                f(r.mean_count),
+            ]);
+            w.write_record(&v).map_err(|e| e.to_string())?;
+        }
+    }
+    write("profiles.csv", w)?;
+    // temperatures.csv and pair_collisions.csv
+    let mut wt = csv::Writer::from_writer(Vec::new());
+    let mut h = key_head();
+    h.extend(
+        [
+            "species",
+            "temperature",
+            "temperature_se",
+            "final_kinetic_energy",
+        ]
+        .map(String::from),
+    );
+    wt.write_record(&h).map_err(|e| e.to_string())?;
+    let mut wp = csv::Writer::from_writer(Vec::new());
+    let mut h = key_head();
+    h.extend(["pair", "collisions"].map(String::from));
+    wp.write_record(&h).map_err(|e| e.to_string())?;
+    for (rec, s, _) in &recs {
+        if let Some(temps) = s["temperature_by_species"].as_object() {
+            for (sp, t) in temps {
+                let mut v = key(&rec.task);
+                v.extend([
+                    sp.clone(),
+                    t["mean"].to_string(),
+                    t["se"].to_string(),
+                    s["kinetic_energy_by_species"][sp].to_string(),
+                ]);
+                wt.write_record(&v).map_err(|e| e.to_string())?;
+            }
+        }
+        if let Some(pc) = s["pair_collisions"].as_object() {
+            for (pair, c) in pc {
+                let mut v = key(&rec.task);
+                v.extend([pair.clone(), c.to_string()]);
+                wp.write_record(&v).map_err(|e| e.to_string())?;
+            }
+        }
+    }
+    write("temperatures.csv", wt)?;
+    write("pair_collisions.csv", wp)?;
+    // summary.csv
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut h = key_head();
+    h.extend(
+        [
+            "hash",
+            "n",
+            "area_fraction",
+            "collisions",
+            "events",
+            "sim_time",
+            "wall_seconds",
+            "collisions_per_second",
+            "energy_relative_residual",
+            "clustering",
+            "clustering_se",
+            "segregation",
+            "stop_reason",
+            "version",
+            "commit",
+        ]
+        .map(String::from),
+    );
+    w.write_record(&h).map_err(|e| e.to_string())?;
+    for (rec, s, rows) in &recs {
+        let mut v = key(&rec.task);
+        let seg = segregation_of(rows).map(f).unwrap_or_default();
+        let g = |k: &str| s[k].to_string().trim_matches('"').to_string();
+        v.extend([
+            rec.task.hash.clone(),
+            g("n"),
+            g("area_fraction"),
+            g("collisions"),
+            g("events"),
+            g("sim_time"),
+            g("wall_seconds"),
+            g("collisions_per_second"),
+            s["energy"]["relative_residual"].to_string(),
+            s["clustering"]["mean"].to_string(),
+            s["clustering"]["se"].to_string(),
+            seg,
+            g("stop_reason"),
+            g("version"),
+            g("commit"),
+        ]);
+        w.write_record(&v).map_err(|e| e.to_string())?;
+    }
+    write("summary.csv", w)?;
+    rep.tasks = recs.len();
+    Ok(rep)
+}
+
+/// The segregation measure of [`crate::paper::segregation`] for profiles with species
+/// named `small` and `large`; `None` otherwise.
+pub fn segregation_of(rows: &[crate::observe::ProfileRow]) -> Option<f64> {
+    let s: Vec<f64> = crate::paper::species(rows, "small")
+        .iter()
+        .map(|r| r.density)
+        .collect();
+    let l: Vec<f64> = crate::paper::species(rows, "large")
+        .iter()
+        .map(|r| r.density)
+        .collect();
+    (!s.is_empty() && s.len() == l.len()).then(|| crate::paper::segregation(&s, &l))
+}
