@@ -537,6 +537,57 @@ pub enum TaskOutcome {
     Resumed,
     /// Interrupted: the partial folder holds outputs so far and a checkpoint.
     Interrupted,
+    /// Another live process holds the task's lock (`task-NNNNN.lock`): left to it.
+    Busy,
+}
+
+/// An exclusive claim on a task: `task-NNNNN.lock` created with `create_new`, holding
+/// `host pid`. Removed on drop. A lock left by a process that no longer runs on this
+/// host (a crash, `kill -9`) is taken over; one from another host is respected.
+struct TaskLock(PathBuf);
+
+fn host() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .map(|s| s.trim().to_string())
+        .unwrap_or_else(|_| "unknown".into())
+}
+
+impl TaskLock {
+    fn acquire(path: PathBuf) -> std::io::Result<Option<TaskLock>> {
+        use std::io::Write;
+        for _ in 0..2 {
+            match std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&path)
+            {
+                Ok(mut f) => {
+                    writeln!(f, "{} {}", host(), std::process::id())?;
+                    return Ok(Some(TaskLock(path)));
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    let text = std::fs::read_to_string(&path).unwrap_or_default();
+                    let mut it = text.split_whitespace();
+                    let (h, pid) = (it.next().unwrap_or(""), it.next().unwrap_or(""));
+                    let alive = Path::new("/proc").join(pid).exists() && !pid.is_empty();
+                    if h == host() && !alive {
+                        // Stale: its process is gone. Take it over.
+                        let _ = std::fs::remove_file(&path);
+                        continue;
+                    }
+                    return Ok(None);
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(None)
+    }
+}
+
+impl Drop for TaskLock {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
 }
 
 /// The record of a task written next to its outputs (`task.json`).
@@ -554,7 +605,8 @@ pub struct TaskRecord {
 /// Runs task `t` of `sw` into `root/task-NNNNN/`. Work happens in `task-NNNNN.partial/`
 /// (outputs and a checkpoint every `checkpoint_every` wall seconds), renamed into place
 /// at the end, so a finished folder is always complete. A task whose folder exists with
-/// the same hash is skipped; a partial folder with a checkpoint is resumed.
+/// the same hash is skipped; a partial folder with a checkpoint is resumed; a task another
+/// live process is running (its lock file) is left to it.
 ///
 /// # Errors
 /// [`SweepError`] naming the task.
@@ -595,6 +647,17 @@ pub fn run_task(
         return Ok(TaskOutcome::Skipped);
     }
     let (scene, text) = sw.task_scene(t)?;
+    std::fs::create_dir_all(root)
+        .map_err(|e| out_err(format!("cannot create {}: {e}", root.display())))?;
+    let Some(_lock) = TaskLock::acquire(root.join(format!("task-{:05}.lock", t.task)))
+        .map_err(|e| out_err(format!("cannot lock the task in {}: {e}", root.display())))?
+    else {
+        return Ok(TaskOutcome::Busy);
+    };
+    if done.join("summary.json").exists() {
+        // Finished by another process while this one waited for nothing.
+        return Ok(TaskOutcome::Skipped);
+    }
     let work = root.join(format!("task-{:05}.partial", t.task));
     std::fs::create_dir_all(&work)
         .map_err(|e| out_err(format!("cannot create {}: {e}", work.display())))?;

@@ -351,3 +351,31 @@ fn an_interrupted_task_resumes_bit_identically() {
         .to_string();
     assert!(e.contains("holds another task"), "{e}");
 }
+
+#[test]
+fn a_task_locked_by_a_live_process_is_left_to_it_a_stale_lock_is_taken_over() {
+    let sw = Sweep::from_file(Path::new(SWEEP)).unwrap();
+    let t = &sw.tasks()[1];
+    let root = tmp("lock");
+    std::fs::create_dir_all(&root).unwrap();
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .unwrap()
+        .trim()
+        .to_string();
+    let lock = root.join("task-00001.lock");
+    // This test process is alive: the task is busy.
+    std::fs::write(&lock, format!("{host} {}\n", std::process::id())).unwrap();
+    assert_eq!(
+        run_task(&sw, t, &root, &mut Control::none(), 600.0).unwrap(),
+        TaskOutcome::Busy
+    );
+    assert!(!task_dir(&root, 1).exists());
+    // A process id that cannot exist: a stale lock, taken over; removed at the end.
+    std::fs::write(&lock, format!("{host} 4999999\n")).unwrap();
+    assert_eq!(
+        run_task(&sw, t, &root, &mut Control::none(), 600.0).unwrap(),
+        TaskOutcome::Done
+    );
+    assert!(task_dir(&root, 1).join("summary.json").exists());
+    assert!(!lock.exists());
+}

@@ -343,9 +343,10 @@ fn report_task(sw: &Sweep, k: usize, outcome: TaskOutcome, started: Instant) {
         TaskOutcome::Done => "done",
         TaskOutcome::Resumed => "resumed from its checkpoint and done",
         TaskOutcome::Interrupted => "interrupted (checkpoint written)",
+        TaskOutcome::Busy => "being run by another process, left to it",
     };
     tracing::info!(
-        "{} task {k}/{}: {what} in {:.1} s",
+        "{} task {k} (of {}): {what} in {:.1} s",
         sw.name,
         sw.len(),
         started.elapsed().as_secs_f64()
