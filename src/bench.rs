@@ -165,9 +165,22 @@ pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
 }
 
 /// The cost of each effect alone on the paper's mixture (issue 6), measured in one run:
-/// the bare elastic scene, then with one effect added.
+/// the bare elastic scene, then with one effect added. Each configuration is timed three
+/// times, round robin (so that a slow spell of the machine hits all of them alike), and
+/// the median run is kept.
 pub fn effects(scale: f64) -> Vec<BenchResult> {
-    let k = (5e6 * scale).max(1000.0) as u64;
+    let rounds: Vec<Vec<BenchResult>> = (0..3).map(|_| effects_once(scale)).collect();
+    (0..rounds[0].len())
+        .map(|i| {
+            let mut v: Vec<BenchResult> = rounds.iter().map(|r| r[i].clone()).collect();
+            v.sort_by(|a, b| a.collisions_per_second.total_cmp(&b.collisions_per_second));
+            v[1].clone()
+        })
+        .collect()
+}
+
+fn effects_once(scale: f64) -> Vec<BenchResult> {
+    let k = (3e6 * scale).max(1000.0) as u64;
     let warm = 500_000;
     let mut out = vec![];
     let t = paper_scene(1.0, false, None);
@@ -205,5 +218,116 @@ pub fn effects(scale: f64) -> Vec<BenchResult> {
     let mut e = engine(&t, Elastic, NoBaths);
     let r = time_engine("+ profile sampling every 1 τ0", &mut e, warm, k, &mut prof);
     out.push(r);
+    let dir = std::env::temp_dir().join(format!("edmd-bench-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    let path = dir.join("frames.xyz");
+    let mut e = engine(&t, Elastic, NoBaths);
+    // Frames from the start of the timed part (the warm-up moves the clock).
+    e.run(
+        Stop {
+            collisions: warm,
+            time: None,
+        },
+        &mut NoObserver,
+        &mut Control::none(),
+    )
+    .expect("bench warm-up");
+    if let Ok(mut x) = crate::observe::XyzFrames::create(
+        &path,
+        100.0,
+        e.now,
+        e.sys.time_offset,
+        vec!["small".into(), "large".into()],
+        [160.0, 160.0],
+        String::new(),
+    ) {
+        let r = time_engine(
+            "+ XYZ frames every 100 τ0 (snapshot output)",
+            &mut e,
+            warm,
+            k,
+            &mut x,
+        );
+        let _ = x.finish();
+        out.push(r);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    out.push(time_engine(
+        "general build: every effect compiled in, chosen at run time (enum dispatch), all off",
+        &mut engine(&t, DynRule::Elastic, DynBaths(None)),
+        warm,
+        k,
+        &mut NoObserver,
+    ));
     out
+}
+
+/// The counterfactual of static dispatch: a pair rule chosen at run time. The engine
+/// built with it carries every rule and tests which one applies at every collision.
+#[derive(Clone, Debug)]
+pub enum DynRule {
+    /// `r = 1`.
+    Elastic,
+    /// Constant `r`.
+    Constant(f64),
+    /// TC model.
+    Tc(Tc),
+}
+
+impl PairRule for DynRule {
+    #[inline]
+    fn restitution(&mut self, i: usize, j: usize, t: f64) -> f64 {
+        match self {
+            DynRule::Elastic => 1.0,
+            DynRule::Constant(r) => *r,
+            DynRule::Tc(tc) => tc.restitution(i, j, t),
+        }
+    }
+    fn rebase(&mut self, offset: f64) {
+        if let DynRule::Tc(tc) = self {
+            tc.rebase(offset);
+        }
+    }
+}
+
+/// Bath lines chosen at run time: every one-particle hook tests whether there are lines.
+#[derive(Clone, Debug)]
+pub struct DynBaths(pub Option<Lines>);
+
+impl Baths for DynBaths {
+    const ACTIVE: bool = true;
+    fn init(&mut self, y: &[f64]) {
+        if let Some(l) = &mut self.0 {
+            l.init(y);
+        }
+    }
+    #[inline]
+    fn on_move(&mut self, i: usize, dy: f64) {
+        if let Some(l) = &mut self.0 {
+            l.on_move(i, dy);
+        }
+    }
+    #[inline]
+    fn crossing_time(&self, i: usize, t: f64, vy: f64) -> f64 {
+        match &self.0 {
+            Some(l) => l.crossing_time(i, t, vy),
+            None => f64::INFINITY,
+        }
+    }
+    fn cross(&mut self, i: usize, mass: f64, y: &mut f64, v: &mut [f64; 2]) -> f64 {
+        match &mut self.0 {
+            Some(l) => l.cross(i, mass, y, v),
+            None => 0.0,
+        }
+    }
+    #[inline]
+    fn after_collision(&mut self, i: usize, mass: f64, v: &mut [f64; 2]) -> Option<f64> {
+        match &mut self.0 {
+            Some(l) => l.after_collision(i, mass, v),
+            None => None,
+        }
+    }
+    fn slab(&self, i: usize) -> usize {
+        self.0.as_ref().map_or(0, |l| l.slab(i))
+    }
 }

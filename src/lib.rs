@@ -7,6 +7,7 @@
 //! pure functions ([`kinematics`]); scenes as validated TOML ([`scene`]).
 #![warn(missing_docs)]
 
+pub mod accuracy;
 pub mod bench;
 pub mod cells;
 pub mod checkpoint;

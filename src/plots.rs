@@ -250,3 +250,145 @@ pub fn scaling_plot(rows: &[crate::bench::BenchResult], path: &Path) -> Res<()> 
     root.present()?;
     Ok(())
 }
+
+/// Relative SE (line) and relative error against the reference (points) of each
+/// observable of the accuracy studies against CPU seconds (`by_cpu`) or collisions,
+/// log–log, with the `1/√t` line through the longest run's SE.
+///
+/// # Errors
+/// Drawing or I/O errors.
+pub fn accuracy_plot(studies: &[crate::accuracy::Study], by_cpu: bool, path: &Path) -> Res<()> {
+    let panels: Vec<(String, &crate::accuracy::Series)> = studies
+        .iter()
+        .flat_map(|s| {
+            s.series
+                .iter()
+                .map(move |x| (format!("{}: {}", s.scene, x.name), x))
+        })
+        .collect();
+    let cols = 2usize;
+    let rows = panels.len().div_ceil(cols);
+    let root = SVGBackend::new(path, (1000, 330 * rows as u32)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let areas = root.split_evenly((rows, cols));
+    for ((title, s), area) in panels.iter().zip(areas.iter()) {
+        let xy = |p: &crate::accuracy::Point| {
+            if by_cpu {
+                p.cpu_seconds
+            } else {
+                p.collisions as f64
+            }
+        };
+        let xs: Vec<f64> = s.points.iter().map(xy).collect();
+        let mut ys: Vec<f64> = s.points.iter().map(|p| p.rel_se).collect();
+        ys.extend(s.points.iter().filter_map(|p| p.rel_error));
+        ys.push(s.reference_rel_uncertainty);
+        let ys: Vec<f64> = ys
+            .into_iter()
+            .filter(|y| *y > 0.0 && y.is_finite())
+            .collect();
+        if xs.is_empty() || ys.is_empty() {
+            continue;
+        }
+        let (x0, x1) = (xs[0] / 1.5, xs[xs.len() - 1] * 1.5);
+        let y0 = ys.iter().copied().fold(f64::INFINITY, f64::min) / 2.0;
+        let y1 = ys.iter().copied().fold(0.0, f64::max) * 2.0;
+        let mut c = ChartBuilder::on(area)
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(60)
+            .caption(title.clone(), ("sans-serif", 13))
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
+        c.configure_mesh()
+            .x_desc(if by_cpu { "CPU seconds" } else { "collisions" })
+            .y_desc("relative SE / error")
+            .x_labels(6)
+            .y_labels(6)
+            .x_label_formatter(&|x| format!("{x:.0e}"))
+            .y_label_formatter(&|y| format!("{y:.0e}"))
+            .light_line_style(WHITE)
+            .draw()?;
+        let se: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .map(|p| (xy(p), p.rel_se))
+            .filter(|p| p.1 > 0.0)
+            .collect();
+        c.draw_series(LineSeries::new(se.iter().copied(), BLUE.stroke_width(2)))?
+            .label("standard error")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+        if let Some(&(xl, yl)) = se.last() {
+            let line: Vec<(f64, f64)> = [x0, x1]
+                .iter()
+                .map(|&x| (x, yl * (xl / x).sqrt()))
+                .collect();
+            c.draw_series(LineSeries::new(line, BLACK.mix(0.4)))?
+                .label("∝ 1/√t")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.4)));
+        }
+        let err: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .filter_map(|p| p.rel_error.map(|e| (xy(p), e)))
+            .filter(|p| p.1 > 0.0)
+            .collect();
+        if !err.is_empty() {
+            c.draw_series(err.iter().map(|p| Circle::new(*p, 4, RED.filled())))?
+                .label("|error| against the reference")
+                .legend(|(x, y)| Circle::new((x + 10, y), 4, RED.filled()));
+        }
+        if s.reference_rel_uncertainty > 0.0 {
+            let u = s.reference_rel_uncertainty;
+            c.draw_series(LineSeries::new(vec![(x0, u), (x1, u)], RED.mix(0.4)))?
+                .label("reference's own uncertainty")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.mix(0.4)));
+        }
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.8))
+            .label_font(("sans-serif", 11))
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// A blocking plot: the SE estimate against the block size (samples), log–log in the
+/// block size; the plateau is the true SE, its rise from the first point measures the
+/// correlation time.
+///
+/// # Errors
+/// Drawing or I/O errors.
+pub fn blocking_plot(b: &crate::accuracy::Blocking, path: &Path) -> Res<()> {
+    let pts: Vec<(f64, f64)> = b
+        .levels
+        .iter()
+        .map(|l| (l.block_size as f64 * b.interval, l.se))
+        .collect();
+    let ymax = pts.iter().map(|p| p.1).fold(0.0, f64::max) * 1.2;
+    let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut c = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .caption(
+            format!("blocking: {} (τ = {:.2})", b.observable, b.correlation_time),
+            ("sans-serif", 15),
+        )
+        .build_cartesian_2d(
+            (pts[0].0 / 1.5..pts[pts.len() - 1].0 * 1.5).log_scale(),
+            0.0..ymax,
+        )?;
+    c.configure_mesh()
+        .x_desc("block length (simulated time)")
+        .y_desc("SE estimate of the mean")
+        .x_label_formatter(&|x| format!("{x:.3}"))
+        .light_line_style(WHITE)
+        .draw()?;
+    c.draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2)))?;
+    c.draw_series(pts.iter().map(|p| Circle::new(*p, 4, BLUE.filled())))?;
+    root.present()?;
+    Ok(())
+}

@@ -224,13 +224,39 @@ pub fn run_scene_full(
     xyz: Option<&(std::path::PathBuf, f64)>,
 ) -> Result<RunOutput, RunError> {
     let scene = apply_options(scene, opts);
+    struct Go<'a, 'b, 'c> {
+        ctl: &'a mut Control<'b>,
+        ck: &'a Checkpointing,
+        xyz: Option<&'c (std::path::PathBuf, f64)>,
+    }
+    impl WithEffects for Go<'_, '_, '_> {
+        type Output = Result<RunOutput, RunError>;
+        fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output {
+            go(scene, rule, baths, self.ctl, self.ck, self.xyz)
+        }
+    }
+    dispatch(&scene, Go { ctl, ck, xyz })
+}
+
+/// Work done with a scene's effects as static types (see [`dispatch`]).
+pub trait WithEffects {
+    /// What the work returns.
+    type Output;
+    /// Does the work with pair rule `P` and baths `B`.
+    fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output;
+}
+
+/// The one place where a scene's effects become types: elastic, constant `r` or the TC
+/// model, with or without bath lines. Each arm is its own monomorphised engine, so an
+/// effect the scene does not name is not in the compiled loop.
+pub fn dispatch<V: WithEffects>(scene: &Scene, v: V) -> V::Output {
     let n = scene.n();
     let r = scene.restitution;
     if scene.lines.is_empty() {
         match (r < 1.0, scene.tc) {
-            (false, _) => go(&scene, Elastic, NoBaths, ctl, ck, xyz),
-            (true, None) => go(&scene, Constant(r), NoBaths, ctl, ck, xyz),
-            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), NoBaths, ctl, ck, xyz),
+            (false, _) => v.with(scene, Elastic, NoBaths),
+            (true, None) => v.with(scene, Constant(r), NoBaths),
+            (true, Some(tc)) => v.with(scene, Tc::new(r, tc, n), NoBaths),
         }
     } else {
         let lines = Lines::new(
@@ -240,9 +266,9 @@ pub fn run_scene_full(
             dynamics_rng(scene.seed),
         );
         match (r < 1.0, scene.tc) {
-            (false, _) => go(&scene, Elastic, lines, ctl, ck, xyz),
-            (true, None) => go(&scene, Constant(r), lines, ctl, ck, xyz),
-            (true, Some(tc)) => go(&scene, Tc::new(r, tc, n), lines, ctl, ck, xyz),
+            (false, _) => v.with(scene, Elastic, lines),
+            (true, None) => v.with(scene, Constant(r), lines),
+            (true, Some(tc)) => v.with(scene, Tc::new(r, tc, n), lines),
         }
     }
 }

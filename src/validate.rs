@@ -1179,3 +1179,22 @@ pub fn table(checks: &[Check]) -> String {
     }
     s
 }
+
+/// Fraction of collisions the TC model makes elastic in the free-cooling protocol of
+/// [`cooling_series`] (same seeds), up to `c1` collisions per particle.
+pub fn tc_fraction_in_cooling(r: f64, tc: f64, n: usize, c1: f64, replicas: usize) -> f64 {
+    let mono = [(1.0, 1.0, n)];
+    let l = box_for(&mono, 0.2);
+    let (mut over, mut all) = (0u64, 0u64);
+    for k in 0..replicas {
+        let mut e = engine_for(
+            &scene_text(&mono, l, 1000 + k as u64, ""),
+            Tc::new(r, tc, n),
+            NoBaths,
+        );
+        run_to(&mut e, (c1 * n as f64 / 2.0).round() as u64);
+        over += e.sys.rule.elastic_overrides();
+        all += e.sys.tally.collisions;
+    }
+    over as f64 / all.max(1) as f64
+}

@@ -227,3 +227,45 @@ fn ctrl_c_stops_cleanly_and_leaves_complete_outputs() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("not an edmd checkpoint"));
 }
+
+#[test]
+fn accuracy_runs_for_any_scene_and_writes_its_figures() {
+    let d = tmp("accuracy");
+    let o = edmd(&[
+        "accuracy",
+        SMALL,
+        "--collisions",
+        "40000",
+        "--micro",
+        "16",
+        "--quick",
+        "--out",
+        d.to_str().unwrap(),
+        "--figures",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        md.contains("Cost to reach a relative standard error"),
+        "{md}"
+    );
+    assert!(md.contains("**Slices**") && md.contains("**State checker**"));
+    for f in [
+        "accuracy-minimal.json",
+        "accuracy-minimal-cpu.svg",
+        "accuracy-minimal-collisions.svg",
+        "accuracy-minimal-blocking.svg",
+    ] {
+        assert!(d.join(f).exists(), "{f} missing");
+    }
+    let o = edmd(&[
+        "accuracy",
+        SMALL,
+        "--collisions",
+        "10",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -39,3 +39,42 @@ fn haff_check_catches_restitution_applied_twice() {
     // It cools by (1 − r⁴)/(1 − r²) = 1 + r² ≈ 1.9 times faster per collision.
     assert!(bad.measured / good.measured > 1.7);
 }
+
+/// The accuracy study (issue 6) on the monodisperse elastic gas: estimates against
+/// theory within their SE, the SE falling with run length, and the cost table following
+/// from the longest run by 1/SE². False-alarm rate: the two z-tests at 4.5 SE plus the
+/// theory's accuracy, 7e-6 each; the SE comparison (SE at 64 blocks below SE at 8) fails
+/// only if the 8-block estimate is low by more than a factor √8/1.0 ≈ 2.8, < 1e-4.
+#[test]
+fn accuracy_study_of_the_elastic_gas() {
+    let s =
+        granular_edmd::scene::Scene::from_file(std::path::Path::new("scenes/elastic-mono.toml"))
+            .unwrap();
+    let st = granular_edmd::accuracy::study(&s, 1_000_000, 64, None).unwrap();
+    assert_eq!(st.series.len(), 3, "Z − 1, ω and the profile");
+    for x in &st.series[..2] {
+        let p = x.points.last().unwrap();
+        let r = x.reference.expect("theory applies to a closed elastic gas");
+        let tol = (4.5 * p.se).hypot(x.reference_rel_uncertainty * r.abs());
+        assert!(
+            (p.estimate - r).abs() < tol,
+            "{}: {} against {r} (tolerance {tol})",
+            x.name,
+            p.estimate
+        );
+        let first = &x.points[0];
+        assert_eq!(first.collisions * 8, p.collisions);
+        assert!(p.se < first.se, "{}: SE must fall with run length", x.name);
+    }
+    // The flat profile is the exact reference of a homogeneous gas.
+    let prof = &st.series[2];
+    let p = prof.points.last().unwrap();
+    assert!(p.rel_error.unwrap() < 4.5 * p.rel_se);
+    // Cost table: 1 % → 0.1 % is 100 times the collisions.
+    let c: Vec<_> = st
+        .costs
+        .iter()
+        .filter(|c| c.observable == st.series[0].name)
+        .collect();
+    assert!((c[2].collisions / c[0].collisions - 100.0).abs() < 1e-6);
+}

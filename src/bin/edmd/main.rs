@@ -9,6 +9,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 
+mod accuracycmd;
 mod plotcmd;
 mod runcmd;
 
@@ -57,9 +58,17 @@ enum Cmd {
         /// Folder for the merged CSVs (default ROOT/merged).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Also write a table of the tasks into this report (the part between the sweep markers).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Figures (made by `edmd plot`) to show in the report section, as PATH=COMMAND.
+        #[arg(long)]
+        figure: Vec<String>,
     },
     /// Plot profiles (profiles.csv of runs, or a merged profiles.csv) like the paper's figures.
     Plot(plotcmd::PlotArgs),
+    /// What accuracy costs in time: error and SE against run length, slices, sampling, checker, TC.
+    Accuracy(accuracycmd::AccuracyArgs),
     /// Golden profiles of the paper's nine cases: rebuild them, or check fresh runs against them.
     Golden {
         /// Rebuild golden/*.json (long: tens of minutes).
@@ -175,8 +184,14 @@ fn main() {
     let res = match cli.cmd {
         Cmd::Run(a) => runcmd::cmd_run(a),
         Cmd::Sweep { cmd } => runcmd::cmd_sweep(cmd),
-        Cmd::Merge { root, out } => runcmd::cmd_merge(&root, out.as_deref()),
+        Cmd::Merge {
+            root,
+            out,
+            report,
+            figure,
+        } => runcmd::cmd_merge(&root, out.as_deref(), report.as_deref(), &figure),
         Cmd::Plot(a) => plotcmd::cmd_plot(a),
+        Cmd::Accuracy(a) => accuracycmd::cmd_accuracy(a),
         Cmd::Golden {
             regenerate,
             check,

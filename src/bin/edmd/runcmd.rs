@@ -470,7 +470,12 @@ pub fn cmd_sweep(c: SweepCmd) -> Result<(), ExitError> {
     }
 }
 
-pub fn cmd_merge(root: &Path, out: Option<&Path>) -> Result<(), ExitError> {
+pub fn cmd_merge(
+    root: &Path,
+    out: Option<&Path>,
+    report: Option<&Path>,
+    figures: &[String],
+) -> Result<(), ExitError> {
     let out = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| root.join("merged"));
@@ -489,5 +494,132 @@ pub fn cmd_merge(root: &Path, out: Option<&Path>) -> Result<(), ExitError> {
             .collect::<Vec<_>>()
             .join(", ")
     );
+    if let Some(rep) = report {
+        let body = sweep_report(root, &out, figures).map_err(usage)?;
+        crate::update_report(rep, "sweep", &body).map_err(ExitError::Failure)?;
+        println!("sweep section of {} updated", rep.display());
+    }
     Ok(())
+}
+
+/// The sweep section of REPORT.md: one row per task from the merged summary and
+/// temperatures, the commits the tasks ran on, and the figures with their commands.
+fn sweep_report(root: &Path, merged: &Path, figures: &[String]) -> Result<String, String> {
+    let read = |f: &str| -> Result<Vec<csv::StringRecord>, String> {
+        let p = merged.join(f);
+        let mut r = csv::Reader::from_path(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        r.records()
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("{}: {e}", p.display()))
+    };
+    let head = |f: &str| -> Result<Vec<String>, String> {
+        let p = merged.join(f);
+        let mut r = csv::Reader::from_path(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        Ok(r.headers()
+            .map_err(|e| e.to_string())?
+            .iter()
+            .map(String::from)
+            .collect())
+    };
+    let sh = head("summary.csv")?;
+    let col = |name: &str| {
+        sh.iter()
+            .position(|h| h == name)
+            .ok_or(format!("no column {name}"))
+    };
+    let rows = read("summary.csv")?;
+    let temps = read("temperatures.csv")?;
+    let th = head("temperatures.csv")?;
+    let (t_task, t_sp, t_t, t_se) = (
+        th.iter().position(|h| h == "task").unwrap_or(0),
+        th.iter().position(|h| h == "species").unwrap_or(0),
+        th.iter().position(|h| h == "temperature").unwrap_or(0),
+        th.iter().position(|h| h == "temperature_se").unwrap_or(0),
+    );
+    let temp = |task: &str, sp: &str| {
+        temps
+            .iter()
+            .find(|r| &r[t_task] == task && &r[t_sp] == sp)
+            .map(|r| {
+                let t: f64 = r[t_t].parse().unwrap_or(f64::NAN);
+                let se: f64 = r[t_se].parse().unwrap_or(f64::NAN);
+                format!("{t:.4} ± {se:.4}")
+            })
+            .unwrap_or_default()
+    };
+    let (c_task, c_scene, c_rep, c_seed) =
+        (col("task")?, col("scene")?, col("replica")?, col("seed")?);
+    let (c_col, c_wall, c_cps, c_res, c_seg, c_clu, c_commit) = (
+        col("collisions")?,
+        col("wall_seconds")?,
+        col("collisions_per_second")?,
+        col("energy_relative_residual")?,
+        col("segregation")?,
+        col("clustering")?,
+        col("commit")?,
+    );
+    let num = |r: &csv::StringRecord, c: usize| r[c].parse::<f64>().unwrap_or(f64::NAN);
+    let mut s = String::new();
+    s.push_str(&format!(
+        "{} tasks from `{}` (merged CSVs in `{}`). One row per task: T of each species is          the time average over the production samples with its block SE; S is the          segregation measure of the paper section (Fourier modes 1–2 of ρ_L/ρ_S).
+
+",
+        rows.len(),
+        root.display(),
+        merged.display()
+    ));
+    s.push_str("| task | scene | replica | seed | collisions | wall s | collisions/s | energy residual | T small | T large | S | clustering |
+|---|---|---|---|---|---|---|---|---|---|---|---|
+");
+    let mut wall = 0.0;
+    let mut commits = std::collections::BTreeSet::new();
+    for r in &rows {
+        wall += num(r, c_wall);
+        commits.insert(r[c_commit].to_string());
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {:.1} | {:.3e} | {:.1e} | {} | {} | {:.3} | {:.3} |
+",
+            &r[c_task],
+            &r[c_scene],
+            &r[c_rep],
+            &r[c_seed],
+            &r[c_col],
+            num(r, c_wall),
+            num(r, c_cps),
+            num(r, c_res),
+            temp(&r[c_task], "small"),
+            temp(&r[c_task], "large"),
+            num(r, c_seg),
+            num(r, c_clu),
+        ));
+    }
+    s.push_str(&format!(
+        "
+CPU time of all tasks: {wall:.0} s. The tasks ran on commit(s) {}.
+",
+        commits
+            .iter()
+            .map(|c| format!("`{c}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    for f in figures {
+        let (path, cmd) = f
+            .split_once('=')
+            .ok_or(format!("--figure `{f}`: expected PATH=COMMAND"))?;
+        s.push_str(&format!(
+            "
+![{path}]({path})
+
+*Made by `{cmd}`.*
+"
+        ));
+    }
+    s.push_str(&format!(
+        "
+{}
+",
+        crate::provenance_line(&format!("edmd merge {} --report", root.display()))
+    ));
+    Ok(s)
 }
