@@ -561,9 +561,9 @@ fn sweep_report(root: &Path, merged: &Path, figures: &[String]) -> Result<String
     let num = |r: &csv::StringRecord, c: usize| r[c].parse::<f64>().unwrap_or(f64::NAN);
     let mut s = String::new();
     s.push_str(&format!(
-        "{} tasks from `{}` (merged CSVs in `{}`). One row per task: T of each species is          the time average over the production samples with its block SE; S is the          segregation measure of the paper section (Fourier modes 1–2 of ρ_L/ρ_S).
-
-",
+        "{} tasks from `{}` (merged CSVs in `{}`). One row per task: T of each species is \
+         the time average over the production samples with its block SE; S is the \
+         segregation measure of the paper section (Fourier modes 1–2 of ρ_L/ρ_S).\n\n",
         rows.len(),
         root.display(),
         merged.display()
