@@ -601,6 +601,11 @@ pub struct TcRow {
     pub poisson_estimate: f64,
     /// Segregation measure of the profiles.
     pub segregation: f64,
+    /// RMS over slices of `ρ_L − ρ_L(golden)`, relative to the mean density (symmetrised
+    /// where the case is), if a golden file is given.
+    pub profile_rms_vs_golden: Option<f64>,
+    /// The same RMS expected from the two runs' standard errors alone.
+    pub profile_rms_noise: Option<f64>,
     /// Clustering index.
     pub clustering: f64,
     /// Collisions per CPU second.
@@ -611,7 +616,13 @@ pub struct TcRow {
 
 /// Runs `scene` with each `t_c` (0 = without the TC model) for `collisions` production
 /// collisions after `warmup`.
-pub fn tc_study(scene: &Scene, tcs: &[f64], warmup: u64, collisions: u64) -> Vec<TcRow> {
+pub fn tc_study(
+    scene: &Scene,
+    tcs: &[f64],
+    warmup: u64,
+    collisions: u64,
+    golden: Option<&GoldenFile>,
+) -> Vec<TcRow> {
     tcs.iter()
         .map(|&tc| {
             let mut s = scene.clone();
@@ -626,7 +637,40 @@ pub fn tc_study(scene: &Scene, tcs: &[f64], warmup: u64, collisions: u64) -> Vec
                 Ok(o) => {
                     let sm = &o.summary;
                     let omega = 2.0 * sm.collisions as f64 / (sm.n as f64 * sm.sim_time);
+                    let (rms, noise) = match golden {
+                        Some(g) => {
+                            let a = crate::golden::comparable(&g.case, &g.profiles);
+                            let b = crate::golden::comparable(&g.case, &o.profiles);
+                            let largest = s
+                                .species
+                                .iter()
+                                .max_by(|x, y| x.radius.total_cmp(&y.radius))
+                                .map(|x| x.name.clone())
+                                .unwrap_or_default();
+                            let pairs: Vec<(f64, f64)> = a
+                                .iter()
+                                .zip(&b)
+                                .filter(|(x, _)| x.species == largest)
+                                .map(|(x, y)| {
+                                    (y.density - x.density, x.density_se.hypot(y.density_se))
+                                })
+                                .collect();
+                            let k = pairs.len().max(1) as f64;
+                            let avg = 1.0 / k;
+                            (
+                                Some(
+                                    (pairs.iter().map(|p| p.0 * p.0).sum::<f64>() / k).sqrt() / avg,
+                                ),
+                                Some(
+                                    (pairs.iter().map(|p| p.1 * p.1).sum::<f64>() / k).sqrt() / avg,
+                                ),
+                            )
+                        }
+                        None => (None, None),
+                    };
                     TcRow {
+                        profile_rms_vs_golden: rms,
+                        profile_rms_noise: noise,
                         tc,
                         outcome: "ok".into(),
                         collisions: sm.collisions,
@@ -646,6 +690,8 @@ pub fn tc_study(scene: &Scene, tcs: &[f64], warmup: u64, collisions: u64) -> Vec
                         other => (0, other.to_string()),
                     };
                     TcRow {
+                        profile_rms_vs_golden: None,
+                        profile_rms_noise: None,
                         tc,
                         outcome: format!(
                             "{what} after {ev} events, {:.0} s",

@@ -109,7 +109,11 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
         sys_scene.name
     );
     let slices = slice_study(&sys_scene, &[10, 20, 40, 80, 160], k(1e7)).map_err(fail)?;
-    let sampling = sampling_study(&sys_scene, &[0.1, 0.3, 1.0, 3.0, 10.0, 30.0], k(5e6));
+    let sampling = sampling_study(
+        &sys_scene,
+        &[0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0],
+        k(5e6),
+    );
     let blocking = blocking_study(&sys_scene, if a.quick { 8192 } else { 65_536 }, 0.25).ok();
     let checker = checker_study(&sys_scene, k(2e6));
     let tc_path = if report_mode {
@@ -125,7 +129,14 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
         Some(p) => {
             let s = crate::load_scene(p)?;
             tracing::info!("{}: TC model t_c study", s.name);
-            let rows = tc_study(&s, &[0.0, 1e-6, 1e-5, 1e-4, 1e-3], k(1e6), k(4e6));
+            let g = GoldenFile::load(&a.golden, &s.name).ok();
+            let rows = tc_study(
+                &s,
+                &[0.0, 1e-6, 1e-5, 1e-4, 1e-3],
+                k(1e6),
+                k(1e7),
+                g.as_ref(),
+            );
             let haff = tc_haff(
                 0.9,
                 &[0.0, 1e-4, 1e-3, 1e-2, 3e-2],
@@ -248,7 +259,7 @@ fn render(
     f_col: &Path,
     f_blk: &Path,
 ) -> String {
-    let mut s = String::new();
+    let mut s = String::from("## What accuracy costs in time\n\n");
     s.push_str(
         "How long must I run to know X to within Y? Each study cuts one production run into \
          equal micro-blocks; a run of length k is the first k of them. The standard error is \
@@ -369,10 +380,10 @@ fn render(
         ));
     }
     if let Some(tcs) = &sys.tc_scene {
-        s.push_str(&format!("\n**TC model** on {tcs} (t_c = 0: without the model):\n\n| t_c | outcome | collisions | elastic fraction | 1 − e^(−2ω t_c) | S | clustering | collisions/s | simulated time per CPU s |\n|---|---|---|---|---|---|---|---|---|\n"));
+        s.push_str(&format!("\n**TC model** on {tcs} (t_c = 0: without the model):\n\n| t_c | outcome | collisions | elastic fraction | 1 − e^(−2ω t_c) | S | clustering | ρ_L RMS vs golden (t_c = 1e-5) | expected from SEs | collisions/s | simulated time per CPU s |\n|---|---|---|---|---|---|---|---|---|---|---|\n"));
         for r in &sys.tc {
             s.push_str(&format!(
-                "| {:e} | {} | {} | {} | {} | {:.3} | {:.2} | {:.3e} | {:.1} |\n",
+                "| {:e} | {} | {} | {} | {} | {:.3} | {:.2} | {} | {} | {:.3e} | {:.1} |\n",
                 r.tc,
                 r.outcome,
                 r.collisions,
@@ -380,10 +391,19 @@ fn render(
                 pct(r.poisson_estimate),
                 r.segregation,
                 r.clustering,
+                r.profile_rms_vs_golden.map_or("—".into(), pct),
+                r.profile_rms_noise.map_or("—".into(), pct),
                 r.collisions_per_second,
                 r.sim_time_per_second
             ));
         }
+        s.push_str(
+            "\nThe elastic fraction in the clustered gas is far above the homogeneous estimate \
+             1 − e^(−2ω t_c) with the mean rate ω: the TC model acts where the local collision \
+             rate is high, in the clusters, which is what it is for. A profile difference from the \
+             golden run (made with t_c = 1e-5) well above the SE column is an effect of t_c or of \
+             slow cluster motion; compare several seeds before reading it as the former.\n",
+        );
         s.push_str("\nHaff's law at r = 0.9 under the TC model (N = 100, ν = 0.2, fit over C = 5…40, as in the validation suite):\n\n| t_c | d ln T/dC | theory (no TC) | ratio | elastic fraction |\n|---|---|---|---|---|\n");
         for r in &sys.tc_haff {
             s.push_str(&format!(
