@@ -15,7 +15,6 @@ pub struct Cells {
     count: Vec<u32>,
     /// Cell of each particle.
     pub cell: Vec<u32>,
-    slot: Vec<u32>,
 }
 
 impl Cells {
@@ -48,8 +47,14 @@ impl Cells {
             / (std::f64::consts::PI * rmin * rmin))
             .floor() as usize
             + 2;
-        let cap = cap.min(n.max(1));
         let ncell = nc[0] * nc[1];
+        // Start from the typical occupancy (mean plus four standard deviations of a
+        // Poisson count, at least 4) rather than the close-packing bound: the member
+        // array is most of the grid's memory. A fuller cell doubles every cell's capacity
+        // (`grow`), up to the area bound.
+        let mean = n as f64 / ncell as f64;
+        let typical = (mean + 4.0 * mean.sqrt() + 2.0).ceil() as usize;
+        let cap = cap.min(typical.max(4)).min(n.max(1));
         Cells {
             nc,
             w,
@@ -58,7 +63,6 @@ impl Cells {
             members: vec![u32::MAX; ncell * cap],
             count: vec![0; ncell],
             cell: vec![u32::MAX; n],
-            slot: vec![0; n],
         }
     }
 
@@ -92,18 +96,23 @@ impl Cells {
         self.members[c * self.cap + s] = i as u32;
         self.count[c] += 1;
         self.cell[i] = c as u32;
-        self.slot[i] = s as u32;
     }
 
     /// Removes particle `i` from its cell.
     #[inline]
     pub fn remove(&mut self, i: usize) {
+        // A linear search of the (few) members instead of a per-particle slot index: one
+        // array less, and no write into the record of the particle that moves into the
+        // freed slot (a cache miss per crossing in large systems).
         let c = self.cell[i] as usize;
-        let s = self.slot[i] as usize;
+        let base = c * self.cap;
         let last = self.count[c] as usize - 1;
-        let moved = self.members[c * self.cap + last];
-        self.members[c * self.cap + s] = moved;
-        self.slot[moved as usize] = s as u32;
+        let cell = &mut self.members[base..=base + last];
+        let s = cell
+            .iter()
+            .position(|&m| m as usize == i)
+            .expect("a particle is a member of its cell");
+        cell[s] = cell[last];
         self.count[c] -= 1;
     }
 
@@ -167,7 +176,7 @@ impl Cells {
 
     /// Bytes used.
     pub fn bytes(&self) -> usize {
-        self.members.len() * 4 + self.count.len() * 4 + self.cell.len() * 4 + self.slot.len() * 4
+        self.members.len() * 4 + self.count.len() * 4 + self.cell.len() * 4
     }
 
     /// Total number of cells.

@@ -23,6 +23,10 @@ const KIND_COLLISION: u8 = 0;
 pub const MAX_SAMPLES_PER_EVENT: u32 = 1_000_000;
 const KIND_LINE: u8 = 1;
 const KIND_CELL: u8 = 2;
+const _: () = assert!(
+    std::mem::size_of::<Slot>() == 32,
+    "a slot fits half a cache line"
+);
 
 /// What a physical event was (for observers and the event log).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -135,26 +139,28 @@ impl Control<'_> {
 #[derive(Clone, Copy, Debug)]
 struct Slot {
     cand_t: f64,
-    cross_t: f64,
-    line_t: f64,
+    /// The earlier of the cell crossing and the line crossing (the line on ties); the
+    /// later one is recomputed when needed, so the slot fits in 32 bytes.
+    other_t: f64,
     cand_j: u32,
     cand_cj: u32,
     cross_to: u32,
     cross_axis: u8,
     cross_dir: i8,
     kind: u8,
+    other_kind: u8,
 }
 
 const EMPTY: Slot = Slot {
     cand_t: f64::INFINITY,
-    cross_t: f64::INFINITY,
-    line_t: f64::INFINITY,
+    other_t: f64::INFINITY,
     cand_j: u32::MAX,
     cand_cj: 0,
     cross_to: 0,
     cross_axis: 0,
     cross_dir: 0,
     kind: KIND_CELL,
+    other_kind: KIND_CELL,
 };
 
 /// The fast engine, generic over the pair rule `P` and the baths `B`.
@@ -184,7 +190,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         let n = sys.n();
         let sigma_max = 2.0 * sys.p.iter().map(|q| q.radius).fold(0.0, f64::max);
         let rmin = sys.p.iter().map(|q| q.radius).fold(f64::INFINITY, f64::min);
-        let cells = Cells::new(sys.l, sigma_max, rmin, n, 2 * n);
+        let cells = Cells::new(sys.l, sigma_max, rmin, n, 3 * n);
         let mut e = Engine {
             watchdog: Watchdog::new(n),
             sys,
@@ -354,9 +360,30 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         let mut best = (f64::INFINITY, u32::MAX);
         self.scan(i, &cs, &mut best);
         self.set_candidate(i, best);
-        self.predict_cross(i);
-        self.ev[i].line_t = self.sys.line_time(i).max(self.now);
+        self.predict_other(i);
         self.schedule(i);
+    }
+
+    /// Cell and line crossing of `i`, the earlier one kept (the line on ties). A pure
+    /// function of the particle's state and `now`: the line time is at or after `now`
+    /// whenever it is asked for again after a cell crossing (an earlier one would have
+    /// been processed first), so recomputing it gives the same bits.
+    #[inline(always)]
+    fn predict_other(&mut self, i: usize) {
+        let ct = self.predict_cross(i);
+        let lt = if B::ACTIVE {
+            self.sys.line_time(i).max(self.now)
+        } else {
+            f64::INFINITY
+        };
+        let s = &mut self.ev[i];
+        if lt <= ct {
+            s.other_t = lt;
+            s.other_kind = KIND_LINE;
+        } else {
+            s.other_t = ct;
+            s.other_kind = KIND_CELL;
+        }
     }
 
     /// Re-scans all nine cells for a collision candidate only (trajectory unchanged).
@@ -382,8 +409,9 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         }
     }
 
-    /// Next cell crossing of `i` from its virtual position now.
-    fn predict_cross(&mut self, i: usize) {
+    /// Next cell crossing of `i` from its virtual position now: stores where it goes and
+    /// returns when.
+    fn predict_cross(&mut self, i: usize) -> f64 {
         let c = self.cells.cell[i] as usize;
         let cxy = [c % self.cells.nc[0], c / self.cells.nc[0]];
         let pos = self.sys.position_at(i, self.now);
@@ -407,31 +435,30 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
                 best = (dt, axis as u8, dir);
             }
         }
-        let s = &mut self.ev[i];
         if best.0.is_finite() {
-            s.cross_t = self.now + best.0;
-            s.cross_axis = best.1;
-            s.cross_dir = best.2;
             let (dx, dy) = if best.1 == 0 {
                 (best.2 as isize, 0)
             } else {
                 (0, best.2 as isize)
             };
-            s.cross_to = self.cells.neighbour(c, dx, dy) as u32;
+            let to = self.cells.neighbour(c, dx, dy) as u32;
+            let s = &mut self.ev[i];
+            s.cross_axis = best.1;
+            s.cross_dir = best.2;
+            s.cross_to = to;
+            self.now + best.0
         } else {
-            s.cross_t = f64::INFINITY;
+            f64::INFINITY
         }
     }
 
     #[inline(always)]
     fn schedule(&mut self, i: usize) {
         let s = &mut self.ev[i];
-        let (t, k) = if s.cand_t <= s.line_t && s.cand_t <= s.cross_t {
+        let (t, k) = if s.cand_t <= s.other_t {
             (s.cand_t, KIND_COLLISION)
-        } else if s.line_t <= s.cross_t {
-            (s.line_t, KIND_LINE)
         } else {
-            (s.cross_t, KIND_CELL)
+            (s.other_t, s.other_kind)
         };
         s.kind = k;
         self.tree.update(i, t);
@@ -527,7 +554,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
                 if best.1 != s.cand_j || !cand_valid {
                     self.set_candidate(i, best);
                 }
-                self.predict_cross(i);
+                self.predict_other(i);
                 self.schedule(i);
                 Ok(None)
             }

@@ -18,10 +18,44 @@ fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
+/// From this many disks on, particles are numbered along a Z-order (Morton) curve over
+/// a grid of about one disk per square, so that neighbours in space are neighbours in
+/// memory: at 10⁵ and more disks the engine's state no longer fits in the caches, and
+/// random numbering turns every neighbour look-up into a cache miss. Disks move only a
+/// few diameters in a typical run, so the order stays good. Smaller systems keep the
+/// placement order (their state fits in L2; this also keeps their results unchanged).
+pub const SPATIAL_ORDER_MIN: usize = 16_384;
+
+/// Interleaves the bits of `x` and `y` (16 bits each).
+fn morton(x: u32, y: u32) -> u64 {
+    fn spread(v: u32) -> u64 {
+        let mut v = v as u64 & 0xffff_ffff;
+        v = (v | (v << 16)) & 0x0000_ffff_0000_ffff;
+        v = (v | (v << 8)) & 0x00ff_00ff_00ff_00ff;
+        v = (v | (v << 4)) & 0x0f0f_0f0f_0f0f_0f0f;
+        v = (v | (v << 2)) & 0x3333_3333_3333_3333;
+        v = (v | (v << 1)) & 0x5555_5555_5555_5555;
+        v
+    }
+    spread(x) | (spread(y) << 1)
+}
+
+/// Sorts positions along a Z-order curve (stable, so equal keys keep their order).
+fn spatial_order(p: &mut [([f64; 2], usize)], l: [f64; 2]) {
+    let side = (l[0] * l[1] / p.len() as f64).sqrt();
+    let key = |x: &[f64; 2]| {
+        let cx = ((x[0] / side) as u32).min(u32::MAX >> 1);
+        let cy = ((x[1] / side) as u32).min(u32::MAX >> 1);
+        morton(cx, cy)
+    };
+    p.sort_by_key(|(x, _)| key(x));
+}
+
 /// Builds the initial particles of a scene.
 ///
 /// Positions: random sequential placement (largest disks first) with at most
-/// `2000` attempts per disk, or a triangular lattice. Velocities: Maxwellian at
+/// `2000` attempts per disk, or a triangular lattice; from [`SPATIAL_ORDER_MIN`] disks on,
+/// numbered along a Z-order curve. Velocities: Maxwellian at
 /// `init.temperature` per species; with `zero_momentum` (and `N > 1`) the total momentum
 /// is removed; then all velocities are scaled so that the kinetic energy is exactly
 /// `(d.o.f./2)·T`, with `2N − 2` degrees of freedom when momentum is removed, else `2N`.
@@ -33,10 +67,13 @@ pub fn initial_particles(scene: &Scene) -> Result<Vec<Particle>, RunError> {
     let mut rng = ChaCha8Rng::seed_from_u64(scene.seed);
     rng.set_stream(0);
     let mut particles: Vec<Particle> = Vec::with_capacity(scene.n());
-    let positions = match scene.placement {
+    let mut positions = match scene.placement {
         Placement::Random => random_placement(scene, &mut rng)?,
         Placement::Lattice => lattice_placement(scene, &mut rng)?,
     };
+    if positions.len() >= SPATIAL_ORDER_MIN {
+        spatial_order(&mut positions, scene.box_l);
+    }
     for (x, s) in positions {
         particles.push(Particle {
             x,

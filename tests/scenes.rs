@@ -86,6 +86,9 @@ fn the_shipped_scenes_load() {
     // The sweeps shipped with them expand into valid tasks.
     for entry in std::fs::read_dir("scenes/sweeps").unwrap() {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
         granular_edmd::sweep::Sweep::from_file(&path)
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     }
