@@ -169,14 +169,24 @@ pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
 /// times, round robin (so that a slow spell of the machine hits all of them alike), and
 /// the median run is kept.
 pub fn effects(scale: f64) -> Vec<BenchResult> {
+    effects_rounds(scale).0
+}
+
+/// [`effects`] with the collisions/s of every round, per configuration (the spread
+/// shows the timing noise of the machine).
+pub fn effects_rounds(scale: f64) -> (Vec<BenchResult>, Vec<Vec<f64>>) {
     let rounds: Vec<Vec<BenchResult>> = (0..3).map(|_| effects_once(scale)).collect();
-    (0..rounds[0].len())
+    let med = (0..rounds[0].len())
         .map(|i| {
             let mut v: Vec<BenchResult> = rounds.iter().map(|r| r[i].clone()).collect();
             v.sort_by(|a, b| a.collisions_per_second.total_cmp(&b.collisions_per_second));
             v[1].clone()
         })
-        .collect()
+        .collect();
+    let all = (0..rounds[0].len())
+        .map(|i| rounds.iter().map(|r| r[i].collisions_per_second).collect())
+        .collect();
+    (med, all)
 }
 
 fn effects_once(scale: f64) -> Vec<BenchResult> {
