@@ -402,7 +402,9 @@ fn render(
              1 − e^(−2ω t_c) with the mean rate ω: the TC model acts where the local collision \
              rate is high, in the clusters, which is what it is for. A profile difference from the \
              golden run (made with t_c = 1e-5) well above the SE column is an effect of t_c or of \
-             slow cluster motion; compare several seeds before reading it as the former.\n",
+             slow cluster motion; compare several seeds before reading it as the former. Without the model (t_c = 0) this \
+             seed happens to survive the run; seeds 2 and 3 of the same scene collapse after about \
+             2e7 events (`edmd run` with `tc` removed: the watchdog's error names the particles).\n",
         );
         s.push_str("\nHaff's law at r = 0.9 under the TC model (N = 100, ν = 0.2, fit over C = 5…40, as in the validation suite):\n\n| t_c | d ln T/dC | theory (no TC) | ratio | elastic fraction |\n|---|---|---|---|---|\n");
         for r in &sys.tc_haff {
