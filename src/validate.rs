@@ -571,8 +571,13 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             c.diagnosis = "Range of validity, not the engine: the slope depends on the box (measured/theory at r = 0.9: \
                 N = 30 1.024, N = 100 0.994, N = 196 0.987; at r = 0.99: N = 100 1.0063, N = 400 0.9993, N = 2400 0.9958). \
                 Small boxes show finite-N effects, boxes approaching the shear-instability length L_c hold flow fluctuations \
-                that do not cool like heat; at r = 0.9 (L_c = 61 a) no box is free of both at the 0.5 % level. The elastic \
-                limit, the exact Z–ω identity and the collision rule itself pass.".into();
+                that do not cool like heat; at r = 0.9 (L_c = 61 a) no box is free of both at the 0.5 % level. Measured at r = 0.9 \
+                (measured/theory, fit windows in collisions per particle): N = 100: 0.992 (C = 5…40), 0.994 (5…20), 1.000 (3…12); \
+                N = 196: 0.977, 0.983, 0.986; N = 400: 0.964, 0.979, 0.987; N = 1296: 0.954, 0.974, 0.985. The slope falls \
+                below Haff more the larger the box and the later the window, also in boxes below L_c and before clusters: \
+                velocity correlations between neighbours (beyond the Enskog closure of the theory) lower the energy lost per \
+                collision. The one window that agrees (N = 100, C = 3…12) is not chosen, since nothing but the agreement would \
+                single it out. The elastic limit, the exact Z–ω identity, the Sonine a2 and the collision rule itself pass.".into();
         }
         if r <= 0.95 {
             let off = theory::nve_a2_offset(2.0 * n as f64 - 2.0);

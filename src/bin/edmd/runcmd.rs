@@ -559,7 +559,13 @@ fn sweep_report(root: &Path, merged: &Path, figures: &[String]) -> Result<String
         col("commit")?,
     );
     let num = |r: &csv::StringRecord, c: usize| r[c].parse::<f64>().unwrap_or(f64::NAN);
-    let mut s = String::new();
+    let mut s = String::from("## A sweep: the paper's nine cases, two seeds each\n\n");
+    s.push_str(
+        "Run with `edmd sweep run scenes/sweeps/paper.toml --jobs 2` (the same tasks run \
+         unchanged as a Slurm array, `scenes/sweeps/paper.slurm`, or through GNU parallel; \
+         README.md), merged with `edmd merge out/paper`, figures by `edmd plot` from the merged \
+         profiles.\n\n",
+    );
     s.push_str(&format!(
         "{} tasks from `{}` (merged CSVs in `{}`). One row per task: T of each species is \
          the time average over the production samples with its block SE; S is the \
