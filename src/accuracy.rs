@@ -522,8 +522,12 @@ pub struct Blocking {
     pub interval: f64,
     /// SE at block sizes 1, 2, 4, … samples.
     pub levels: Vec<crate::stats::BlockLevel>,
-    /// Integrated correlation time `τ = Δt · (SE²_plateau / SE²_naive) / 2`.
+    /// Integrated correlation time `τ = Δt · (SE²_plateau / SE²_naive) / 2` (a lower
+    /// bound when there is no plateau).
     pub correlation_time: f64,
+    /// Whether the SE levelled off: the last two levels agree within twice the
+    /// statistical uncertainty of an SE estimate from that many blocks.
+    pub plateau: bool,
 }
 
 /// Blocking analysis of the temperature of the small disks sampled every `dt`.
@@ -574,7 +578,11 @@ pub fn blocking_study(scene: &Scene, samples: usize, dt: f64) -> Result<Blocking
     let x = dispatch(scene, Go { samples, dt })?;
     let levels = blocking(&x, 16);
     let naive = levels.first().map_or(f64::NAN, |l| l.se);
-    let plateau = levels.iter().map(|l| l.se).fold(f64::NAN, f64::max);
+    let top = levels.iter().map(|l| l.se).fold(f64::NAN, f64::max);
+    let flat = match levels.as_slice() {
+        [.., a, b] => b.se / a.se - 1.0 < 2.0 / (2.0 * (b.blocks as f64 - 1.0)).sqrt(),
+        _ => false,
+    };
     Ok(Blocking {
         observable: format!(
             "T of species `{}`, sampled every {dt}",
@@ -582,7 +590,8 @@ pub fn blocking_study(scene: &Scene, samples: usize, dt: f64) -> Result<Blocking
         ),
         interval: dt,
         levels,
-        correlation_time: dt * (plateau / naive).powi(2) / 2.0,
+        correlation_time: dt * (top / naive).powi(2) / 2.0,
+        plateau: flat,
     })
 }
 

@@ -114,7 +114,7 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
         &[0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0],
         k(5e6),
     );
-    let blocking = blocking_study(&sys_scene, if a.quick { 8192 } else { 65_536 }, 0.25).ok();
+    let blocking = blocking_study(&sys_scene, if a.quick { 8192 } else { 65_536 }, 1.0).ok();
     let checker = checker_study(&sys_scene, k(2e6));
     let tc_path = if report_mode {
         Some(PathBuf::from("scenes/fig2-r0.60.toml"))
@@ -351,12 +351,26 @@ fn render(
     ));
     if let Some(b) = &sys.blocking {
         let plateau = b.levels.iter().map(|l| l.se).fold(f64::NAN, f64::max);
+        let tau = if b.plateau {
+            format!(
+                "integrated correlation time τ = {:.1} time units",
+                b.correlation_time
+            )
+        } else {
+            format!(
+                "**no plateau**: the SE still rises at the longest blocks, so the series holds modes \
+                 slower than this run resolves (composition relaxation across the box, about 700 τ0 by \
+                 PHYSICS.md §5.2, and the slower exchange of large disks between the slabs); τ ≥ {:.0} \
+                 time units is only a lower bound, and so is the SE of any run of this length",
+                b.correlation_time
+            )
+        };
         s.push_str(&format!(
-            "**Sampling interval against the correlation time.** Blocking analysis of {}: naive SE {:.3e}, plateau {:.3e}, integrated correlation time τ = {:.2} (time units).\n\n![blocking]({})\n\n",
+            "**Sampling interval against the correlation time.** Blocking analysis of {} over {} samples: naive SE {:.3e}, largest {:.3e}; {tau}.\n\n![blocking]({})\n\n",
             b.observable,
+            b.levels[0].blocks,
             b.levels[0].se,
             plateau,
-            b.correlation_time,
             f_blk.display()
         ));
     }
@@ -371,7 +385,7 @@ fn render(
             r.collisions_per_second
         ));
     }
-    s.push_str("\nSamples closer than the correlation time are not independent: below it the SE stops improving while sampling still costs time.\n\n");
+    s.push_str("\nSamples closer than the correlation time are not independent: below it the SE stops improving while sampling still costs time; far above it (100, 300) the SE grows because too few samples are left.\n\n");
     s.push_str(&format!("**State checker** ({}):\n\n| checker | collisions | collisions/s | slowdown |\n|---|---|---|---|\n", sys.scene));
     for r in &sys.checker {
         s.push_str(&format!(
