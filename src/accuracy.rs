@@ -92,6 +92,31 @@ pub struct Study {
     pub golden_collisions: Option<u64>,
 }
 
+/// The scene's engine after its warm-up, and the initial kinetic energy.
+fn warmed_up<P: PairRule, B: Baths>(
+    scene: &Scene,
+    rule: P,
+    baths: B,
+) -> Result<(Engine<P, B>, f64), String> {
+    let sys = build_system(scene, rule, baths).map_err(|e| e.to_string())?;
+    let e0 = sys.kinetic_energy();
+    let mut e = Engine::new(sys, Checker::Off);
+    let r = e
+        .run(
+            Stop {
+                collisions: scene.warmup_collisions,
+                time: None,
+            },
+            &mut NoObserver,
+            &mut Control::none(),
+        )
+        .map_err(|x| x.to_string())?;
+    if r != StopReason::Collisions {
+        return Err(format!("warm-up ended early: {r:?}"));
+    }
+    Ok((e, e0))
+}
+
 /// Per-micro-block sums of an accuracy run.
 #[derive(Clone, Debug)]
 struct BlockObs {
@@ -161,24 +186,12 @@ struct Measure {
 impl WithEffects for Measure {
     type Output = Result<(Blocks, u64), String>;
     fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output {
-        let sys = build_system(scene, rule, baths).map_err(|e| e.to_string())?;
-        let n = sys.n();
-        let e0 = sys.kinetic_energy();
-        let mut e = Engine::new(sys, Checker::Off);
+        let (mut e, e0) = warmed_up(scene, rule, baths)?;
+        let n = e.sys.n();
         let stop = |c| Stop {
             collisions: c,
             time: None,
         };
-        let r = e
-            .run(
-                stop(scene.warmup_collisions),
-                &mut NoObserver,
-                &mut Control::none(),
-            )
-            .map_err(|x| x.to_string())?;
-        if r != StopReason::Collisions {
-            return Err(format!("warm-up ended early: {r:?}"));
-        }
         let ns = scene.species.len();
         let largest = (0..ns)
             .max_by(|&a, &b| scene.species[a].radius.total_cmp(&scene.species[b].radius))
@@ -539,17 +552,7 @@ pub fn blocking_study(scene: &Scene, samples: usize, dt: f64) -> Result<Blocking
     impl WithEffects for Go {
         type Output = Result<Vec<f64>, String>;
         fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output {
-            let sys = build_system(scene, rule, baths).map_err(|e| e.to_string())?;
-            let mut e = Engine::new(sys, Checker::Off);
-            e.run(
-                Stop {
-                    collisions: scene.warmup_collisions,
-                    time: None,
-                },
-                &mut NoObserver,
-                &mut Control::none(),
-            )
-            .map_err(|x| x.to_string())?;
+            let (mut e, _) = warmed_up(scene, rule, baths)?;
             let mut out = Vec::with_capacity(self.samples);
             for _ in 0..self.samples {
                 let t = e.time() + self.dt;
@@ -790,18 +793,11 @@ pub fn slice_study(
     impl WithEffects for Go<'_> {
         type Output = Result<Vec<crate::observe::Profiles>, String>;
         fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output {
-            let sys = build_system(scene, rule, baths).map_err(|e| e.to_string())?;
-            let mut e = Engine::new(sys, Checker::Off);
+            let (mut e, _) = warmed_up(scene, rule, baths)?;
             let stop = |c| Stop {
                 collisions: c,
                 time: None,
             };
-            e.run(
-                stop(scene.warmup_collisions),
-                &mut NoObserver,
-                &mut Control::none(),
-            )
-            .map_err(|x| x.to_string())?;
             let mut profs: Vec<crate::observe::Profiles> = self
                 .counts
                 .iter()

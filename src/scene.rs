@@ -191,6 +191,20 @@ pub struct Scene {
     pub z_unit: f64,
 }
 
+/// A TOML error as a [`SceneError::Parse`] with the line and column it points at.
+pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> SceneError {
+    let at = match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let col = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+            format!("line {line}, column {col}: ")
+        }
+        None => String::new(),
+    };
+    SceneError::Parse(format!("{at}{}", e.message().trim_end()))
+}
+
 fn finite_positive(field: &str, x: f64) -> Result<f64, SceneError> {
     if !x.is_finite() {
         return Err(SceneError::field(
@@ -250,18 +264,7 @@ impl Scene {
                 None => return Err(SceneError::field("version", "missing (use `version = 1`)")),
             }
         }
-        let raw: RawScene = toml::from_str(text).map_err(|e| {
-            let at = match e.span() {
-                Some(span) => {
-                    let before = &text[..span.start.min(text.len())];
-                    let line = before.matches('\n').count() + 1;
-                    let col = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
-                    format!("line {line}, column {col}: ")
-                }
-                None => String::new(),
-            };
-            SceneError::Parse(format!("{at}{}", e.message().trim_end()))
-        })?;
+        let raw: RawScene = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
         Scene::validate(raw, default_name)
     }
 

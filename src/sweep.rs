@@ -147,20 +147,8 @@ impl Sweep {
     /// # Errors
     /// As [`Sweep::from_file`].
     pub fn from_toml(text: &str, default_name: &str, base: &Path) -> Result<Sweep, SceneError> {
-        let raw: RawSweepFile = toml::from_str(text).map_err(|e| {
-            let at = e
-                .span()
-                .map(|s| {
-                    let before = &text[..s.start.min(text.len())];
-                    format!(
-                        "line {}, column {}: ",
-                        before.matches('\n').count() + 1,
-                        before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1
-                    )
-                })
-                .unwrap_or_default();
-            SceneError::Parse(format!("{at}{}", e.message().trim_end()))
-        })?;
+        let raw: RawSweepFile =
+            toml::from_str(text).map_err(|e| crate::scene::toml_error(text, &e))?;
         if raw.version != 1 {
             return Err(err(
                 "version",
