@@ -83,6 +83,8 @@ fn plan_is_deterministic_and_seeds_follow_the_task_index() {
         hashes.insert(t.hash.clone());
     }
     assert_eq!(hashes.len(), 8, "every task is a different simulation");
+    let c = ok(&edmd(&["check", SWEEP], &[]));
+    assert!(c.contains("8 tasks") && c.contains("2 restitution"), "{c}");
     // The grid reaches the scene: task 6 is r = 0.8, T2/T1 = 3 (T1 = 1 in the scene).
     let (s, _) = sw.task_scene(&tasks[6]).unwrap();
     assert_eq!(s.restitution, 0.8);

@@ -140,7 +140,7 @@ enum Cmd {
         #[arg(long)]
         report: Option<PathBuf>,
     },
-    /// Validate a scene file and print what it compiles to.
+    /// Validate a scene file and print what it compiles to (or a sweep file and its tasks).
     Check {
         /// Scene file (TOML).
         scene: PathBuf,
@@ -160,6 +160,43 @@ fn prepare_out(dir: &Path, force: bool) -> Result<()> {
     std::fs::write(&probe, b"")
         .with_context(|| format!("output folder {} is not writable", dir.display()))?;
     let _ = std::fs::remove_file(probe);
+    Ok(())
+}
+
+/// `edmd check`: a scene (what it compiles to) or a sweep (its tasks, each validated).
+fn cmd_check(path: &Path) -> Result<(), ExitError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ExitError::Usage(format!("{}: cannot read: {e}", path.display())))?;
+    if granular_edmd::sweep::is_sweep(&text) {
+        let sw = granular_edmd::sweep::Sweep::from_file(path)
+            .map_err(|e| ExitError::Usage(format!("{}: {e}", path.display())))?;
+        println!(
+            "sweep {}: {} tasks ({} scenes × {} × {} replicas), base seed {}; every task's scene is valid",
+            sw.name,
+            sw.len(),
+            sw.scenes.len(),
+            if sw.grid.is_empty() {
+                "no grid".to_string()
+            } else {
+                sw.grid
+                    .iter()
+                    .map(|(k, v)| format!("{} {k}", v.len()))
+                    .collect::<Vec<_>>()
+                    .join(" × ")
+            },
+            sw.replicas,
+            sw.base_seed
+        );
+        return Ok(());
+    }
+    let s = load_scene(path)?;
+    println!(
+        "{}: {} disks, area fraction {:.4}, effects: {}",
+        s.name,
+        s.n(),
+        s.area_fraction(),
+        granular_edmd::run::effect_names(&s).join(", ")
+    );
     Ok(())
 }
 
@@ -224,15 +261,7 @@ fn main() {
             report,
             snapshot_collisions,
         } => cmd_report(&golden, &figures, &report, snapshot_collisions),
-        Cmd::Check { scene } => load_scene(&scene).map(|s| {
-            println!(
-                "{}: {} disks, area fraction {:.4}, effects: {}",
-                s.name,
-                s.n(),
-                s.area_fraction(),
-                granular_edmd::run::effect_names(&s).join(", ")
-            );
-        }),
+        Cmd::Check { scene } => cmd_check(&scene),
     };
     match res {
         Ok(()) => {}
