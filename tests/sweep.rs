@@ -381,3 +381,26 @@ fn a_task_locked_by_a_live_process_is_left_to_it_a_stale_lock_is_taken_over() {
     assert!(task_dir(&root, 1).join("summary.json").exists());
     assert!(!lock.exists());
 }
+
+#[test]
+fn the_n_parameter_scales_counts_box_and_lines_at_fixed_area_fraction() {
+    let text = "version = 1\n[sweep]\nscenes = [\"bath-pair.toml\"]\n[grid]\nn = [130, 520, 1000]\ntemperature_ratio = [2.0]\n";
+    let sw = Sweep::from_toml(text, "n", Path::new("tests/sweeps")).unwrap();
+    let base =
+        granular_edmd::scene::Scene::from_file(Path::new("tests/sweeps/bath-pair.toml")).unwrap();
+    for t in sw.tasks() {
+        let (s, _) = sw.task_scene(&t).unwrap();
+        let n = t.params.iter().find(|p| p.0 == "n").unwrap().1 as usize;
+        assert_eq!(s.n(), n);
+        // Counts in proportion (largest remainder), box and lines by √(n/N₀).
+        let f = (n as f64 / base.n() as f64).sqrt();
+        assert!((s.box_l[0] / base.box_l[0] - f).abs() < 1e-12);
+        assert!((s.lines[1].z / base.lines[1].z - f).abs() < 1e-12);
+        assert!(
+            (s.area_fraction() / base.area_fraction() - 1.0).abs() < 0.02,
+            "{}",
+            s.area_fraction()
+        );
+        assert_eq!(s.lines[0].temperature, 2.0 * s.lines[1].temperature);
+    }
+}
