@@ -66,6 +66,8 @@ pub struct Progress {
     start: Instant,
     last: Instant,
     every: f64,
+    /// Collisions at the first report (a resumed run starts above zero).
+    first: Option<u64>,
 }
 
 impl Progress {
@@ -88,10 +90,16 @@ impl Progress {
             start: Instant::now(),
             last: Instant::now(),
             every,
+            first: None,
         }
     }
 
     pub fn update(&mut self, done: u64) {
+        if self.first.is_none() {
+            // The first call comes 2^16 events into the segment; close enough to its start.
+            self.first = Some(done);
+            self.start = Instant::now();
+        }
         if let Some(b) = &self.bar {
             b.set_position(done);
             return;
@@ -101,10 +109,18 @@ impl Progress {
         }
         self.last = Instant::now();
         let secs = self.start.elapsed().as_secs_f64();
-        let rate = done as f64 / secs.max(1e-9);
-        let left = self.total.saturating_sub(done) as f64 / rate.max(1e-9);
+        let first = self.first.unwrap_or(0);
+        let rate = done.saturating_sub(first) as f64 / secs.max(1e-9);
+        let left = if rate > 0.0 {
+            format!(
+                "about {:.0} s left",
+                self.total.saturating_sub(done) as f64 / rate
+            )
+        } else {
+            "time left not known yet".to_string()
+        };
         tracing::info!(
-            "{}: {done}/{} collisions ({:.1} %), {rate:.3e} collisions/s, about {left:.0} s left",
+            "{}: {done}/{} collisions ({:.1} %), {rate:.3e} collisions/s, {left}",
             self.label,
             self.total,
             100.0 * done as f64 / self.total.max(1) as f64
@@ -321,9 +337,15 @@ fn run_sweep_tasks(a: &RunArgs, path: &Path) -> Result<(), ExitError> {
     for k in chosen {
         let t = &tasks[k];
         let started = Instant::now();
+        let total = sw
+            .task_scene(t)
+            .map(|(s, _)| s.warmup_collisions + s.collisions)
+            .unwrap_or(0);
+        let mut prog = Progress::new(&format!("{} task {k}", sw.name), total, a.log_every, true);
+        let mut cb = |c: u64| prog.update(c);
         let mut ctl = Control {
             interrupt: Some(&flag),
-            progress: None,
+            progress: Some(&mut cb),
         };
         let outcome = run_task(&sw, t, &root, &mut ctl, a.checkpoint_every)
             .map_err(|e| ExitError::Failure(anyhow!(e)))?;
@@ -377,6 +399,9 @@ pub enum SweepCmd {
         /// Wall seconds between checkpoints of each task.
         #[arg(long, default_value_t = 600.0)]
         checkpoint_every: f64,
+        /// Seconds between progress log lines of each task.
+        #[arg(long, default_value_t = 60.0)]
+        log_every: f64,
     },
 }
 
@@ -402,6 +427,7 @@ pub fn cmd_sweep(c: SweepCmd) -> Result<(), ExitError> {
             jobs,
             out,
             checkpoint_every,
+            log_every,
         } => {
             if jobs == 0 {
                 return Err(usage("--jobs: must be at least 1"));
@@ -424,9 +450,21 @@ pub fn cmd_sweep(c: SweepCmd) -> Result<(), ExitError> {
                                 break;
                             }
                             let started = Instant::now();
+                            // Log lines only: several tasks share the terminal.
+                            let total = sw
+                                .task_scene(&tasks[k])
+                                .map(|(s, _)| s.warmup_collisions + s.collisions)
+                                .unwrap_or(0);
+                            let mut prog = Progress::new(
+                                &format!("{} task {k}", sw.name),
+                                total,
+                                log_every,
+                                false,
+                            );
+                            let mut cb = |c: u64| prog.update(c);
                             let mut ctl = Control {
                                 interrupt: Some(&flag),
-                                progress: None,
+                                progress: Some(&mut cb),
                             };
                             match run_task(&sw, &tasks[k], &root, &mut ctl, checkpoint_every) {
                                 Ok(o) => {
