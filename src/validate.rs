@@ -670,7 +670,14 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
                 (m_i u²/2 is 8× larger for the heavy disks), zero total momentum lowers it in small ones (corrected exactly \
                 here); after the correction the smallest box still gives about 1.28. The elastic mixture gives T_L/T_S = 1 and \
                 r = 0.95 passes, so the collision rule with unequal masses is not at fault. Dahl et al. (2002) found the \
-                Enskog ratio poor at larger inelasticity and density in 3D.".into();
+                Enskog ratio poor at larger inelasticity and density in 3D. Measured since (r = 0.9, T_L/T_S against C): the \
+                ratio rises from 1 to a shoulder within about 4 collisions per particle, then keeps rising in every box \
+                (l = 40, 300 replicas: 1.14 at C = 5…8, 1.23 at C = 15, 1.28 at C = 28; l = 160, 16 replicas: 1.18 at C = 4…6, \
+                1.27 at C = 10, 1.52 at C = 30), faster in larger boxes: the drift toward the mass ratio that PHYSICS.md §3.3 \
+                warns of once velocity correlations build up. Averaged over C = 5…10 the ratio agrees with the corrected \
+                Garzó–Dufty value in all three boxes (l = 40: 1.157 ± 0.021 against 1.141; l = 80: 1.222 ± 0.029 against 1.192; \
+                l = 160: 1.209 ± 0.023 against 1.206). The check keeps its window C = 15…40 (chosen before these data); \
+                moving it is a decision to make on purpose, not after seeing which window passes.".into();
         }
     }
     // TC model: fraction of collisions made elastic in an elastic equilibrium gas.
