@@ -10,6 +10,7 @@
 #SBATCH --cpus-per-task=1
 #SBATCH --time=00:30:00
 #SBATCH --output=logs/edmd-paper-%A_%a.log
+# (Slurm does not create the logs/ folder: `mkdir -p logs` before `sbatch`.)
 #SBATCH --signal=INT@60
 # (--signal sends Ctrl-C a minute before the time limit: edmd writes a checkpoint.)
 set -euo pipefail
