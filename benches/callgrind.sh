@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Instructions per event against N, counted by valgrind's callgrind (a count, not a
+# timing: the same for the same binary and inputs whatever else the machine does).
+# Each N is run twice, with C1 and C2 timed collisions after the same warm-up; the
+# difference of the instruction counts over the difference of the event counts is the
+# cost of one event, free of start-up and warm-up. Prints a Markdown table.
+#   benches/callgrind.sh [N ...]        (default 1000 10000 100000; needs valgrind)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+exe=target/release/edmd
+[ -x "$exe" ] || cargo build --release
+ns=("${@:-1000 10000 100000}")
+[ $# -gt 0 ] || ns=(1000 10000 100000)
+tmp=$(mktemp -d)
+run() {
+    valgrind --tool=callgrind --callgrind-out-file="$tmp/$1-$2.out" \
+        "$exe" bench scenes/elastic-mono.toml --n "$1" --collisions "$2" \
+        --json "$tmp/$1-$2.json" >/dev/null 2>"$tmp/$1-$2.err"
+}
+for n in "${ns[@]}"; do
+    run "$n" 200000 &
+    run "$n" 400000
+    wait
+done
+commit=$(git rev-parse HEAD)
+python3 - "$tmp" "$commit" "${ns[@]}" <<'PY'
+import json, math, sys
+tmp, commit, ns = sys.argv[1], sys.argv[2], [int(x) for x in sys.argv[3:]]
+def ir(n, c):
+    for line in open(f"{tmp}/{n}-{c}.out"):
+        if line.startswith("summary:") or line.startswith("totals:"):
+            return int(line.split()[1])
+def ev(n, c):
+    return json.load(open(f"{tmp}/{n}-{c}.json"))["scene"]["events"]
+rows = []
+for n in ns:
+    d_ir = ir(n, 400000) - ir(n, 200000)
+    d_ev = ev(n, 400000) - ev(n, 200000)
+    rows.append((n, d_ir / d_ev, d_ev))
+base = rows[0][1]
+print("| N | instructions per event | against N = %d | log₂ N |" % rows[0][0])
+print("|---|---|---|---|")
+for n, per, d in rows:
+    print(f"| {n} | {per:.0f} | ×{per / base:.3f} | {math.log2(n):.1f} |")
+print()
+print(f"Equal disks, elastic, ν = 0.2; {rows[0][2]} events per difference. Made by "
+      f"`benches/callgrind.sh` at commit `{commit}` (valgrind's callgrind).")
+PY
+rm -rf "$tmp"
