@@ -193,9 +193,7 @@ impl WithEffects for Measure {
             time: None,
         };
         let ns = scene.species.len();
-        let largest = (0..ns)
-            .max_by(|&a, &b| scene.species[a].radius.total_cmp(&scene.species[b].radius))
-            .unwrap_or(0) as u32;
+        let largest = scene.largest_species() as u32;
         let mut obs = BlockObs {
             next: e.now,
             interval: scene.sample_interval,
@@ -251,10 +249,6 @@ impl WithEffects for Measure {
         }
         Ok((out, n as u64))
     }
-}
-
-fn symmetric_case(name: &str) -> bool {
-    name.starts_with("fig2-") || name == "fig3-t1"
 }
 
 /// Averages a periodic profile over the half-box shift (an exact symmetry of the
@@ -364,18 +358,13 @@ pub fn study(
         series.push(make_series("T_L/T_S", &b.ratio, &b, r_ref, &r_src, r_unc));
     }
     // The profile of the largest species: RMS over slices, relative to the mean density.
-    let sym = symmetric_case(&scene.name);
+    let sym = crate::golden::has_half_box_symmetry(&scene.name);
     let prof: Vec<Vec<f64>> = b
         .profile
         .iter()
         .map(|p| if sym { half_shift_mean(p) } else { p.clone() })
         .collect();
-    let largest = scene
-        .species
-        .iter()
-        .max_by(|a, b| a.radius.total_cmp(&b.radius))
-        .map(|s| s.name.clone())
-        .unwrap_or_default();
+    let largest = scene.species[scene.largest_species()].name.clone();
     let flat = elastic_closed.then(|| (vec![1.0 / scene.slices as f64; scene.slices], 0.0));
     let reference: Option<(Vec<f64>, f64)> = golden.and_then(|g| {
         let rows = crate::golden::comparable(&g.case, &g.profiles);
@@ -653,12 +642,7 @@ pub fn tc_study(
                         Some(g) => {
                             let a = crate::golden::comparable(&g.case, &g.profiles);
                             let b = crate::golden::comparable(&g.case, &o.profiles);
-                            let largest = s
-                                .species
-                                .iter()
-                                .max_by(|x, y| x.radius.total_cmp(&y.radius))
-                                .map(|x| x.name.clone())
-                                .unwrap_or_default();
+                            let largest = s.species[s.largest_species()].name.clone();
                             let pairs: Vec<(f64, f64)> = a
                                 .iter()
                                 .zip(&b)
@@ -824,12 +808,7 @@ pub fn slice_study(
     }
     let profs = dispatch(scene, Go { counts, collisions })?;
     let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
-    let largest = scene
-        .species
-        .iter()
-        .max_by(|a, b| a.radius.total_cmp(&b.radius))
-        .map(|s| s.name.clone())
-        .unwrap_or_default();
+    let largest = scene.species[scene.largest_species()].name.clone();
     Ok(profs
         .iter()
         .zip(counts)
@@ -919,12 +898,7 @@ pub fn sampling_study(scene: &Scene, intervals: &[f64], collisions: u64) -> Vec<
             } else {
                 f64::NAN
             };
-            let largest = s
-                .species
-                .iter()
-                .max_by(|a, b| a.radius.total_cmp(&b.radius))
-                .map(|x| x.name.clone())
-                .unwrap_or_default();
+            let largest = s.species[s.largest_species()].name.clone();
             let rel: Vec<f64> = o
                 .profiles
                 .iter()

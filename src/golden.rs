@@ -203,6 +203,12 @@ pub fn compare(
     }
 }
 
+/// Whether a paper case has the exact half-box symmetry `Z → Z + 40` (the two lines
+/// swap): the T2/T1 = 1 cases, `fig2-*` and `fig3-t1`.
+pub fn has_half_box_symmetry(case: &str) -> bool {
+    case.starts_with("fig2-") || case == "fig3-t1"
+}
+
 /// The profiles a regression compares. For the T2/T1 = 1 cases (`fig2-*`, `fig3-t1`) the
 /// profile is averaged over the half-box shift `Z → Z + 40`, an exact symmetry there (the
 /// two lines swap): large disks avoid the lines and cross between the two equivalent
@@ -212,7 +218,7 @@ pub fn compare(
 /// 13.7 against a 3e6 run); at r = 0.90 a 3e6 run reached |z| = 7.55 at a peak. The
 /// paper's mirror-symmetry claim is tested on the raw golden profiles.
 pub fn comparable(case: &str, rows: &[ProfileRow]) -> Vec<ProfileRow> {
-    let symmetric = case.starts_with("fig2-") || case == "fig3-t1";
+    let symmetric = has_half_box_symmetry(case);
     let n = rows.len() / 2;
     if !symmetric || !n.is_multiple_of(2) {
         return rows.to_vec();

@@ -486,6 +486,13 @@ impl Scene {
             / (self.box_l[0] * self.box_l[1])
     }
 
+    /// Index of the species with the largest radius (the last of equal ones).
+    pub fn largest_species(&self) -> usize {
+        (0..self.species.len())
+            .max_by(|&a, &b| self.species[a].radius.total_cmp(&self.species[b].radius))
+            .unwrap_or(0)
+    }
+
     /// Largest radius.
     pub fn max_radius(&self) -> f64 {
         self.species.iter().map(|s| s.radius).fold(0.0, f64::max)

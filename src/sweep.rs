@@ -112,13 +112,6 @@ pub fn derive_seed(base: u64, k: usize) -> u64 {
     r.next_u64()
 }
 
-fn err(field: impl Into<String>, reason: impl Into<String>) -> SceneError {
-    SceneError::Field {
-        field: field.into(),
-        reason: reason.into(),
-    }
-}
-
 /// Whether a TOML text is a sweep file (has a `[sweep]` table).
 pub fn is_sweep(text: &str) -> bool {
     text.parse::<toml::Table>()
@@ -150,7 +143,7 @@ impl Sweep {
         let raw: RawSweepFile =
             toml::from_str(text).map_err(|e| crate::scene::toml_error(text, &e))?;
         if raw.version != 1 {
-            return Err(err(
+            return Err(SceneError::field(
                 "version",
                 format!(
                     "this build reads sweep version 1, the file says {}",
@@ -159,11 +152,14 @@ impl Sweep {
             ));
         }
         if raw.sweep.scenes.is_empty() {
-            return Err(err("sweep.scenes", "name at least one scene file"));
+            return Err(SceneError::field(
+                "sweep.scenes",
+                "name at least one scene file",
+            ));
         }
         let replicas = raw.sweep.replicas.unwrap_or(1);
         if replicas == 0 {
-            return Err(err("sweep.replicas", "must be at least 1"));
+            return Err(SceneError::field("sweep.replicas", "must be at least 1"));
         }
         let g = raw.grid.unwrap_or_default();
         let mut grid = Vec::new();
@@ -177,7 +173,7 @@ impl Sweep {
         ] {
             if let Some(v) = vals {
                 if v.is_empty() {
-                    return Err(err(
+                    return Err(SceneError::field(
                         format!("grid.{name}"),
                         "an empty list would make no tasks; remove the key instead",
                     ));
@@ -185,14 +181,17 @@ impl Sweep {
                 for (k, x) in v.iter().enumerate() {
                     let f = format!("grid.{name}[{k}]");
                     if !x.is_finite() {
-                        return Err(err(f, format!("must be finite, got {x}")));
+                        return Err(SceneError::field(f, format!("must be finite, got {x}")));
                     }
                     let integral = matches!(name, "n" | "collisions" | "warmup");
                     if integral && (x.fract() != 0.0 || *x < 0.0 || *x > 1e15) {
-                        return Err(err(f, format!("must be a whole number ≥ 0, got {x}")));
+                        return Err(SceneError::field(
+                            f,
+                            format!("must be a whole number ≥ 0, got {x}"),
+                        ));
                     }
                     if name == "n" && *x < 1.0 {
-                        return Err(err(f, "must be at least 1"));
+                        return Err(SceneError::field(f, "must be at least 1"));
                     }
                 }
                 grid.push((name.to_string(), v));
@@ -203,13 +202,13 @@ impl Sweep {
         for (k, s) in raw.sweep.scenes.iter().enumerate() {
             let p = base.join(s);
             let t = std::fs::read_to_string(&p).map_err(|e| {
-                err(
+                SceneError::field(
                     format!("sweep.scenes[{k}]"),
                     format!("cannot read {}: {e}", p.display()),
                 )
             })?;
             Scene::from_toml(&t, "scene").map_err(|e| {
-                err(
+                SceneError::field(
                     format!("sweep.scenes[{k}]"),
                     format!("{}: {e}", p.display()),
                 )
@@ -296,9 +295,9 @@ impl Sweep {
             .scene_names
             .iter()
             .position(|s| *s == t.scene)
-            .ok_or_else(|| err("sweep.scenes", format!("no scene `{}`", t.scene)))?;
+            .ok_or_else(|| SceneError::field("sweep.scenes", format!("no scene `{}`", t.scene)))?;
         let wrap = |e: SceneError| {
-            err(
+            SceneError::field(
                 format!("task {}", t.task),
                 format!("{} with {}: {e}", t.scene, params_text(&t.params)),
             )
@@ -386,22 +385,27 @@ fn apply(text: &str, params: &[(String, f64)]) -> Result<String, SceneError> {
                     .and_then(|l| l.as_array_mut())
                     .filter(|l| l.len() >= 2)
                     .ok_or_else(|| {
-                        err(
+                        SceneError::field(
                             "grid.temperature_ratio",
                             "needs a scene with at least two bath lines (T2 is the first, T1 the second)",
                         )
                     })?;
                 let t1 = lines[1]
                     .get("temperature")
-                    .and_then(|x| x.as_float().or(x.as_integer().map(|i| i as f64)))
-                    .ok_or_else(|| err("baths.line[1].temperature", "missing"))?;
+                    .and_then(num)
+                    .ok_or_else(|| SceneError::field("baths.line[1].temperature", "missing"))?;
                 lines[0]
                     .as_table_mut()
                     .expect("a line is a table")
                     .insert("temperature".into(), (v * t1).into());
             }
             "n" => scale_n(&mut t, *v as u64)?,
-            other => return Err(err(format!("grid.{other}"), "unknown parameter")),
+            other => {
+                return Err(SceneError::field(
+                    format!("grid.{other}"),
+                    "unknown parameter",
+                ));
+            }
         }
     }
     Ok(toml::to_string(&t).expect("a TOML table serialises"))
@@ -418,14 +422,14 @@ fn scale_n(t: &mut toml::Table, n: u64) -> Result<(), SceneError> {
     let species = t
         .get_mut("species")
         .and_then(|s| s.as_array_mut())
-        .ok_or_else(|| err("species", "missing"))?;
+        .ok_or_else(|| SceneError::field("species", "missing"))?;
     let counts: Vec<f64> = species
         .iter()
         .map(|s| s.get("count").and_then(num).unwrap_or(0.0))
         .collect();
     let n0: f64 = counts.iter().sum();
     if n < counts.len() as u64 {
-        return Err(err(
+        return Err(SceneError::field(
             "grid.n",
             format!("{n} disks cannot hold {} species", counts.len()),
         ));
