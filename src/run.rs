@@ -432,6 +432,29 @@ fn go<P: PairRule, B: Baths>(
     }
     let start = Instant::now();
     let mut last_ck = Instant::now();
+    // Writes a checkpoint if the run keeps them (no-op otherwise).
+    let save = |eng: &Engine<P, B>,
+                prof: &Profiles,
+                xyz: Option<&mut XyzFrames>,
+                phase: u64,
+                why: &str|
+     -> Result<(), RunError> {
+        match &ck.write {
+            Some(path) => write_checkpoint(
+                path,
+                scene,
+                &ck.scene_text,
+                eng,
+                prof,
+                xyz,
+                phase,
+                e0,
+                wall_before + start.elapsed().as_secs_f64(),
+                why,
+            ),
+            None => Ok(()),
+        }
+    };
     let chunked = ck.write.is_some();
     let mut reason;
     loop {
@@ -469,49 +492,23 @@ fn go<P: PairRule, B: Baths>(
         if reason != StopReason::Collisions {
             break;
         }
-        if let Some(path) = &ck.write
+        if ck.write.is_some()
             && eng.sys.tally.collisions < target
             && last_ck.elapsed().as_secs_f64() >= ck.every_seconds
         {
-            let wall = wall_before + start.elapsed().as_secs_f64();
-            write_checkpoint(
-                path,
-                scene,
-                &ck.scene_text,
-                &eng,
-                &prof,
-                xyz.as_mut(),
-                phase,
-                e0,
-                wall,
-                "interval",
-            )?;
+            save(&eng, &prof, xyz.as_mut(), phase, "interval")?;
             last_ck = Instant::now();
         }
         if phase == PHASE_PRODUCTION && eng.sys.tally.collisions >= total {
             break;
         }
     }
-    if let Some(path) = &ck.write {
-        let wall = wall_before + start.elapsed().as_secs_f64();
-        let why = if reason == StopReason::Interrupted {
-            "interrupt"
-        } else {
-            "end"
-        };
-        write_checkpoint(
-            path,
-            scene,
-            &ck.scene_text,
-            &eng,
-            &prof,
-            xyz.as_mut(),
-            phase,
-            e0,
-            wall,
-            why,
-        )?;
-    }
+    let why = if reason == StopReason::Interrupted {
+        "interrupt"
+    } else {
+        "end"
+    };
+    save(&eng, &prof, xyz.as_mut(), phase, why)?;
     if let Some(x) = xyz.as_mut() {
         x.finish().map_err(RunError::Output)?;
     }

@@ -276,7 +276,12 @@ fn main() {
     }
 }
 
-fn parallel<T: Send>(items: &[String], jobs: usize, f: impl Fn(usize, &str) -> T + Sync) -> Vec<T> {
+/// Runs `f` on every item, `jobs` at a time on scoped threads; results in item order.
+fn parallel<I: Sync, T: Send>(
+    items: &[I],
+    jobs: usize,
+    f: impl Fn(usize, &I) -> T + Sync,
+) -> Vec<T> {
     let next = std::sync::atomic::AtomicUsize::new(0);
     let results = std::sync::Mutex::new(Vec::new());
     std::thread::scope(|s| {

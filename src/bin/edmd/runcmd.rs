@@ -337,11 +337,12 @@ fn run_sweep_tasks(a: &RunArgs, path: &Path) -> Result<(), ExitError> {
     for k in chosen {
         let t = &tasks[k];
         let started = Instant::now();
-        let total = sw
-            .task_scene(t)
-            .map(|(s, _)| s.warmup_collisions + s.collisions)
-            .unwrap_or(0);
-        let mut prog = Progress::new(&format!("{} task {k}", sw.name), total, a.log_every, true);
+        let mut prog = Progress::new(
+            &format!("{} task {k}", sw.name),
+            task_total(&sw, t),
+            a.log_every,
+            true,
+        );
         let mut cb = |c: u64| prog.update(c);
         let mut ctl = Control {
             interrupt: Some(&flag),
@@ -357,6 +358,13 @@ fn run_sweep_tasks(a: &RunArgs, path: &Path) -> Result<(), ExitError> {
         }
     }
     Ok(())
+}
+
+/// Collisions a task will run (warm-up and production), for its progress display.
+fn task_total(sw: &Sweep, t: &granular_edmd::sweep::Task) -> u64 {
+    sw.task_scene(t)
+        .map(|(s, _)| s.warmup_collisions + s.collisions)
+        .unwrap_or(0)
 }
 
 fn report_task(sw: &Sweep, k: usize, outcome: TaskOutcome, started: Instant) {
@@ -438,51 +446,38 @@ pub fn cmd_sweep(c: SweepCmd) -> Result<(), ExitError> {
                 .map_err(|e| usage(format!("{}: {e}", root.display())))?;
             let tasks = sw.tasks();
             let flag = interrupt_flag();
-            let next = std::sync::atomic::AtomicUsize::new(0);
-            let failures = std::sync::Mutex::new(Vec::new());
-            let interrupted = AtomicBool::new(false);
-            std::thread::scope(|s| {
-                for _ in 0..jobs.min(tasks.len()) {
-                    s.spawn(|| {
-                        loop {
-                            let k = next.fetch_add(1, Ordering::Relaxed);
-                            if k >= tasks.len() || flag.load(Ordering::Relaxed) {
-                                break;
-                            }
-                            let started = Instant::now();
-                            // Log lines only: several tasks share the terminal.
-                            let total = sw
-                                .task_scene(&tasks[k])
-                                .map(|(s, _)| s.warmup_collisions + s.collisions)
-                                .unwrap_or(0);
-                            let mut prog = Progress::new(
-                                &format!("{} task {k}", sw.name),
-                                total,
-                                log_every,
-                                false,
-                            );
-                            let mut cb = |c: u64| prog.update(c);
-                            let mut ctl = Control {
-                                interrupt: Some(&flag),
-                                progress: Some(&mut cb),
-                            };
-                            match run_task(&sw, &tasks[k], &root, &mut ctl, checkpoint_every) {
-                                Ok(o) => {
-                                    if o == TaskOutcome::Interrupted {
-                                        interrupted.store(true, Ordering::Relaxed);
-                                    }
-                                    report_task(&sw, k, o, started);
-                                }
-                                Err(e) => {
-                                    tracing::error!("{e}");
-                                    failures.lock().expect("no poisoned lock").push(e);
-                                }
-                            }
-                        }
-                    });
+            let results = crate::parallel(&tasks, jobs, |k, t| {
+                if flag.load(Ordering::Relaxed) {
+                    return None;
                 }
+                let started = Instant::now();
+                // Log lines only: several tasks share the terminal.
+                let mut prog = Progress::new(
+                    &format!("{} task {k}", sw.name),
+                    task_total(&sw, t),
+                    log_every,
+                    false,
+                );
+                let mut cb = |c: u64| prog.update(c);
+                let mut ctl = Control {
+                    interrupt: Some(&flag),
+                    progress: Some(&mut cb),
+                };
+                let r = run_task(&sw, t, &root, &mut ctl, checkpoint_every);
+                match &r {
+                    Ok(o) => report_task(&sw, k, *o, started),
+                    Err(e) => tracing::error!("{e}"),
+                }
+                Some(r)
             });
-            let failures = failures.into_inner().expect("no poisoned lock");
+            let interrupted = results
+                .iter()
+                .any(|r| matches!(r, None | Some(Ok(TaskOutcome::Interrupted))));
+            let failures: Vec<_> = results
+                .into_iter()
+                .flatten()
+                .filter_map(Result::err)
+                .collect();
             if !failures.is_empty() {
                 return Err(ExitError::Failure(anyhow!(
                     "{} of {} tasks failed (first: {})",
@@ -491,7 +486,7 @@ pub fn cmd_sweep(c: SweepCmd) -> Result<(), ExitError> {
                     failures[0]
                 )));
             }
-            if interrupted.load(Ordering::Relaxed) || flag.load(Ordering::Relaxed) {
+            if interrupted || flag.load(Ordering::Relaxed) {
                 return Err(ExitError::Failure(anyhow!(
                     "interrupted; run the same command again to resume"
                 )));
