@@ -347,30 +347,11 @@ impl XyzFrames {
         })
     }
 
-    /// A frame writer that writes nothing (to read past a saved section).
-    pub fn placeholder() -> Self {
-        XyzFrames {
-            next: f64::INFINITY,
-            interval: 1.0,
-            offset: 0.0,
-            names: vec![],
-            l: [1.0, 1.0],
-            info: String::new(),
-            path: Default::default(),
-            partial: Default::default(),
-            file: None,
-            bytes: 0,
-            frames: 0,
-            error: None,
-        }
-    }
-
     /// Reads past a saved section without touching any file.
     ///
     /// # Errors
     /// If the section is malformed.
-    pub fn skip(
-        &mut self,
+    pub fn skip_saved(
         r: &mut crate::checkpoint::Reader,
     ) -> Result<(), crate::checkpoint::CheckpointError> {
         r.tag(b"XYZ1")?;
@@ -446,7 +427,7 @@ impl Observer for XyzFrames {
     fn sample(&mut self, p: &[Particle], t: f64) {
         use std::io::Write;
         self.next = t + self.interval;
-        if self.error.is_some() || self.names.is_empty() {
+        if self.error.is_some() {
             return;
         }
         if self.file.is_none() {

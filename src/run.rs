@@ -411,8 +411,7 @@ fn go<P: PairRule, B: Baths>(
                 (true, Some(x)) => x.load(&mut r).map_err(bad)?,
                 (true, None) => {
                     // Frames were written before; this segment writes none.
-                    let mut skip = XyzFrames::placeholder();
-                    skip.skip(&mut r).map_err(bad)?;
+                    XyzFrames::skip_saved(&mut r).map_err(bad)?;
                 }
                 (false, _) => {}
             }

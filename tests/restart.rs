@@ -2,6 +2,8 @@
 //! (issue 7). Exact comparisons: every particle's position, velocity and time, the
 //! energy budget's compensated sums, the profiles and their block errors.
 
+mod common;
+
 use granular_edmd::checkpoint::read_file;
 use granular_edmd::engine::{Control, StopReason};
 use granular_edmd::run::{Checkpointing, RunOptions, RunOutput, run_scene, run_scene_checkpointed};
@@ -50,22 +52,7 @@ fn scene() -> Scene {
 }
 
 fn physics_of(o: &RunOutput) -> serde_json::Value {
-    let mut v = serde_json::to_value(&o.summary).unwrap();
-    let m = v.as_object_mut().unwrap();
-    // Timing, and the two counts that depend on how predictions were scheduled (a
-    // restart predicts afresh, so it has no stale events pending): not physics.
-    for k in [
-        "wall_seconds",
-        "collisions_per_second",
-        "events_per_second",
-        "events",
-    ] {
-        m.remove(k);
-    }
-    let ec = m.get_mut("event_counts").unwrap().as_object_mut().unwrap();
-    ec.remove("events");
-    ec.remove("stale");
-    v
+    common::physics_only(serde_json::to_value(&o.summary).unwrap())
 }
 
 fn assert_identical(a: &RunOutput, b: &RunOutput) {

@@ -2,6 +2,8 @@
 //! tasks are distributed (threads, shards, a Slurm array, GNU parallel), finished tasks
 //! are skipped, interrupted ones resume bit-identically, and merge/plot read the result.
 
+mod common;
+
 use granular_edmd::engine::Control;
 use granular_edmd::sweep::{Sweep, TaskOutcome, derive_seed, run_task, task_dir};
 use std::path::{Path, PathBuf};
@@ -40,20 +42,9 @@ fn tmp(name: &str) -> PathBuf {
 /// What must agree between two runs of the same task: the profiles and species tables
 /// byte for byte, and the summary without timing and scheduling counts.
 fn fingerprint(dir: &Path) -> (String, String, serde_json::Value) {
-    let mut s: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
-    let m = s.as_object_mut().unwrap();
-    for k in [
-        "wall_seconds",
-        "collisions_per_second",
-        "events_per_second",
-        "events",
-    ] {
-        m.remove(k);
-    }
-    let ec = m.get_mut("event_counts").unwrap().as_object_mut().unwrap();
-    ec.remove("events");
-    ec.remove("stale");
+    let s = common::physics_only(
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap(),
+    );
     (
         std::fs::read_to_string(dir.join("profiles.csv")).unwrap(),
         std::fs::read_to_string(dir.join("species.csv")).unwrap(),
