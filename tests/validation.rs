@@ -40,9 +40,11 @@ fn haff_check_catches_restitution_applied_twice() {
     assert!(bad.measured / good.measured > 1.7);
 }
 
-/// The accuracy study (issue 6) on the monodisperse elastic gas: estimates against
-/// theory within their SE, the SE falling with run length, and the cost table following
-/// from the longest run by 1/SE². False-alarm rate: the two z-tests at 4.5 SE plus the
+/// The accuracy study (issue 6) on the monodisperse elastic gas (`scenes/elastic-mono.toml`,
+/// its fixed seed 1; 10⁶ collisions in 64 blocks): estimates against theory within
+/// their SE, the SE falling with run length, and the cost table following from the
+/// longest run by 1/SE². Tolerance: √((4.5·SE)² + δ_th²) with δ_th Henderson's accuracy
+/// (PHYSICS.md §5.1), SE from blocking. False-alarm rate: the two z-tests at 4.5 SE plus the
 /// theory's accuracy, 7e-6 each; the SE comparison (SE at 64 blocks below SE at 8) fails
 /// only if the 8-block estimate is low by more than a factor √8/1.0 ≈ 2.8, < 1e-4.
 #[test]
