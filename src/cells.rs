@@ -1,6 +1,9 @@
 //! Linked cells: a grid of at least 4×4 cells no smaller than the largest contact
 //! distance, each a fixed-capacity array of particle indices (swap-remove).
 
+/// Slots copied per cell by [`Cells::gather`] in one fixed-size step.
+pub const GATHER: usize = 8;
+
 /// The cell grid.
 #[derive(Clone, Debug)]
 pub struct Cells {
@@ -60,7 +63,7 @@ impl Cells {
             w,
             l,
             cap,
-            members: vec![u32::MAX; ncell * cap],
+            members: vec![u32::MAX; ncell * cap + GATHER],
             count: vec![0; ncell],
             cell: vec![u32::MAX; n],
         }
@@ -119,7 +122,7 @@ impl Cells {
     fn grow(&mut self) {
         let ncell = self.count.len();
         let cap2 = self.cap * 2;
-        let mut m = vec![u32::MAX; ncell * cap2];
+        let mut m = vec![u32::MAX; ncell * cap2 + GATHER];
         for c in 0..ncell {
             let k = self.count[c] as usize;
             m[c * cap2..c * cap2 + k]
@@ -127,6 +130,29 @@ impl Cells {
         }
         self.members = m;
         self.cap = cap2;
+    }
+
+    /// Appends the members of the cells `cs`, in order, to `out`. Each cell is copied as
+    /// a fixed block of [`GATHER`] slots (the tail past the cell's count is overwritten by
+    /// the next cell), so the copy has no loop whose length the branch predictor would
+    /// have to guess; only a cell fuller than that takes a second step.
+    #[inline(always)]
+    pub fn gather(&self, cs: &[usize], out: &mut Vec<u32>) {
+        let mut len = out.len();
+        let need = len + cs.len() * self.cap + GATHER;
+        if out.len() < need {
+            out.resize(need, 0);
+        }
+        for &c in cs {
+            let k = self.count[c] as usize;
+            let base = c * self.cap;
+            out[len..len + GATHER].copy_from_slice(&self.members[base..base + GATHER]);
+            if k > GATHER {
+                out[len + GATHER..len + k].copy_from_slice(&self.members[base + GATHER..base + k]);
+            }
+            len += k;
+        }
+        out.truncate(len);
     }
 
     /// Members of cell `c`.

@@ -182,6 +182,10 @@ pub struct Engine<P, B> {
     pub rebase_every: u64,
     since_rebase: u64,
     since_collision: u64,
+    /// Scratch: the particles of the cells being scanned.
+    ids: Vec<u32>,
+    /// Scratch: their pair coefficients.
+    pre: Vec<crate::system::PairPre>,
 }
 
 impl<P: PairRule, B: Baths> Engine<P, B> {
@@ -204,6 +208,8 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             rebase_every: 200 * n.max(64) as u64,
             since_rebase: 0,
             since_collision: 0,
+            ids: Vec::new(),
+            pre: Vec::new(),
         };
         for i in 0..n {
             let c = e.cells.cell_of(e.sys.p[i].x);
@@ -330,22 +336,21 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
 
     /// Scans the cells `cs` for the earliest collision of `i`, starting from `best`.
     #[inline(always)]
-    fn scan(&self, i: usize, cells: &[usize], best: &mut (f64, u32)) {
+    fn scan(&mut self, i: usize, cells: &[usize], best: &mut (f64, u32)) {
         if !P::COLLIDES {
             return;
         }
-        for &c in cells {
-            for &j in self.cells.members(c) {
-                let j = j as usize;
-                if j == i {
-                    continue;
-                }
-                let t = self.sys.pair_time(i, j, self.now, best.0);
-                if t < best.0 {
-                    *best = (t, j as u32);
-                }
-            }
-        }
+        let Engine {
+            sys,
+            cells: grid,
+            ids,
+            pre,
+            now,
+            ..
+        } = self;
+        ids.clear();
+        grid.gather(cells, ids);
+        sys.scan_pairs(i, ids, *now, best, pre);
     }
 
     #[inline(always)]

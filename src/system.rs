@@ -172,6 +172,78 @@ impl<P: PairRule, B: Baths> System<P, B> {
         pair_time_core(dx, dy, dv[0], dv[1], sigma, tref, bound)
     }
 
+    /// The earliest collision of `i` with any particle listed in `ids` (itself skipped),
+    /// if earlier than `best.0`; `best` becomes `(time, partner)`. Same times, bit for bit,
+    /// and the same winner (first found on ties) as calling [`System::pair_time`] on each
+    /// listed particle in order.
+    ///
+    /// Two passes, because the branches of a pair test are unpredictable: the first
+    /// computes the pair's coefficients without branching and keeps only the pairs that
+    /// approach (`b < 0`) and whose paths meet (`D = b² − a c` not below `−1e-12 (b² + a r²)`,
+    /// far outside its rounding error, so no pair the exact rule would accept is
+    /// dropped); the second runs the exact rule on the few that remain. The coefficients
+    /// are taken with `i` first, not in index order: swapping the pair negates the
+    /// separation and the relative velocity exactly, and every quantity the rule uses is
+    /// even in them, so the bits do not change.
+    #[inline(always)]
+    pub fn scan_pairs(
+        &self,
+        i: usize,
+        ids: &[u32],
+        now: f64,
+        best: &mut (f64, u32),
+        pre: &mut Vec<PairPre>,
+    ) {
+        let pi = self.p[i];
+        let (lx, ly) = (self.l[0], self.l[1]);
+        if pre.len() < ids.len() + 1 {
+            pre.resize(ids.len() + 1, PairPre::default());
+        }
+        let bound0 = best.0;
+        let mut k = 0usize;
+        for &j in ids {
+            let q = &self.p[j as usize];
+            let tref = pi.t.max(q.t);
+            let di = tref - pi.t;
+            let dj = tref - q.t;
+            let mut dx = (pi.x[0] + pi.v[0] * di) - (q.x[0] + q.v[0] * dj);
+            let mut dy = (pi.x[1] + pi.v[1] * di) - (q.x[1] + q.v[1] * dj);
+            let dvx = pi.v[0] - q.v[0];
+            let dvy = pi.v[1] - q.v[1];
+            let dn = now - tref;
+            dx += lx * kinematics::image_shift(dx + dvx * dn, lx);
+            dy += ly * kinematics::image_shift(dy + dvy * dn, ly);
+            let sigma = pi.radius + q.radius;
+            let b = dx * dvx + dy * dvy;
+            let r2 = dx * dx + dy * dy;
+            let a = dvx * dvx + dvy * dvy;
+            let c = r2 - sigma * sigma;
+            let d = b * b - a * c;
+            // The bound of the exact rule with the bound at entry (only ever lowered).
+            let reach = c * (1.0 - 1e-12) <= (bound0 - tref) * (-2.0 * b);
+            let keep = (j as usize != i)
+                & (b < 0.0)
+                & (d >= -1e-12 * (b * b + a * r2))
+                & reach;
+            pre[k] = PairPre {
+                dx,
+                dy,
+                dvx,
+                dvy,
+                sigma,
+                tref,
+                j,
+            };
+            k += keep as usize;
+        }
+        for s in &pre[..k] {
+            let t = pair_time_core(s.dx, s.dy, s.dvx, s.dvy, s.sigma, s.tref, best.0);
+            if t < best.0 {
+                *best = (t, s.j);
+            }
+        }
+    }
+
     /// Collision time through an explicit image shift `(kx, ky)` (in box lengths);
     /// used by the reference engine to look through neighbouring images.
     pub fn pair_time_image(&self, i: usize, j: usize, k: [f64; 2]) -> f64 {
@@ -366,6 +438,18 @@ pub fn wrap(x: f64, l: f64) -> f64 {
     } else {
         x
     }
+}
+
+/// A pair's coefficients as the first pass of [`System::scan_pairs`] computed them.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PairPre {
+    dx: f64,
+    dy: f64,
+    dvx: f64,
+    dvy: f64,
+    sigma: f64,
+    tref: f64,
+    j: u32,
 }
 
 /// Stable pair-time rule on a separation `(dx, dy)`, relative velocity `(dvx, dvy)`,
