@@ -14,6 +14,8 @@ pub struct Cells {
     /// Box sides.
     pub l: [f64; 2],
     cap: usize,
+    /// `⌈2⁶⁴ / nc[0]⌉`, for [`Cells::split`].
+    inv_nx: u64,
     members: Vec<u32>,
     count: Vec<u32>,
     /// Cell of each particle.
@@ -63,6 +65,7 @@ impl Cells {
             w,
             l,
             cap,
+            inv_nx: (u64::MAX / nc[0] as u64) + 1,
             members: vec![u32::MAX; ncell * cap + GATHER],
             count: vec![0; ncell],
             cell: vec![u32::MAX; n],
@@ -162,12 +165,41 @@ impl Cells {
         &self.members[c * self.cap..c * self.cap + k]
     }
 
+    /// Column and row of cell `c`. The row is `c / nc[0]`, computed as the high word of
+    /// `c · ⌈2⁶⁴/nc[0]⌉` (exact for `c < 2³²`: the error `c·e/2⁶⁴` with `e < nc[0]` stays
+    /// below `1/nc[0]`): a multiplication instead of a division on every prediction.
+    #[inline(always)]
+    pub fn split(&self, c: usize) -> (usize, usize) {
+        debug_assert!(c < (1 << 32));
+        let cy = ((c as u128 * self.inv_nx as u128) >> 64) as usize;
+        (c - cy * self.nc[0], cy)
+    }
+
+    /// The row of three cells that a particle crossing into `to` along `axis` in
+    /// direction `dir` (±1) has newly in its 3×3 neighbourhood.
+    #[inline(always)]
+    pub fn new_row(&self, to: usize, axis: u8, dir: i8) -> [usize; 3] {
+        let d = dir as isize;
+        if axis == 0 {
+            [
+                self.neighbour(to, d, -1),
+                self.neighbour(to, d, 0),
+                self.neighbour(to, d, 1),
+            ]
+        } else {
+            [
+                self.neighbour(to, -1, d),
+                self.neighbour(to, 0, d),
+                self.neighbour(to, 1, d),
+            ]
+        }
+    }
+
     /// Cell at column `cx + dx`, row `cy + dy` (periodic), for `dx, dy ∈ {−1, 0, 1}`.
     #[inline(always)]
     pub fn neighbour(&self, c: usize, dx: isize, dy: isize) -> usize {
         let nx = self.nc[0];
-        let cy = c / nx;
-        let cx = c - cy * nx;
+        let (cx, cy) = self.split(c);
         let x = wrap_step(cx, dx, nx);
         let y = wrap_step(cy, dy, self.nc[1]);
         y * nx + x
@@ -178,8 +210,7 @@ impl Cells {
     #[inline(always)]
     pub fn nine(&self, c: usize) -> [usize; 9] {
         let nx = self.nc[0];
-        let cy = c / nx;
-        let cx = c - cy * nx;
+        let (cx, cy) = self.split(c);
         let xs = [wrap_step(cx, -1, nx), cx, wrap_step(cx, 1, nx)];
         let ny = self.nc[1];
         let ys = [
@@ -235,5 +266,32 @@ fn wrap_step(k: usize, d: isize, n: usize) -> usize {
             }
         }
         _ => k,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_is_exact_division() {
+        for nx in [4usize, 5, 7, 40, 64, 1000, 1731, 1732, 65535] {
+            let cells = Cells::new([nx as f64 + 0.5, 8.0], 1.0, 0.5, 1, usize::MAX);
+            assert_eq!(cells.nc[0], nx);
+            let check = |c: usize| {
+                let (cx, cy) = cells.split(c);
+                assert_eq!((cx, cy), (c % nx, c / nx), "nx = {nx}, c = {c}");
+            };
+            for c in 0..200_000 {
+                check(c);
+            }
+            for k in 1..2000usize {
+                let c = (k * 2_147_483) % (1usize << 32);
+                check(c);
+                check((k * nx).min((1 << 32) - 1));
+                check((k * nx - 1).min((1 << 32) - 1));
+            }
+            check((1 << 32) - 1);
+        }
     }
 }

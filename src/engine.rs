@@ -418,7 +418,8 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
     /// returns when.
     fn predict_cross(&mut self, i: usize) -> f64 {
         let c = self.cells.cell[i] as usize;
-        let cxy = [c % self.cells.nc[0], c / self.cells.nc[0]];
+        let (cx, cy) = self.cells.split(c);
+        let cxy = [cx, cy];
         let pos = self.sys.position_at(i, self.now);
         let v = self.sys.p[i].v;
         let mut best = (f64::INFINITY, 0u8, 0i8);
@@ -537,20 +538,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
                 };
                 if cand_valid || s.cand_j == u32::MAX {
                     // Only the newly entered row of three cells is new.
-                    let d = s.cross_dir as isize;
-                    let row: [usize; 3] = if s.cross_axis == 0 {
-                        [
-                            self.cells.neighbour(to, d, -1),
-                            self.cells.neighbour(to, d, 0),
-                            self.cells.neighbour(to, d, 1),
-                        ]
-                    } else {
-                        [
-                            self.cells.neighbour(to, -1, d),
-                            self.cells.neighbour(to, 0, d),
-                            self.cells.neighbour(to, 1, d),
-                        ]
-                    };
+                    let row = self.cells.new_row(to, s.cross_axis, s.cross_dir);
                     self.scan(i, &row, &mut best);
                 } else {
                     let cs = self.nine(to);
