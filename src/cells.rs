@@ -135,17 +135,18 @@ impl Cells {
         self.cap = cap2;
     }
 
-    /// Appends the members of the cells `cs`, in order, to `out`. Each cell is copied as
-    /// a fixed block of [`GATHER`] slots (the tail past the cell's count is overwritten by
-    /// the next cell), so the copy has no loop whose length the branch predictor would
-    /// have to guess; only a cell fuller than that takes a second step.
+    /// Writes the members of the cells `cs`, in order, to the front of `out` and returns
+    /// how many there are. Each cell is copied as a fixed block of [`GATHER`] slots (the
+    /// tail past the cell's count is overwritten by the next cell), so the copy has no
+    /// loop whose length the branch predictor would have to guess; only a cell fuller
+    /// than that takes a second step. `out` is grown when too short, never shrunk.
     #[inline(always)]
-    pub fn gather(&self, cs: &[usize], out: &mut Vec<u32>) {
-        let mut len = out.len();
-        let need = len + cs.len() * self.cap + GATHER;
+    pub fn gather(&self, cs: &[usize], out: &mut Vec<u32>) -> usize {
+        let need = cs.len() * self.cap + GATHER;
         if out.len() < need {
             out.resize(need, 0);
         }
+        let mut len = 0;
         for &c in cs {
             let k = self.count[c] as usize;
             let base = c * self.cap;
@@ -155,7 +156,7 @@ impl Cells {
             }
             len += k;
         }
-        out.truncate(len);
+        len
     }
 
     /// Members of cell `c`.

@@ -348,9 +348,8 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             now,
             ..
         } = self;
-        ids.clear();
-        grid.gather(cells, ids);
-        sys.scan_pairs(i, ids, *now, best, pre);
+        let k = grid.gather(cells, ids);
+        sys.scan_pairs(i, &ids[..k], *now, best, pre);
     }
 
     #[inline(always)]
