@@ -13,6 +13,7 @@ pub mod cells;
 pub mod checkpoint;
 pub mod engine;
 pub mod error;
+pub mod flow;
 pub mod golden;
 pub mod init;
 pub mod kinematics;

@@ -30,7 +30,12 @@ pub fn validation_plots(raw: &Raw, dir: &Path) -> Res<Vec<(String, String)>> {
     if !raw.gamma.is_empty() {
         let f = "temperature-ratio.svg";
         gamma(&raw.gamma, &dir.join(f))?;
-        out.push((f.into(), "T_L/T_S of the paper's mixture in the homogeneous cooling state: measured (points, ±2 SE) and Garzó–Dufty (line)".into()));
+        out.push((f.into(), "T_L/T_S of the paper's mixture in the homogeneous cooling state (74 S + 8 L, l = 40, C = 15…40), relative to the flow: measured (points, ±2 SE) and Garzó–Dufty (line)".into()));
+    }
+    if !raw.gamma_curve.is_empty() {
+        let f = "temperature-ratio-vs-c.svg";
+        gamma_curve(&raw.gamma_curve, &dir.join(f))?;
+        out.push((f.into(), "T_L/T_S against collisions per particle C, same runs: lab frame with the zero-momentum correction (open) and relative to the box's longest flow modes (filled), ±2 SE; Garzó–Dufty (lines)".into()));
     }
     Ok(out)
 }
@@ -192,21 +197,11 @@ fn gamma(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
     c.draw_series(LineSeries::new(
         (0..=30).map(|k| {
             let r = 0.85 + k as f64 * 0.005;
-            let gd = crate::theory::gd_temperature_ratio(&sp, r);
-            let counts = [
-                crate::theory::Sp { n: 74.0, ..sp[0] },
-                crate::theory::Sp {
-                    n: 8.0,
-                    t: gd,
-                    ..sp[1]
-                },
-            ];
-            let tm = crate::theory::zero_momentum_temperatures(&counts);
-            (r, tm[1] / tm[0])
+            (r, crate::theory::gd_temperature_ratio(&sp, r))
         }),
         &RED,
     ))?
-    .label("Garzó–Dufty, finite-N corrected")
+    .label("Garzó–Dufty")
     .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
     c.draw_series(p.iter().map(|x| Circle::new((x.0, x.1), 4, BLUE.filled())))?
         .label("ED")
@@ -389,6 +384,72 @@ pub fn blocking_plot(b: &crate::accuracy::Blocking, path: &Path) -> Res<()> {
         .draw()?;
     c.draw_series(LineSeries::new(pts.iter().copied(), BLUE.stroke_width(2)))?;
     c.draw_series(pts.iter().map(|p| Circle::new(*p, 4, BLUE.filled())))?;
+    root.present()?;
+    Ok(())
+}
+
+fn gamma_curve(p: &[(f64, f64, f64, f64, f64, f64)], path: &Path) -> Res<()> {
+    let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let cmax = p.iter().map(|x| x.1).fold(0.0, f64::max) + 2.0;
+    let mut c = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .caption(
+            "T_L/T_S in the HCS: the flow counted as heat",
+            ("sans-serif", 18),
+        )
+        .build_cartesian_2d(0.0..cmax, 0.95..1.45)?;
+    c.configure_mesh()
+        .x_desc("collisions per particle C")
+        .y_desc("T_L/T_S")
+        .draw()?;
+    let area = 40.0f64 * 40.0;
+    let sp = [
+        crate::theory::Sp {
+            a: 1.0,
+            m: 1.0,
+            n: 74.0 / area,
+            t: 1.0,
+        },
+        crate::theory::Sp {
+            a: 2.0,
+            m: 8.0,
+            n: 8.0 / area,
+            t: 1.0,
+        },
+    ];
+    let mut rs: Vec<f64> = p.iter().map(|x| x.0).collect();
+    rs.dedup();
+    for (k, &r) in rs.iter().enumerate() {
+        let col = if k == 0 { BLUE } else { RED };
+        let gd = crate::theory::gd_temperature_ratio(&sp, r);
+        c.draw_series(LineSeries::new([(0.0, gd), (cmax, gd)], col))?
+            .label(format!("r = {r}: Garzó–Dufty"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+        let pts: Vec<_> = p.iter().filter(|x| x.0 == r && x.1 > 0.0).collect();
+        c.draw_series(pts.iter().map(|x| Circle::new((x.1, x.2), 4, col.filled())))?
+            .label(format!("r = {r}: relative to the flow"))
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, col.filled()));
+        c.draw_series(pts.iter().map(|x| Circle::new((x.1 + 0.4, x.4), 4, col)))?
+            .label(format!("r = {r}: lab frame"))
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, col));
+        c.draw_series(pts.iter().flat_map(|x| {
+            [
+                PathElement::new(vec![(x.1, x.2 - 2.0 * x.3), (x.1, x.2 + 2.0 * x.3)], col),
+                PathElement::new(
+                    vec![(x.1 + 0.4, x.4 - 2.0 * x.5), (x.1 + 0.4, x.4 + 2.0 * x.5)],
+                    col,
+                ),
+            ]
+        }))?;
+    }
+    c.configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .draw()?;
     root.present()?;
     Ok(())
 }

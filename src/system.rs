@@ -221,10 +221,7 @@ impl<P: PairRule, B: Baths> System<P, B> {
             let d = b * b - a * c;
             // The bound of the exact rule with the bound at entry (only ever lowered).
             let reach = c * (1.0 - 1e-12) <= (bound0 - tref) * (-2.0 * b);
-            let keep = (j as usize != i)
-                & (b < 0.0)
-                & (d >= -1e-12 * (b * b + a * r2))
-                & reach;
+            let keep = (j as usize != i) & (b < 0.0) & (d >= -1e-12 * (b * b + a * r2)) & reach;
             pre[k] = PairPre {
                 dx,
                 dy,

@@ -87,6 +87,8 @@ pub struct Raw {
     pub haff: Vec<(f64, f64, f64, f64)>,
     /// `(r, γ measured, SE, γ Garzó–Dufty)`.
     pub gamma: Vec<(f64, f64, f64, f64)>,
+    /// `(r, C, γ relative to the flow, SE, γ lab frame, SE)` of the same runs.
+    pub gamma_curve: Vec<(f64, f64, f64, f64, f64, f64)>,
 }
 
 /// Sizes of the runs.
@@ -418,14 +420,29 @@ fn equilibrium_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     out
 }
 
-/// One free-cooling replica: `(C, ln T)` at checkpoints, and per-checkpoint snapshot
-/// values of `a2` and of `T_2/T_1` (mixtures).
-fn cooling_replica<P: PairRule>(
-    text: &str,
-    rule: P,
-    dc: f64,
-    c_max: f64,
-) -> Vec<(f64, f64, f64, f64)> {
+/// Flow modes removed from the cooling temperatures: `|n| ≤ 1`, the uniform mode and the
+/// four longest waves of the box (`K = 5` per component; [`crate::flow`]).
+pub const COOLING_FLOW_MODES: u32 = 1;
+
+/// One checkpoint of a free-cooling replica.
+#[derive(Clone, Copy, Debug)]
+pub struct CoolingPoint {
+    /// Collisions per particle.
+    pub c: f64,
+    /// `ln T`, `T` relative to the flow ([`COOLING_FLOW_MODES`]).
+    pub ln_t: f64,
+    /// Snapshot `a2` (lab frame).
+    pub a2: f64,
+    /// `T_2/T_1` relative to the flow (mixtures; NaN otherwise).
+    pub gamma: f64,
+    /// `ln T` with only the uniform mode removed (zero total momentum): the lab frame.
+    pub ln_t_lab: f64,
+    /// `T_2/T_1` in the lab frame, zero-momentum corrected.
+    pub gamma_lab: f64,
+}
+
+/// One free-cooling replica, checkpoints every `dc` collisions per particle up to `c_max`.
+fn cooling_replica<P: PairRule>(text: &str, rule: P, dc: f64, c_max: f64) -> Vec<CoolingPoint> {
     let mut e = engine_for(text, rule, NoBaths);
     let n = e.sys.n();
     let ns = e.sys.mass.len();
@@ -436,7 +453,24 @@ fn cooling_replica<P: PairRule>(
     let mut c = 0.0;
     while c <= c_max + 1e-9 {
         run_to(&mut e, (c * n as f64 / 2.0).round() as u64);
-        let t = e.sys.kinetic_energy() / (n as f64 - 1.0);
+        // Temperatures relative to the box's longest-wavelength flow (crate::flow): the
+        // lab-frame kinetic energy also holds the shear flow, which cools more slowly
+        // than the heat and made T_L/T_S drift and the Haff slope flatten.
+        let crate::flow::Snapshot {
+            x,
+            v,
+            m,
+            species: sp,
+        } = crate::flow::snapshot(&e.sys.p, &e.sys.mass, e.sys.l, e.now);
+        let temps = |modes: u32| {
+            crate::flow::FlowFit::new(&x, &m, e.sys.l, modes)
+                .and_then(|f| f.temperatures(&v, &m, &sp, ns))
+                .unwrap_or_else(|| vec![f64::NAN; ns])
+        };
+        let mean_t =
+            |ts: &[f64]| ts.iter().zip(&counts).map(|(t, c)| t * c).sum::<f64>() / n as f64;
+        let ratio = |ts: &[f64]| if ns == 2 { ts[1] / ts[0] } else { f64::NAN };
+        let (ts, lab) = (temps(COOLING_FLOW_MODES), temps(0));
         let v2: Vec<f64> = e
             .sys
             .p
@@ -445,14 +479,14 @@ fn cooling_replica<P: PairRule>(
             .collect();
         let m2 = v2.iter().sum::<f64>() / n as f64;
         let m4 = v2.iter().map(|x| x * x).sum::<f64>() / n as f64;
-        let a2 = m4 / (2.0 * m2 * m2) - 1.0;
-        let ke = e.sys.kinetic_energy_by_species();
-        let gamma = if ns == 2 {
-            (ke[1] / counts[1]) / (ke[0] / counts[0])
-        } else {
-            f64::NAN
-        };
-        out.push((c, t.ln(), a2, gamma));
+        out.push(CoolingPoint {
+            c,
+            ln_t: mean_t(&ts).ln(),
+            a2: m4 / (2.0 * m2 * m2) - 1.0,
+            gamma: ratio(&ts),
+            ln_t_lab: mean_t(&lab).ln(),
+            gamma_lab: ratio(&lab),
+        });
         c += dc;
     }
     out
@@ -467,8 +501,8 @@ fn slope(points: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
-/// Cooling curves type: per replica, `(C, ln T, a2, T_2/T_1)` at each checkpoint.
-type Curves = Vec<Vec<(f64, f64, f64, f64)>>;
+/// Cooling curves: per replica, the checkpoints.
+type Curves = Vec<Vec<CoolingPoint>>;
 
 /// Free cooling of `replicas` monodisperse systems of `n` disks at ν = 0.2 under `rule`:
 /// per replica the Haff slope `d ln T/dC` fitted over `C ∈ [c0, c1]` and the mean
@@ -495,11 +529,11 @@ pub fn cooling_series<P: PairRule + Clone>(
         );
         let pts: Vec<(f64, f64)> = rep
             .iter()
-            .filter(|p| p.0 >= c0)
-            .map(|p| (p.0, p.1))
+            .filter(|p| p.c >= c0)
+            .map(|p| (p.c, p.ln_t))
             .collect();
         slopes.push(slope(&pts));
-        let a: Vec<f64> = rep.iter().filter(|p| p.0 >= c0).map(|p| p.2).collect();
+        let a: Vec<f64> = rep.iter().filter(|p| p.c >= c0).map(|p| p.a2).collect();
         a2s.push(a.iter().sum::<f64>() / a.len() as f64);
         curves.push(rep);
     }
@@ -549,6 +583,18 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
         let l = box_for(&mono, 0.2);
         let replicas = (size.replicas * 100 / n).max(16);
         let (slopes, a2s, curves) = cooling_series(&Constant(r), n, replicas, c0, c1, dc);
+        let lab: Vec<f64> = curves
+            .iter()
+            .map(|rep| {
+                let pts: Vec<(f64, f64)> = rep
+                    .iter()
+                    .filter(|p| p.c >= c0)
+                    .map(|p| (p.c, p.ln_t_lab))
+                    .collect();
+                slope(&pts)
+            })
+            .collect();
+        let lab = mean_se(&lab);
         let a2th = theory::a2_van_noije_ernst(r);
         let lc = theory::shear_critical_length(0.2, 2.0, r);
         let note = format!(
@@ -565,19 +611,17 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             sth,
             dth,
             "Haff with van Noije–Ernst a2, PHYSICS.md §3.1",
-            note.clone(),
+            format!(
+                "{note}; T relative to the flow (K = 5); lab frame: {:.6} ± {:.1e}",
+                lab.mean, lab.se
+            ),
         ));
         if let Some(c) = out.last_mut() {
-            c.diagnosis = "Range of validity, not the engine: the slope depends on the box (measured/theory at r = 0.9: \
-                N = 30 1.024, N = 100 0.994, N = 196 0.987; at r = 0.99: N = 100 1.0063, N = 400 0.9993, N = 2400 0.9958). \
-                Small boxes show finite-N effects, boxes approaching the shear-instability length L_c hold flow fluctuations \
-                that do not cool like heat; at r = 0.9 (L_c = 61 a) no box is free of both at the 0.5 % level. Measured at r = 0.9 \
-                (measured/theory, fit windows in collisions per particle): N = 100: 0.992 (C = 5…40), 0.994 (5…20), 1.000 (3…12); \
-                N = 196: 0.977, 0.983, 0.986; N = 400: 0.964, 0.979, 0.987; N = 1296: 0.954, 0.974, 0.985. The slope falls \
-                below Haff more the larger the box and the later the window, also in boxes below L_c and before clusters: \
-                velocity correlations between neighbours (beyond the Enskog closure of the theory) lower the energy lost per \
-                collision. The one window that agrees (N = 100, C = 3…12) is not chosen, since nothing but the agreement would \
-                single it out. The elastic limit, the exact Z–ω identity, the Sonine a2 and the collision rule itself pass.".into();
+            c.diagnosis = "Not yet explained with the flow removed. Before, in the lab frame, measured/theory at r = 0.9 \
+                fell with the box and the fit window (N = 100: 0.992 over C = 5…40; N = 1296: 0.954), also below L_c: \
+                the box's shear flow cools more slowly than the heat. Removing the longest flow modes takes out part of \
+                this; what remains would point at velocity correlations beyond the Enskog closure."
+                .into();
         }
         if r <= 0.95 {
             let off = theory::nve_a2_offset(2.0 * n as f64 - 2.0);
@@ -597,21 +641,23 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             ));
         }
         for idx in 0..curves[0].len() {
-            let v: Vec<f64> = curves.iter().map(|c| c[idx].1).collect();
+            let v: Vec<f64> = curves.iter().map(|c| c[idx].ln_t).collect();
             let m = mean_se(&v);
-            raw.haff.push((r, curves[0][idx].0, m.mean, m.se));
+            raw.haff.push((r, curves[0][idx].c, m.mean, m.se));
         }
     }
-    // T_L/T_S of the paper's mixture in a box of 1/16 the area (l = 40, 74 S + 8 L).
-    // Two estimator effects were measured at r = 0.9 (200 replicas): in larger boxes a
-    // residual shear flow adds m_i u²/2 to each species, 8× more to the heavy disks
-    // (l = 53.3: 1.331 ± 0.016); in small boxes zero total momentum lowers T_L (l = 32:
-    // 1.159 ± 0.019). The theory value is therefore mapped through the exact finite-N
-    // zero-momentum correction.
+    // T_L/T_S of the paper's mixture in a box of 1/16 the area (l = 40, 74 S + 8 L, below
+    // L_c). Measured relative to the box's longest flow modes and mapped back to the
+    // true ratio under molecular chaos (crate::flow; with the uniform mode alone this is
+    // the zero-momentum correction the check used before). The lab-frame ratio drifted
+    // upward with C (1.14 at C = 5 to 1.28 at C = 28, against 1.141 corrected GD): the
+    // box's shear flow, counted as heat and 8× more for the heavy disks.
     let mix = [(1.0, 1.0, 74usize), (2.0, 8.0, 8usize)];
     let lm = 40.0;
     for (r, tol) in [(0.95, 0.01), (0.9, 0.02)] {
         let mut gs = vec![];
+        let mut gl = vec![];
+        let mut curves: Curves = vec![];
         for k in 0..size.replicas {
             let rep = cooling_replica(
                 &scene_text(&mix, lm, 5000 + k as u64, ""),
@@ -619,8 +665,17 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
                 5.0,
                 40.0,
             );
-            let v: Vec<f64> = rep.iter().filter(|p| p.0 >= 15.0).map(|p| p.3).collect();
-            gs.push(v.iter().sum::<f64>() / v.len() as f64);
+            let late: Vec<&CoolingPoint> = rep.iter().filter(|p| p.c >= 15.0).collect();
+            gs.push(late.iter().map(|p| p.gamma).sum::<f64>() / late.len() as f64);
+            gl.push(late.iter().map(|p| p.gamma_lab).sum::<f64>() / late.len() as f64);
+            curves.push(rep);
+        }
+        for idx in 0..curves[0].len() {
+            let f: Vec<f64> = curves.iter().map(|c| c[idx].gamma).collect();
+            let l: Vec<f64> = curves.iter().map(|c| c[idx].gamma_lab).collect();
+            let (f, l) = (mean_se(&f), mean_se(&l));
+            raw.gamma_curve
+                .push((r, curves[0][idx].c, f.mean, f.se, l.mean, l.se));
         }
         let area = lm * lm;
         let sp = [
@@ -638,46 +693,29 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             },
         ];
         let gd = theory::gd_temperature_ratio(&sp, r);
-        let counts = [
-            theory::Sp { n: 74.0, ..sp[0] },
-            theory::Sp {
-                n: 8.0,
-                t: gd,
-                ..sp[1]
-            },
-        ];
-        let tm = theory::zero_momentum_temperatures(&counts);
-        let gth = tm[1] / tm[0];
         let m = mean_se(&gs);
-        raw.gamma.push((r, m.mean, m.se, gth));
+        let lab = mean_se(&gl);
+        raw.gamma.push((r, m.mean, m.se, gd));
         out.push(check(
             g,
             &format!("T_L/T_S in the HCS, r = {r}"),
             m,
-            gth,
-            tol * gth,
-            "Garzó & Dufty (1999), JM χ, with the finite-N zero-momentum correction",
+            gd,
+            tol * gd,
+            "Garzó & Dufty (1999), JM χ, PHYSICS.md §3.3",
             format!(
-                "74 S + 8 L, l = 40, {} replicas, C = 15…40; GD itself {gd:.4}",
-                size.replicas
+                "74 S + 8 L, l = 40, {} replicas, C = 15…40; flow modes |n| ≤ {COOLING_FLOW_MODES} removed (K = 5), \
+                 molecular-chaos correction; lab frame with zero-momentum correction: {:.4} ± {:.4}",
+                size.replicas, lab.mean, lab.se
             ),
         ));
         if let Some(c) = out.last_mut() {
-            c.diagnosis = "Theory's range of validity, as far as we can tell: T_L/T_S of this strongly asymmetric mixture \
-                (m_L/m_S = 8) lies above the Maxwellian Garzó–Dufty value at r = 0.9 in every box tried (200 replicas): \
-                l = 53.3: 1.331 ± 0.016, l = 40: 1.256 ± 0.017, l = 32: 1.159 ± 0.019 against GD 1.21 (uncorrected). Two \
-                estimator effects were identified and bracket the truth: residual shear flow inflates T_L in larger boxes \
-                (m_i u²/2 is 8× larger for the heavy disks), zero total momentum lowers it in small ones (corrected exactly \
-                here); after the correction the smallest box still gives about 1.28. The elastic mixture gives T_L/T_S = 1 and \
-                r = 0.95 passes, so the collision rule with unequal masses is not at fault. Dahl et al. (2002) found the \
-                Enskog ratio poor at larger inelasticity and density in 3D. Measured since (r = 0.9, T_L/T_S against C): the \
-                ratio rises from 1 to a shoulder within about 4 collisions per particle, then keeps rising in every box \
-                (l = 40, 300 replicas: 1.14 at C = 5…8, 1.23 at C = 15, 1.28 at C = 28; l = 160, 16 replicas: 1.18 at C = 4…6, \
-                1.27 at C = 10, 1.52 at C = 30), faster in larger boxes: the drift toward the mass ratio that PHYSICS.md §3.3 \
-                warns of once velocity correlations build up. Averaged over C = 5…10 the ratio agrees with the corrected \
-                Garzó–Dufty value in all three boxes (l = 40: 1.157 ± 0.021 against 1.141; l = 80: 1.222 ± 0.029 against 1.192; \
-                l = 160: 1.209 ± 0.023 against 1.206). The check keeps its window C = 15…40 (chosen before these data); \
-                moving it is a decision to make on purpose, not after seeing which window passes.".into();
+            c.diagnosis = "Not yet explained with the flow removed. The lab-frame ratio (in the notes) drifts upward \
+                with C because the box's shear flow is counted as heat (8× more for the heavy disks); see the figure of \
+                T_L/T_S against C. A remaining deviation would point at the theory (Maxwellian Garzó–Dufty; Dahl et al. \
+                2002 found the Enskog ratio poor at larger inelasticity in 3D) or at velocity correlations at scales \
+                shorter than the removed modes."
+                .into();
         }
     }
     // TC model: fraction of collisions made elastic in an elastic equilibrium gas.
