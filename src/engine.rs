@@ -190,8 +190,9 @@ pub struct Engine<P, B> {
 
 impl<P: PairRule, B: Baths> Engine<P, B> {
     /// Builds the engine around a system, fills the cells and predicts every event.
-    pub fn new(sys: System<P, B>, checker: Checker) -> Self {
+    pub fn new(mut sys: System<P, B>, checker: Checker) -> Self {
         let n = sys.n();
+        sys.p = crate::mem::copied(&sys.p);
         let sigma_max = 2.0 * sys.p.iter().map(|q| q.radius).fold(0.0, f64::max);
         let rmin = sys.p.iter().map(|q| q.radius).fold(f64::INFINITY, f64::min);
         let cells = Cells::new(sys.l, sigma_max, rmin, n, 3 * n);
@@ -200,7 +201,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             sys,
             cells,
             tree: Tree::new(n),
-            ev: vec![EMPTY; n],
+            ev: crate::mem::filled(n, EMPTY),
             now: 0.0,
             counts: EventCounts::default(),
             checker,

@@ -17,6 +17,7 @@ pub mod flow;
 pub mod golden;
 pub mod init;
 pub mod kinematics;
+pub mod mem;
 pub mod observe;
 pub mod output;
 pub mod paper;

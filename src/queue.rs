@@ -22,13 +22,13 @@ impl Tree {
     /// A tree with `n` leaves, all at infinite time.
     pub fn new(n: usize) -> Self {
         let size = n.max(1).next_power_of_two();
-        let mut node = vec![
+        let mut node = crate::mem::filled(
+            2 * size,
             Node {
                 t: f64::INFINITY,
-                who: 0
-            };
-            2 * size
-        ];
+                who: 0,
+            },
+        );
         for (k, nd) in node.iter_mut().enumerate().skip(size) {
             nd.who = (k - size) as u32;
         }

@@ -1,0 +1,64 @@
+//! Large arrays backed by huge pages where the system offers them.
+//!
+//! In systems of 10⁵ disks and more, every event touches a few particles, cells and tree
+//! nodes at effectively random places in hundreds of megabytes: with 4 KiB pages nearly
+//! every such access also misses the TLB and walks the page table. Asking Linux for
+//! transparent huge pages (2 MiB, `madvise(MADV_HUGEPAGE)`) before the memory is first
+//! touched removes most of those walks. Results do not depend on it: only where the
+//! bytes live changes.
+
+/// Arrays smaller than this stay on ordinary pages.
+const HUGE_MIN_BYTES: usize = 4 << 20;
+
+/// `vec![x; n]`, with huge pages requested for large arrays before they are filled.
+pub fn filled<T: Clone>(n: usize, x: T) -> Vec<T> {
+    let mut v: Vec<T> = Vec::with_capacity(n);
+    advise_huge(v.as_ptr().cast(), n * std::mem::size_of::<T>());
+    v.resize(n, x);
+    v
+}
+
+/// A copy of `src` in an array allocated by [`filled`]'s rule.
+pub fn copied<T: Clone>(src: &[T]) -> Vec<T> {
+    let mut v: Vec<T> = Vec::with_capacity(src.len());
+    advise_huge(v.as_ptr().cast(), std::mem::size_of_val(src));
+    v.extend_from_slice(src);
+    v
+}
+
+#[cfg(target_os = "linux")]
+fn advise_huge(p: *const u8, bytes: usize) {
+    if bytes < HUGE_MIN_BYTES {
+        return;
+    }
+    const HUGE: usize = 2 << 20;
+    // The whole 2 MiB pages inside the allocation.
+    let start = (p as usize).div_ceil(HUGE) * HUGE;
+    let end = (p as usize + bytes) / HUGE * HUGE;
+    if end > start {
+        // SAFETY: the range lies inside an allocation this process owns; MADV_HUGEPAGE
+        // only changes how the kernel backs it, never its contents, and a refusal (no
+        // THP support) is harmless, so the result is ignored.
+        unsafe {
+            libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
+        }
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn advise_huge(_p: *const u8, _bytes: usize) {
+    let _ = HUGE_MIN_BYTES;
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn filled_and_copied_are_plain_vectors() {
+        let v = super::filled(3 << 20, 7u32);
+        assert_eq!(v.len(), 3 << 20);
+        assert!(v.iter().all(|&x| x == 7));
+        let w = super::copied(&v[..1000]);
+        assert_eq!(w, v[..1000].to_vec());
+        assert!(super::filled(0, 1u8).is_empty());
+    }
+}
