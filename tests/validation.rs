@@ -2,7 +2,7 @@
 //! runs), and a check shown to catch a deliberately broken collision rule.
 //!
 //! False-alarm rate: each statistical check passes within √((4.5 SE)² + δ_th²), a
-//! two-sided rate of 7e-6 per check; about 2e-4 for the 32 checks together (fixed seeds,
+//! two-sided rate of 7e-6 per check; about 2e-4 for the checks together (fixed seeds,
 //! so a failure repeats: it is a bug until shown otherwise).
 
 use granular_edmd::physics::{Constant, PairRule};
@@ -79,4 +79,54 @@ fn accuracy_study_of_the_elastic_gas() {
         .filter(|c| c.observable == st.series[0].name)
         .collect();
     assert!((c[2].collisions / c[0].collisions - 100.0).abs() < 1e-6);
+}
+
+/// The flow-corrected temperature ratio of the cooling checks (`granular_edmd::flow`), on
+/// real dynamics where the answer is known: the elastic mixture of the HCS check (74 S +
+/// 8 L, l = 40) is in equilibrium, so T_L/T_S = 1. 1600 snapshots 20 collisions per
+/// particle apart (about 40 τ0, beyond the heavy disks' velocity memory of PHYSICS.md
+/// §5.2); the mean agrees with 1 within 4.5 SE (false-alarm rate 7e-6). Without the
+/// molecular-chaos correction the same peculiar temperatures are biased far beyond that,
+/// so the test can fail.
+#[test]
+fn flow_corrected_temperature_ratio_is_one_in_equilibrium() {
+    use granular_edmd::engine::{Control, Engine, NoObserver, Stop};
+    use granular_edmd::flow::{FlowFit, snapshot};
+    use granular_edmd::physics::NoBaths;
+    use granular_edmd::scene::{Checker, Scene};
+    use granular_edmd::stats::mean_se;
+    let text = "version = 1\nseed = 11\n[box]\nlx = 40.0\nly = 40.0\n[[species]]\nname = \"s\"\nradius = 1.0\nmass = 1.0\ncount = 74\n[[species]]\nname = \"l\"\nradius = 2.0\nmass = 8.0\ncount = 8\n";
+    let s = Scene::from_toml(text, "test").unwrap();
+    let sys = granular_edmd::run::build_system(&s, Constant(1.0), NoBaths).unwrap();
+    let mut e = Engine::new(sys, Checker::Off);
+    let (mut corrected, mut raw) = (vec![], vec![]);
+    for k in 1..=1600u64 {
+        let stop = Stop {
+            collisions: k * 20 * 82 / 2,
+            time: None,
+        };
+        e.run(stop, &mut NoObserver, &mut Control::none()).unwrap();
+        let snap = snapshot(&e.sys.p, &e.sys.mass, e.sys.l, e.now);
+        let fit = FlowFit::new(&snap.x, &snap.m, e.sys.l, 1).unwrap();
+        let t = fit
+            .temperatures(&snap.v, &snap.m, &snap.species, 2)
+            .unwrap();
+        corrected.push(t[1] / t[0]);
+        let (tp, _) = fit.peculiar(&snap.v, &snap.m, &snap.species, 2);
+        raw.push(tp[1] / tp[0]);
+    }
+    let c = mean_se(&corrected);
+    assert!(
+        (c.mean - 1.0).abs() < 4.5 * c.se,
+        "corrected T_L/T_S = {} ± {}",
+        c.mean,
+        c.se
+    );
+    let r = mean_se(&raw);
+    assert!(
+        (r.mean - 1.0).abs() > 10.0 * r.se,
+        "uncorrected T_L/T_S = {} ± {}",
+        r.mean,
+        r.se
+    );
 }
