@@ -420,6 +420,37 @@ fn equilibrium_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     out
 }
 
+/// What the validation section says about the cooling checks' temperature estimator
+/// (numbers from `examples/flow_modes.rs`, with the commands to repeat them).
+pub const COOLING_ESTIMATOR_NOTE: &str = "### Cooling: temperatures relative to the flow
+
+The two r = 0.9 cooling checks used to fail (T_L/T_S 1.267 ± 0.013 against 1.141, Haff slope 0.9923 of \
+theory). Their temperatures were lab-frame kinetic energies, and a freely cooling periodic box holds shear \
+flow at its longest wavelengths that decays by viscosity, not at the cooling rate of the heat: relative to the \
+heat it grows, also below the shear-instability length L_c, and m u²/2 weighs 8× more on the heavy disks. \
+The estimator was at fault, not the engine or the theory: kinetic theory's temperature is that of the velocity \
+relative to the local flow. The checks now fit the flow as the uniform mode plus the box's four longest waves \
+(K = 5 per component, mass-weighted least squares, `src/flow.rs`), take the temperatures of what is left, and \
+undo the heat removed with the fit under molecular chaos (exact for independent velocities; tested on \
+independent samples and on the elastic mixture, where T_L/T_S = 1 comes back and the uncorrected ratio is 0.78). \
+Windows, seeds and tolerances are those the checks had before.
+
+What decided it (`cargo run --release --example flow_modes -- gamma 74 8 40 400 0.9`, other seeds than the \
+suite's): in the l = 40 box of the check, T_L/T_S in the lab frame (zero-momentum corrected) rises from 1.18 at \
+C = 2 to 1.33 at C = 30; with K = 5 modes removed it stays between 1.20 and 1.26 from C = 4 on, with 13 modes \
+near 1.21 (Garzó–Dufty 1.2105). The Haff slope (`-- haff 100 400 0.9 5 40`) goes from 0.9940 of theory (K = 1) \
+to 0.9966 (5), 0.9969 (13) and 0.9978 (29). In the full paper box, l = 160 > L_c, removing 29 modes lowers the ratio \
+at C = 30 from 1.57 to 1.33 but does not stop the drift (`-- gamma 1176 120 160 24 0.9`): there the shear \
+instability and clusters take over, as PHYSICS.md §3.4 says.
+
+What remains: with K = 5 both r = 0.9 checks pass, but at z ≈ 3.5, and the figure of T_L/T_S against C shows the \
+flow-corrected ratio still rising slowly at r = 0.9 and 0.95. Over C = 15…40 it lies about 4 % above \
+Garzó–Dufty at r = 0.9 (the stated accuracy is 2 %; the rest of the tolerance is statistical), the Haff slope \
+0.5 % below. Shorter-wavelength flow (13 or 29 modes move both closer) and velocity correlations, the late-time \
+caution of PHYSICS.md §3.3, are the likely rest. K = 5 was chosen on the diagnostic seeds, before the suite's \
+seeds were run with it.
+";
+
 /// Flow modes removed from the cooling temperatures: `|n| ≤ 1`, the uniform mode and the
 /// four longest waves of the box (`K = 5` per component; [`crate::flow`]).
 pub const COOLING_FLOW_MODES: u32 = 1;

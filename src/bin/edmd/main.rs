@@ -504,6 +504,8 @@ fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError>
             );
         }
     }
+    body += "\n";
+    body += granular_edmd::validate::COOLING_ESTIMATOR_NOTE;
     for (file, caption) in plots {
         body += &format!("\n![{caption}]({}/{file})\n\n*{caption}*\n", out.display());
     }
