@@ -179,21 +179,7 @@ fn gamma(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
         .x_desc("restitution r")
         .y_desc("T_L/T_S")
         .draw()?;
-    let area = 40.0f64 * 40.0;
-    let sp = [
-        crate::theory::Sp {
-            a: 1.0,
-            m: 1.0,
-            n: 74.0 / area,
-            t: 1.0,
-        },
-        crate::theory::Sp {
-            a: 2.0,
-            m: 8.0,
-            n: 8.0 / area,
-            t: 1.0,
-        },
-    ];
+    let sp = crate::validate::hcs_mixture();
     c.draw_series(LineSeries::new(
         (0..=30).map(|k| {
             let r = 0.85 + k as f64 * 0.005;
@@ -405,21 +391,7 @@ fn gamma_curve(p: &[(f64, f64, f64, f64, f64, f64)], path: &Path) -> Res<()> {
         .x_desc("collisions per particle C")
         .y_desc("T_L/T_S")
         .draw()?;
-    let area = 40.0f64 * 40.0;
-    let sp = [
-        crate::theory::Sp {
-            a: 1.0,
-            m: 1.0,
-            n: 74.0 / area,
-            t: 1.0,
-        },
-        crate::theory::Sp {
-            a: 2.0,
-            m: 8.0,
-            n: 8.0 / area,
-            t: 1.0,
-        },
-    ];
+    let sp = crate::validate::hcs_mixture();
     let mut rs: Vec<f64> = p.iter().map(|x| x.0).collect();
     rs.dedup();
     for (k, &r) in rs.iter().enumerate() {

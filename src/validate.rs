@@ -451,6 +451,22 @@ caution of PHYSICS.md §3.3, are the likely rest. K = 5 was chosen on the diagno
 seeds were run with it.
 ";
 
+/// The T_L/T_S check's mixture, `(radius, mass, count)`: the paper's in 1/16 of its area.
+pub const HCS_MIXTURE: [(f64, f64, usize); 2] = [(1.0, 1.0, 74), (2.0, 8.0, 8)];
+/// Side of the T_L/T_S check's box (below the shear-instability length at r ≥ 0.9).
+pub const HCS_BOX: f64 = 40.0;
+
+/// [`HCS_MIXTURE`] in [`HCS_BOX`] as the theory module takes it (number densities, T = 1).
+pub fn hcs_mixture() -> [theory::Sp; 2] {
+    let area = HCS_BOX * HCS_BOX;
+    HCS_MIXTURE.map(|(a, m, n)| theory::Sp {
+        a,
+        m,
+        n: n as f64 / area,
+        t: 1.0,
+    })
+}
+
 /// Flow modes removed from the cooling temperatures: `|n| ≤ 1`, the uniform mode and the
 /// four longest waves of the box (`K = 5` per component; [`crate::flow`]).
 pub const COOLING_FLOW_MODES: u32 = 1;
@@ -683,8 +699,8 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     // the zero-momentum correction the check used before). The lab-frame ratio drifted
     // upward with C (1.14 at C = 5 to 1.28 at C = 28, against 1.141 corrected GD): the
     // box's shear flow, counted as heat and 8× more for the heavy disks.
-    let mix = [(1.0, 1.0, 74usize), (2.0, 8.0, 8usize)];
-    let lm = 40.0;
+    let mix = HCS_MIXTURE;
+    let lm = HCS_BOX;
     for (r, tol) in [(0.95, 0.01), (0.9, 0.02)] {
         let mut gs = vec![];
         let mut gl = vec![];
@@ -708,22 +724,7 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             raw.gamma_curve
                 .push((r, curves[0][idx].c, f.mean, f.se, l.mean, l.se));
         }
-        let area = lm * lm;
-        let sp = [
-            theory::Sp {
-                a: 1.0,
-                m: 1.0,
-                n: 74.0 / area,
-                t: 1.0,
-            },
-            theory::Sp {
-                a: 2.0,
-                m: 8.0,
-                n: 8.0 / area,
-                t: 1.0,
-            },
-        ];
-        let gd = theory::gd_temperature_ratio(&sp, r);
+        let gd = theory::gd_temperature_ratio(&hcs_mixture(), r);
         let m = mean_se(&gs);
         let lab = mean_se(&gl);
         raw.gamma.push((r, m.mean, m.se, gd));
