@@ -14,36 +14,58 @@ struct Node {
 #[derive(Clone, Debug)]
 pub struct Tree {
     size: usize,
-    /// Nodes; leaves at `size..2·size`, the root at 1.
+    /// Leaf times (the leaf's index is its particle: no winner to store).
+    leaf: Vec<f64>,
+    /// Inner nodes, the root at 1; node `k ≥ size/2` is the winner of leaves
+    /// `2k − size` and `2k − size + 1`.
     node: Vec<Node>,
 }
 
 impl Tree {
     /// A tree with `n` leaves, all at infinite time.
     pub fn new(n: usize) -> Self {
-        let size = n.max(1).next_power_of_two();
+        let size = n.max(2).next_power_of_two();
+        let leaf = crate::mem::filled(size, f64::INFINITY);
         let mut node = crate::mem::filled(
-            2 * size,
+            size,
             Node {
                 t: f64::INFINITY,
                 who: 0,
             },
         );
-        for (k, nd) in node.iter_mut().enumerate().skip(size) {
-            nd.who = (k - size) as u32;
+        for k in (size / 2..size).rev() {
+            node[k].who = (2 * k - size) as u32;
         }
-        for k in (1..size).rev() {
+        for k in (1..size / 2).rev() {
             node[k] = node[2 * k];
         }
-        Tree { size, node }
+        Tree { size, leaf, node }
     }
 
     /// Sets the time of leaf `i` and updates its path to the root. The walk stops at the
     /// first node whose winner and time do not change: its ancestors depend on it only.
+    /// Leaves hold only their times (8 bytes; a pair shares a cache line), which halves
+    /// the largest level of the tree.
     #[inline]
     pub fn update(&mut self, i: usize, t: f64) {
-        let mut k = self.size + i;
-        self.node[k].t = t;
+        self.leaf[i] = t;
+        let a = i & !1;
+        let (ta, tb) = (self.leaf[a], self.leaf[a + 1]);
+        // Lower index wins ties.
+        let w = if tb < ta {
+            Node {
+                t: tb,
+                who: (a + 1) as u32,
+            }
+        } else {
+            Node { t: ta, who: a as u32 }
+        };
+        let mut k = (self.size + i) >> 1;
+        let p = &mut self.node[k];
+        if p.who == w.who && p.t.to_bits() == w.t.to_bits() {
+            return;
+        }
+        *p = w;
         while k > 1 {
             let parent = k >> 1;
             let (l, r) = (self.node[parent << 1], self.node[(parent << 1) | 1]);
@@ -67,12 +89,12 @@ impl Tree {
 
     /// Time of leaf `i`.
     pub fn get(&self, i: usize) -> f64 {
-        self.node[self.size + i].t
+        self.leaf[i]
     }
 
     /// Bytes used.
     pub fn bytes(&self) -> usize {
-        self.node.len() * std::mem::size_of::<Node>()
+        self.leaf.len() * std::mem::size_of::<f64>() + self.node.len() * std::mem::size_of::<Node>()
     }
 }
 
