@@ -58,7 +58,10 @@ impl Tree {
                 who: (a + 1) as u32,
             }
         } else {
-            Node { t: ta, who: a as u32 }
+            Node {
+                t: ta,
+                who: a as u32,
+            }
         };
         let mut k = (self.size + i) >> 1;
         let p = &mut self.node[k];
