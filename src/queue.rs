@@ -1,8 +1,9 @@
 //! Event queue: a complete binary tournament tree over particles (Marín, Risso &
 //! Cordero 1993). Each particle owns one leaf holding its earliest event time; every
 //! inner node holds the winner (earliest time, lower index on ties) of its subtree.
-//! Update and pop are `O(log N)`, with no allocation after construction. Each node keeps
-//! its time and winner side by side (16 bytes), so a level costs one cache line.
+//! Update and pop are `O(log N)`, with no allocation after construction. A leaf is its
+//! time alone (8 bytes); an inner node keeps its time and winner side by side (16 bytes),
+//! so a sibling pair shares one cache line.
 
 #[derive(Clone, Copy, Debug)]
 struct Node {

@@ -157,19 +157,14 @@ impl<P: PairRule, B: Baths> System<P, B> {
     /// Predicted absolute collision time of `i` and `j` (infinite if none).
     ///
     /// The periodic image is the minimum image of the pair's separation at time `now`;
-    /// the time itself is computed from the stored states at `max(t_i, t_j)`, with the
-    /// pair taken in index order, so the result depends only on the two states and the
-    /// image (bit for bit). `bound` is the best time found so far: a pair that cannot
+    /// the time itself is computed from the stored states at `max(t_i, t_j)`, so the
+    /// result depends only on the two states and the image (bit for bit, in either
+    /// order: see [`pair_pre`]). `bound` is the best time found so far: a pair that cannot
     /// beat it is rejected before the square root (the result is then infinite).
     #[inline(always)]
     pub fn pair_time(&self, i: usize, j: usize, now: f64, bound: f64) -> f64 {
-        let ([mut dx, mut dy], dv, sigma, tref) = self.pair_at_reference(i, j);
-        // Image from the separation at `now`.
-        let dn = now - tref;
-        let (lx, ly) = (self.l[0], self.l[1]);
-        dx += lx * kinematics::image_shift(dx + dv[0] * dn, lx);
-        dy += ly * kinematics::image_shift(dy + dv[1] * dn, ly);
-        pair_time_core(dx, dy, dv[0], dv[1], sigma, tref, bound)
+        let s = pair_pre(&self.p[i], &self.p[j], j as u32, self.l, now);
+        pair_time_core(s.dx, s.dy, s.dvx, s.dvy, s.sigma, s.tref, bound)
     }
 
     /// The earliest collision of `i` with any particle listed in `ids` (itself skipped),
@@ -181,10 +176,7 @@ impl<P: PairRule, B: Baths> System<P, B> {
     /// computes the pair's coefficients without branching and keeps only the pairs that
     /// approach (`b < 0`) and whose paths meet (`D = b² − a c` not below `−1e-12 (b² + a r²)`,
     /// far outside its rounding error, so no pair the exact rule would accept is
-    /// dropped); the second runs the exact rule on the few that remain. The coefficients
-    /// are taken with `i` first, not in index order: swapping the pair negates the
-    /// separation and the relative velocity exactly, and every quantity the rule uses is
-    /// even in them, so the bits do not change.
+    /// dropped); the second runs the exact rule on the few that remain.
     #[inline(always)]
     pub fn scan_pairs(
         &self,
@@ -195,42 +187,22 @@ impl<P: PairRule, B: Baths> System<P, B> {
         pre: &mut Vec<PairPre>,
     ) {
         let pi = self.p[i];
-        let (lx, ly) = (self.l[0], self.l[1]);
         if pre.len() < ids.len() + 1 {
             pre.resize(ids.len() + 1, PairPre::default());
         }
         let bound0 = best.0;
         let mut k = 0usize;
         for &j in ids {
-            let q = &self.p[j as usize];
-            let tref = pi.t.max(q.t);
-            let di = tref - pi.t;
-            let dj = tref - q.t;
-            let mut dx = (pi.x[0] + pi.v[0] * di) - (q.x[0] + q.v[0] * dj);
-            let mut dy = (pi.x[1] + pi.v[1] * di) - (q.x[1] + q.v[1] * dj);
-            let dvx = pi.v[0] - q.v[0];
-            let dvy = pi.v[1] - q.v[1];
-            let dn = now - tref;
-            dx += lx * kinematics::image_shift(dx + dvx * dn, lx);
-            dy += ly * kinematics::image_shift(dy + dvy * dn, ly);
-            let sigma = pi.radius + q.radius;
-            let b = dx * dvx + dy * dvy;
-            let r2 = dx * dx + dy * dy;
-            let a = dvx * dvx + dvy * dvy;
-            let c = r2 - sigma * sigma;
+            let s = pair_pre(&pi, &self.p[j as usize], j, self.l, now);
+            let b = s.dx * s.dvx + s.dy * s.dvy;
+            let r2 = s.dx * s.dx + s.dy * s.dy;
+            let a = s.dvx * s.dvx + s.dvy * s.dvy;
+            let c = r2 - s.sigma * s.sigma;
             let d = b * b - a * c;
             // The bound of the exact rule with the bound at entry (only ever lowered).
-            let reach = c * (1.0 - 1e-12) <= (bound0 - tref) * (-2.0 * b);
+            let reach = c * (1.0 - 1e-12) <= (bound0 - s.tref) * (-2.0 * b);
             let keep = (j as usize != i) & (b < 0.0) & (d >= -1e-12 * (b * b + a * r2)) & reach;
-            pre[k] = PairPre {
-                dx,
-                dy,
-                dvx,
-                dvy,
-                sigma,
-                tref,
-                j,
-            };
+            pre[k] = s;
             k += keep as usize;
         }
         for s in &pre[..k] {
@@ -434,6 +406,35 @@ pub fn wrap(x: f64, l: f64) -> f64 {
         }
     } else {
         x
+    }
+}
+
+/// The pair `(i, j)` at its reference time `tref = max(t_i, t_j)`, in the minimum image
+/// of its separation at `now`: separation, relative velocity, contact distance, `tref`.
+/// Every pair prediction starts from exactly these numbers. Taken in the other order, the
+/// separation and the relative velocity are negated exactly (IEEE subtraction is odd, the
+/// image shift too) and every quantity the collision rule uses is even in them, so the
+/// predicted time has the same bits either way (`tests/kinematics.rs` checks it).
+#[inline(always)]
+fn pair_pre(pi: &Particle, q: &Particle, j: u32, l: [f64; 2], now: f64) -> PairPre {
+    let tref = pi.t.max(q.t);
+    let di = tref - pi.t;
+    let dj = tref - q.t;
+    let mut dx = (pi.x[0] + pi.v[0] * di) - (q.x[0] + q.v[0] * dj);
+    let mut dy = (pi.x[1] + pi.v[1] * di) - (q.x[1] + q.v[1] * dj);
+    let dvx = pi.v[0] - q.v[0];
+    let dvy = pi.v[1] - q.v[1];
+    let dn = now - tref;
+    dx += l[0] * kinematics::image_shift(dx + dvx * dn, l[0]);
+    dy += l[1] * kinematics::image_shift(dy + dvy * dn, l[1]);
+    PairPre {
+        dx,
+        dy,
+        dvx,
+        dvy,
+        sigma: pi.radius + q.radius,
+        tref,
+        j,
     }
 }
 
