@@ -16,22 +16,36 @@ use granular_edmd::theory;
 
 const NMAX: [u32; 4] = [0, 1, 2, 3];
 
-fn engine(text: &str, r: f64) -> Engine<Constant, NoBaths> {
-    let s = Scene::from_toml(text, "diagnostic").expect("valid scene");
-    Engine::new(
-        build_system(&s, Constant(r), NoBaths).expect("placement"),
-        Checker::Off,
-    )
+fn engine(text: &str, r: f64) -> Result<Engine<Constant, NoBaths>, String> {
+    let s = Scene::from_toml(text, "diagnostic").map_err(|e| e.to_string())?;
+    let sys = build_system(&s, Constant(r), NoBaths).map_err(|e| e.to_string())?;
+    Ok(Engine::new(sys, Checker::Off))
 }
 
-fn run_to(e: &mut Engine<Constant, NoBaths>, c: f64) {
+/// Argument `k` of `a`, named `name` in the error.
+fn arg<T: std::str::FromStr>(a: &[String], k: usize, name: &str) -> Result<T, String> {
+    a[k].parse()
+        .map_err(|_| format!("{name}: cannot read {:?} as a number", a[k]))
+}
+
+fn restitution(a: &[String], k: usize) -> Result<f64, String> {
+    let r: f64 = arg(a, k, "R")?;
+    if r > 0.0 && r <= 1.0 {
+        Ok(r)
+    } else {
+        Err(format!("R: the restitution must lie in (0, 1], got {r}"))
+    }
+}
+
+fn run_to(e: &mut Engine<Constant, NoBaths>, c: f64) -> Result<(), String> {
     let n = e.sys.n() as f64;
     let stop = Stop {
         collisions: (c * n / 2.0).round() as u64,
         time: None,
     };
     e.run(stop, &mut NoObserver, &mut Control::none())
-        .expect("cooling run");
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 /// True species temperatures with the flow modes `|n| ≤ nmax` removed.
@@ -48,11 +62,14 @@ fn temperatures(e: &Engine<Constant, NoBaths>, nmax: u32) -> Vec<f64> {
         .unwrap_or_else(|| vec![f64::NAN; ns])
 }
 
-fn gamma(a: &[String]) {
-    let (ns, nl): (usize, usize) = (a[0].parse().unwrap(), a[1].parse().unwrap());
-    let l: f64 = a[2].parse().unwrap();
-    let reps: usize = a[3].parse().unwrap();
-    let r: f64 = a[4].parse().unwrap();
+fn gamma(a: &[String]) -> Result<(), String> {
+    let (ns, nl): (usize, usize) = (arg(a, 0, "N_S")?, arg(a, 1, "N_L")?);
+    let l: f64 = arg(a, 2, "L")?;
+    let reps: usize = arg(a, 3, "REPLICAS")?;
+    let r = restitution(a, 4)?;
+    if ns == 0 || nl == 0 || reps < 2 {
+        return Err("N_S and N_L must be at least 1 and REPLICAS at least 2".into());
+    }
     let cs: Vec<f64> = (1..=15).map(|k| 2.0 * k as f64).collect();
     let mut g = vec![vec![vec![]; NMAX.len()]; cs.len()];
     for rep in 0..reps {
@@ -62,9 +79,9 @@ fn gamma(a: &[String]) {
                 90_000 + rep
             ),
             r,
-        );
+        )?;
         for (ci, &c) in cs.iter().enumerate() {
-            run_to(&mut e, c);
+            run_to(&mut e, c)?;
             for (mi, &nm) in NMAX.iter().enumerate() {
                 let t = temperatures(&e, nm);
                 g[ci][mi].push(t[1] / t[0]);
@@ -97,13 +114,17 @@ fn gamma(a: &[String]) {
         }
         println!();
     }
+    Ok(())
 }
 
-fn haff(a: &[String]) {
-    let n: usize = a[0].parse().unwrap();
-    let reps: usize = a[1].parse().unwrap();
-    let r: f64 = a[2].parse().unwrap();
-    let (c0, c1): (f64, f64) = (a[3].parse().unwrap(), a[4].parse().unwrap());
+fn haff(a: &[String]) -> Result<(), String> {
+    let n: usize = arg(a, 0, "N")?;
+    let reps: usize = arg(a, 1, "REPLICAS")?;
+    let r = restitution(a, 2)?;
+    let (c0, c1): (f64, f64) = (arg(a, 3, "C0")?, arg(a, 4, "C1")?);
+    if n < 30 || reps < 2 || !(c0 >= 0.0 && c1 >= c0 + 2.0) {
+        return Err("N must be at least 30, REPLICAS at least 2, and 0 ≤ C0, C1 ≥ C0 + 2".into());
+    }
     let l = (n as f64 * std::f64::consts::PI / 0.2).sqrt();
     let mut slopes = vec![vec![]; NMAX.len()];
     for rep in 0..reps {
@@ -113,11 +134,11 @@ fn haff(a: &[String]) {
                 70_000 + rep
             ),
             r,
-        );
+        )?;
         let mut pts = vec![vec![]; NMAX.len()];
         let mut c = c0;
         while c <= c1 + 1e-9 {
-            run_to(&mut e, c);
+            run_to(&mut e, c)?;
             for (mi, &nm) in NMAX.iter().enumerate() {
                 pts[mi].push((c, temperatures(&e, nm)[0].ln()));
             }
@@ -145,15 +166,21 @@ fn haff(a: &[String]) {
             (m.mean - th) / m.se
         );
     }
+    Ok(())
 }
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    match a.first().map(String::as_str) {
+    let done = match a.first().map(String::as_str) {
         Some("gamma") if a.len() == 6 => gamma(&a[1..]),
         Some("haff") if a.len() == 6 => haff(&a[1..]),
-        _ => eprintln!(
+        _ => Err(
             "usage: flow_modes gamma N_S N_L L REPLICAS R | flow_modes haff N REPLICAS R C0 C1"
+                .into(),
         ),
+    };
+    if let Err(e) = done {
+        eprintln!("flow_modes: {e}");
+        std::process::exit(2);
     }
 }

@@ -347,7 +347,7 @@ mod tests {
     }
 
     /// Under molecular chaos the inverted temperatures are unbiased: 4000 independent
-    /// samples of the 82-disk mixture with T_S = 1, T_L = 1.3 give both back within
+    /// samples (ChaCha8 seed 7) of the 82-disk mixture with T_S = 1, T_L = 1.3 give both back within
     /// 4.5 standard errors (false-alarm rate 7e-6 each), with 13 modes fitted.
     #[test]
     fn inverted_temperatures_are_unbiased() {

@@ -83,7 +83,7 @@ fn accuracy_study_of_the_elastic_gas() {
 
 /// The flow-corrected temperature ratio of the cooling checks (`granular_edmd::flow`), on
 /// real dynamics where the answer is known: the elastic mixture of the HCS check (74 S +
-/// 8 L, l = 40) is in equilibrium, so T_L/T_S = 1. 1600 snapshots 20 collisions per
+/// 8 L, l = 40, scene seed 11) is in equilibrium, so T_L/T_S = 1. 1600 snapshots 20 collisions per
 /// particle apart (about 40 τ0, beyond the heavy disks' velocity memory of PHYSICS.md
 /// §5.2); the mean agrees with 1 within 4.5 SE (false-alarm rate 7e-6). Without the
 /// molecular-chaos correction the same peculiar temperatures are biased far beyond that,
