@@ -2,11 +2,11 @@
 //! systems of issue 8, and the event queue on its own. `cargo bench`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use granular_edmd::bench::{engine, mono_scene, paper_scene};
-use granular_edmd::engine::{Control, Engine, NoObserver, Stop};
-use granular_edmd::physics::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, dynamics_rng};
-use granular_edmd::queue::Tree;
-use granular_edmd::scene::Scene;
+use granular_edmd::core::engine::{Control, Engine, NoObserver, Stop};
+use granular_edmd::core::queue::Tree;
+use granular_edmd::effects::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, dynamics_rng};
+use granular_edmd::io::scene::Scene;
+use granular_edmd::studies::bench::{engine, mono_scene, paper_scene};
 use std::hint::black_box;
 
 const BATCH: u64 = 100_000;

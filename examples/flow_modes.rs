@@ -1,18 +1,18 @@
 //! Diagnostic behind the cooling checks' estimator (REPORT.md, validation): free cooling
 //! with the temperatures measured relative to the box's flow, for several numbers of
-//! removed Fourier modes (`|n| ≤ n_max`, `K = 1, 5, 13, 29`; `granular_edmd::flow`).
+//! removed Fourier modes (`|n| ≤ n_max`, `K = 1, 5, 13, 29`; `granular_edmd::observe::flow`).
 //!
 //! `cargo run --release --example flow_modes -- gamma N_S N_L L REPLICAS R`: T_L/T_S of
 //! the paper's mixture (a = 1, 2; m = 1, 8) against collisions per particle.
 //! `cargo run --release --example flow_modes -- haff N REPLICAS R C0 C1`: Haff slope
 //! `d ln T/dC` of equal disks at ν = 0.2, fitted over `C0…C1`.
-use granular_edmd::engine::{Control, Engine, NoObserver, Stop};
-use granular_edmd::flow::{FlowFit, Snapshot, snapshot};
-use granular_edmd::physics::{Constant, NoBaths};
+use granular_edmd::core::engine::{Control, Engine, NoObserver, Stop};
+use granular_edmd::effects::{Constant, NoBaths};
+use granular_edmd::io::scene::{Checker, Scene};
+use granular_edmd::observe::flow::{FlowFit, Snapshot, snapshot};
+use granular_edmd::observe::stats::mean_se;
 use granular_edmd::run::build_system;
-use granular_edmd::scene::{Checker, Scene};
-use granular_edmd::stats::mean_se;
-use granular_edmd::theory;
+use granular_edmd::studies::theory;
 
 const NMAX: [u32; 4] = [0, 1, 2, 3];
 

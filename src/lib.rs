@@ -7,29 +7,12 @@
 //! pure functions ([`kinematics`]); scenes as validated TOML ([`scene`]).
 #![warn(missing_docs)]
 
-pub mod accuracy;
-pub mod bench;
-pub mod cells;
-pub mod checkpoint;
-pub mod engine;
+pub mod core;
+pub mod effects;
 pub mod error;
-pub mod flow;
-pub mod golden;
-pub mod init;
-pub mod kinematics;
-pub mod mem;
+pub mod io;
 pub mod observe;
-pub mod output;
-pub mod paper;
-pub mod physics;
 pub mod plots;
-pub mod queue;
-pub mod reference;
 pub mod run;
-pub mod scene;
-pub mod stats;
+pub mod studies;
 pub mod sweep;
-pub mod system;
-pub mod theory;
-pub mod validate;
-pub mod watchdog;

@@ -1,6 +1,6 @@
 //! Figures for REPORT.md, as SVG drawn with plotters (text as SVG text: no system fonts).
 
-use crate::validate::Raw;
+use crate::studies::validate::Raw;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -103,7 +103,7 @@ fn eos(p: &[(f64, f64, f64)], path: &Path) -> Res<()> {
     c.draw_series(LineSeries::new(
         (0..=50).map(|k| {
             let nu = k as f64 * 0.01;
-            (nu, crate::theory::henderson_z(nu))
+            (nu, crate::studies::theory::henderson_z(nu))
         }),
         &RED,
     ))?
@@ -148,7 +148,8 @@ fn haff(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
         let col = colors[k % 3];
         let pts: Vec<_> = p.iter().filter(|x| x.0 == *r).collect();
         // Theory line through the measured point at the start of the fit window.
-        let s = crate::theory::haff_slope(*r, crate::theory::a2_van_noije_ernst(*r));
+        let s =
+            crate::studies::theory::haff_slope(*r, crate::studies::theory::a2_van_noije_ernst(*r));
         let (c0, y0) = (pts[1].1, pts[1].2);
         c.draw_series(LineSeries::new(
             pts.iter().map(|x| (x.1, y0 + s * (x.1 - c0))),
@@ -179,11 +180,11 @@ fn gamma(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
         .x_desc("restitution r")
         .y_desc("T_L/T_S")
         .draw()?;
-    let sp = crate::validate::hcs_mixture();
+    let sp = crate::studies::validate::hcs_mixture();
     c.draw_series(LineSeries::new(
         (0..=30).map(|k| {
             let r = 0.85 + k as f64 * 0.005;
-            (r, crate::theory::gd_temperature_ratio(&sp, r))
+            (r, crate::studies::theory::gd_temperature_ratio(&sp, r))
         }),
         &RED,
     ))?
@@ -208,7 +209,7 @@ fn gamma(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
 ///
 /// # Errors
 /// Drawing or I/O errors.
-pub fn scaling_plot(rows: &[crate::bench::BenchResult], path: &Path) -> Res<()> {
+pub fn scaling_plot(rows: &[crate::studies::bench::BenchResult], path: &Path) -> Res<()> {
     let pts: Vec<(f64, f64)> = rows
         .iter()
         .filter(|r| r.name.starts_with("equal disks, elastic, ν = 0.2"))
@@ -238,8 +239,12 @@ pub fn scaling_plot(rows: &[crate::bench::BenchResult], path: &Path) -> Res<()> 
 ///
 /// # Errors
 /// Drawing or I/O errors.
-pub fn accuracy_plot(studies: &[crate::accuracy::Study], by_cpu: bool, path: &Path) -> Res<()> {
-    let panels: Vec<(String, &crate::accuracy::Series)> = studies
+pub fn accuracy_plot(
+    studies: &[crate::studies::accuracy::Study],
+    by_cpu: bool,
+    path: &Path,
+) -> Res<()> {
+    let panels: Vec<(String, &crate::studies::accuracy::Series)> = studies
         .iter()
         .flat_map(|s| {
             s.series
@@ -253,7 +258,7 @@ pub fn accuracy_plot(studies: &[crate::accuracy::Study], by_cpu: bool, path: &Pa
     root.fill(&WHITE)?;
     let areas = root.split_evenly((rows, cols));
     for ((title, s), area) in panels.iter().zip(areas.iter()) {
-        let xy = |p: &crate::accuracy::Point| {
+        let xy = |p: &crate::studies::accuracy::Point| {
             if by_cpu {
                 p.cpu_seconds
             } else {
@@ -341,7 +346,7 @@ pub fn accuracy_plot(studies: &[crate::accuracy::Study], by_cpu: bool, path: &Pa
 ///
 /// # Errors
 /// Drawing or I/O errors.
-pub fn blocking_plot(b: &crate::accuracy::Blocking, path: &Path) -> Res<()> {
+pub fn blocking_plot(b: &crate::studies::accuracy::Blocking, path: &Path) -> Res<()> {
     let pts: Vec<(f64, f64)> = b
         .levels
         .iter()
@@ -391,12 +396,12 @@ fn gamma_curve(p: &[(f64, f64, f64, f64, f64, f64)], path: &Path) -> Res<()> {
         .x_desc("collisions per particle C")
         .y_desc("T_L/T_S")
         .draw()?;
-    let sp = crate::validate::hcs_mixture();
+    let sp = crate::studies::validate::hcs_mixture();
     let mut rs: Vec<f64> = p.iter().map(|x| x.0).collect();
     rs.dedup();
     for (k, &r) in rs.iter().enumerate() {
         let col = if k == 0 { BLUE } else { RED };
-        let gd = crate::theory::gd_temperature_ratio(&sp, r);
+        let gd = crate::studies::theory::gd_temperature_ratio(&sp, r);
         c.draw_series(LineSeries::new([(0.0, gd), (cmax, gd)], col))?
             .label(format!("r = {r}: Garzó–Dufty"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));

@@ -195,7 +195,7 @@ fn ctrl_c_stops_cleanly_and_leaves_complete_outputs() {
     }
     // The checkpoint written at Ctrl-C resumes; the run is extended to a few more
     // collisions (it had 1e9 to go) and the frames continue in the same file.
-    let (h, _) = granular_edmd::checkpoint::read_file(&d.join("checkpoint.edmd")).unwrap();
+    let (h, _) = granular_edmd::io::checkpoint::read_file(&d.join("checkpoint.edmd")).unwrap();
     assert_eq!(h.reason, "interrupt");
     let frames_before = std::fs::read_to_string(d.join("frames.xyz"))
         .unwrap()

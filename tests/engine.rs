@@ -2,10 +2,10 @@
 //! conservation, slab conservation under the reflecting sign rule. All runs use the
 //! state checker after every physical event.
 
-use granular_edmd::engine::{Control, Engine, NoObserver, Stop};
-use granular_edmd::physics::{Constant, Lines, NoBaths, dynamics_rng};
+use granular_edmd::core::engine::{Control, Engine, NoObserver, Stop};
+use granular_edmd::effects::{Constant, Lines, NoBaths, dynamics_rng};
+use granular_edmd::io::scene::{Checker, Scene};
 use granular_edmd::run::{RunOptions, build_system, run_scene};
-use granular_edmd::scene::{Checker, Scene};
 
 fn paper_scene(r: f64, sign: &str, extra: &str) -> Scene {
     let text = format!(
@@ -156,7 +156,7 @@ fn always_minus_conserves_each_slab() {
         let now = eng.now;
         let count = (0..eng.sys.n())
             .filter(|&i| {
-                let y = granular_edmd::system::wrap(eng.sys.position_at(i, now)[1], 160.0);
+                let y = granular_edmd::core::system::wrap(eng.sys.position_at(i, now)[1], 160.0);
                 in_middle(y)
             })
             .count();

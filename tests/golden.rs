@@ -7,9 +7,9 @@
 //! family-wise false-alarm rate of 1e-3 over all 2880 comparisons, with Student-t tails
 //! for the block-estimated errors of both runs (z uses √(se_fresh² + se_golden²)).
 
-use granular_edmd::engine::Control;
-use granular_edmd::golden::{CASES, GoldenFile, bonferroni_t, compare, run_case};
+use granular_edmd::core::engine::Control;
 use granular_edmd::run::RunOptions;
+use granular_edmd::studies::golden::{CASES, GoldenFile, bonferroni_t, compare, run_case};
 use std::path::Path;
 
 fn regression(k: usize) {
@@ -24,8 +24,8 @@ fn regression(k: usize) {
     let m = 2 * 2 * CASES.len() * 80;
     let thr = bonferroni_t(1e-3, m, 15.0);
     // Symmetrised for the T2/T1 = 1 cases (see `golden::comparable`).
-    let g = granular_edmd::golden::comparable(case, &golden.profiles);
-    let f = granular_edmd::golden::comparable(case, &out.profiles);
+    let g = granular_edmd::studies::golden::comparable(case, &golden.profiles);
+    let f = granular_edmd::studies::golden::comparable(case, &out.profiles);
     for q in ["density", "temperature"] {
         let c = compare(case, q, &g, &f, thr);
         assert_eq!(c.compared, 160, "{case} {q}: slices compared");
@@ -72,8 +72,8 @@ fn golden_files_have_provenance_and_precision() {
 
 #[test]
 fn the_papers_claims_hold_on_the_golden_data() {
-    let goldens = granular_edmd::paper::load_all(Path::new("golden")).unwrap();
-    for c in granular_edmd::paper::claims(&goldens) {
+    let goldens = granular_edmd::studies::paper::load_all(Path::new("golden")).unwrap();
+    for c in granular_edmd::studies::paper::claims(&goldens) {
         assert!(c.holds, "{}: {}", c.claim, c.detail);
     }
 }
@@ -81,7 +81,7 @@ fn the_papers_claims_hold_on_the_golden_data() {
 #[test]
 fn short_run_is_pinned_bit_for_bit() {
     let scene =
-        granular_edmd::scene::Scene::from_file(Path::new("scenes/fig2-r0.95.toml")).unwrap();
+        granular_edmd::io::scene::Scene::from_file(Path::new("scenes/fig2-r0.95.toml")).unwrap();
     let out = granular_edmd::run::run_scene(
         &scene,
         RunOptions {

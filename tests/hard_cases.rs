@@ -2,15 +2,15 @@
 //! collapse, extreme ratios, degenerate states, and random scenes, each run with the
 //! state checker after every physical event.
 
-use granular_edmd::engine::{Control, Engine, NoObserver, Physical, Stop, StopReason};
-use granular_edmd::error::RunError;
-use granular_edmd::observe::EventLog;
-use granular_edmd::physics::{
+use granular_edmd::core::engine::{Control, Engine, NoObserver, Physical, Stop, StopReason};
+use granular_edmd::core::system::{Particle, System};
+use granular_edmd::effects::{
     Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng,
 };
+use granular_edmd::error::RunError;
+use granular_edmd::io::scene::{BathLine, Checker, Scene, SignMode};
+use granular_edmd::observe::EventLog;
 use granular_edmd::run::{RunOptions, run_scene};
-use granular_edmd::scene::{BathLine, Checker, Scene, SignMode};
-use granular_edmd::system::{Particle, System};
 use proptest::prelude::*;
 
 fn disk(x: [f64; 2], v: [f64; 2], radius: f64, species: u32) -> Particle {

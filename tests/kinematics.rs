@@ -1,9 +1,9 @@
 //! Kinematics against closed forms (PHYSICS.md §1.1–§1.3) and property tests of the
 //! collision invariants. These are exact identities: tolerances are round-off bounds.
 
-use granular_edmd::kinematics::*;
-use granular_edmd::physics::{Elastic, NoBaths};
-use granular_edmd::system::{Particle, System};
+use granular_edmd::core::kinematics::*;
+use granular_edmd::core::system::{Particle, System};
+use granular_edmd::effects::{Elastic, NoBaths};
 use proptest::prelude::*;
 
 /// Round-off bound for identities of a few operations on O(1) numbers.

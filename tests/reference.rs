@@ -1,14 +1,14 @@
 //! The fast engine against the brute-force reference engine, event by event and bit
 //! for bit (times and participants), with and without baths, over at least 10⁴ events.
 
-use granular_edmd::engine::{Engine, NoObserver, Physical};
-use granular_edmd::observe::EventLog;
-use granular_edmd::physics::{
+use granular_edmd::core::engine::{Engine, NoObserver, Physical};
+use granular_edmd::core::reference::Reference;
+use granular_edmd::effects::{
     Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng,
 };
-use granular_edmd::reference::Reference;
+use granular_edmd::io::scene::{Checker, Scene};
+use granular_edmd::observe::EventLog;
 use granular_edmd::run::build_system;
-use granular_edmd::scene::{Checker, Scene};
 
 fn scene(extra: &str, n_small: usize, n_large: usize, l: f64, seed: u64) -> Scene {
     let text = format!(

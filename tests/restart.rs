@@ -4,10 +4,10 @@
 
 mod common;
 
-use granular_edmd::checkpoint::read_file;
-use granular_edmd::engine::{Control, StopReason};
+use granular_edmd::core::engine::{Control, StopReason};
+use granular_edmd::io::checkpoint::read_file;
+use granular_edmd::io::scene::Scene;
 use granular_edmd::run::{Checkpointing, RunOptions, RunOutput, run_scene, run_scene_checkpointed};
-use granular_edmd::scene::Scene;
 use std::sync::atomic::AtomicBool;
 
 /// The paper's mixture with both bath lines (random sign), r = 0.8 with the TC model,

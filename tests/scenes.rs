@@ -2,9 +2,9 @@
 //! or a `NAME.expect` file beside it) the message it must produce; every file in
 //! `tests/scenes/good/` must load and run. `RUN:` marks errors that only a run finds.
 
-use granular_edmd::engine::Control;
+use granular_edmd::core::engine::Control;
+use granular_edmd::io::scene::Scene;
 use granular_edmd::run::{RunOptions, run_scene};
-use granular_edmd::scene::Scene;
 use std::path::Path;
 
 fn expected(path: &Path) -> String {

@@ -4,7 +4,7 @@
 
 mod common;
 
-use granular_edmd::engine::Control;
+use granular_edmd::core::engine::Control;
 use granular_edmd::sweep::{Sweep, TaskOutcome, derive_seed, run_task, task_dir};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -377,8 +377,8 @@ fn a_task_locked_by_a_live_process_is_left_to_it_a_stale_lock_is_taken_over() {
 fn the_n_parameter_scales_counts_box_and_lines_at_fixed_area_fraction() {
     let text = "version = 1\n[sweep]\nscenes = [\"bath-pair.toml\"]\n[grid]\nn = [130, 520, 1000]\ntemperature_ratio = [2.0]\n";
     let sw = Sweep::from_toml(text, "n", Path::new("tests/sweeps")).unwrap();
-    let base =
-        granular_edmd::scene::Scene::from_file(Path::new("tests/sweeps/bath-pair.toml")).unwrap();
+    let base = granular_edmd::io::scene::Scene::from_file(Path::new("tests/sweeps/bath-pair.toml"))
+        .unwrap();
     for t in sw.tasks() {
         let (s, _) = sw.task_scene(&t).unwrap();
         let n = t.params.iter().find(|p| p.0 == "n").unwrap().1 as usize;

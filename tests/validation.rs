@@ -5,8 +5,8 @@
 //! two-sided rate of 7e-6 per check; about 2e-4 for the checks together (fixed seeds,
 //! so a failure repeats: it is a bug until shown otherwise).
 
-use granular_edmd::physics::{Constant, PairRule};
-use granular_edmd::validate::{Size, haff_check, run_all, table};
+use granular_edmd::effects::{Constant, PairRule};
+use granular_edmd::studies::validate::{Size, haff_check, run_all, table};
 
 #[test]
 fn quick_validation_suite_passes() {
@@ -49,10 +49,11 @@ fn haff_check_catches_restitution_applied_twice() {
 /// only if the 8-block estimate is low by more than a factor √8/1.0 ≈ 2.8, < 1e-4.
 #[test]
 fn accuracy_study_of_the_elastic_gas() {
-    let s =
-        granular_edmd::scene::Scene::from_file(std::path::Path::new("scenes/elastic-mono.toml"))
-            .unwrap();
-    let st = granular_edmd::accuracy::study(&s, 1_000_000, 64, None).unwrap();
+    let s = granular_edmd::io::scene::Scene::from_file(std::path::Path::new(
+        "scenes/elastic-mono.toml",
+    ))
+    .unwrap();
+    let st = granular_edmd::studies::accuracy::study(&s, 1_000_000, 64, None).unwrap();
     assert_eq!(st.series.len(), 3, "Z − 1, ω and the profile");
     for x in &st.series[..2] {
         let p = x.points.last().unwrap();
@@ -81,7 +82,7 @@ fn accuracy_study_of_the_elastic_gas() {
     assert!((c[2].collisions / c[0].collisions - 100.0).abs() < 1e-6);
 }
 
-/// The flow-corrected temperature ratio of the cooling checks (`granular_edmd::flow`), on
+/// The flow-corrected temperature ratio of the cooling checks (`granular_edmd::observe::flow`), on
 /// real dynamics where the answer is known: the elastic mixture of the HCS check (74 S +
 /// 8 L, l = 40, scene seed 11) is in equilibrium, so T_L/T_S = 1. 1600 snapshots 20 collisions per
 /// particle apart (about 40 τ0, beyond the heavy disks' velocity memory of PHYSICS.md
@@ -90,11 +91,11 @@ fn accuracy_study_of_the_elastic_gas() {
 /// so the test can fail.
 #[test]
 fn flow_corrected_temperature_ratio_is_one_in_equilibrium() {
-    use granular_edmd::engine::{Control, Engine, NoObserver, Stop};
-    use granular_edmd::flow::{FlowFit, snapshot};
-    use granular_edmd::physics::NoBaths;
-    use granular_edmd::scene::{Checker, Scene};
-    use granular_edmd::stats::mean_se;
+    use granular_edmd::core::engine::{Control, Engine, NoObserver, Stop};
+    use granular_edmd::effects::NoBaths;
+    use granular_edmd::io::scene::{Checker, Scene};
+    use granular_edmd::observe::flow::{FlowFit, snapshot};
+    use granular_edmd::observe::stats::mean_se;
     let text = "version = 1\nseed = 11\n[box]\nlx = 40.0\nly = 40.0\n[[species]]\nname = \"s\"\nradius = 1.0\nmass = 1.0\ncount = 74\n[[species]]\nname = \"l\"\nradius = 2.0\nmass = 8.0\ncount = 8\n";
     let s = Scene::from_toml(text, "test").unwrap();
     let sys = granular_edmd::run::build_system(&s, Constant(1.0), NoBaths).unwrap();

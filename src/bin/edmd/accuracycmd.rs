@@ -1,12 +1,12 @@
 //! `edmd accuracy`: what accuracy costs in time, for any scene (issue 6).
 
 use crate::ExitError;
-use granular_edmd::accuracy::{
+use granular_edmd::io::scene::Scene;
+use granular_edmd::studies::accuracy::{
     Blocking, CheckerRow, SamplingRow, SliceRow, Study, TcHaffRow, TcRow, blocking_study,
     checker_study, sampling_study, slice_study, study, tc_haff, tc_study,
 };
-use granular_edmd::golden::GoldenFile;
-use granular_edmd::scene::Scene;
+use granular_edmd::studies::golden::GoldenFile;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -187,7 +187,7 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
         "studies": studies, "systematics": sys,
     });
     let jp = a.out.join(format!("{tag}.json"));
-    granular_edmd::output::write_atomic(&jp, &serde_json::to_vec_pretty(&json).expect("json"))
+    granular_edmd::io::output::write_atomic(&jp, &serde_json::to_vec_pretty(&json).expect("json"))
         .map_err(|e| fail(e.to_string()))?;
     let f_cpu = a.figures.join(format!("{tag}-cpu.svg"));
     let f_col = a.figures.join(format!("{tag}-collisions.svg"));

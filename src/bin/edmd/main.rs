@@ -2,9 +2,9 @@
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
-use granular_edmd::engine::Control;
+use granular_edmd::core::engine::Control;
+use granular_edmd::io::scene::Scene;
 use granular_edmd::run::{RunOptions, run_scene};
-use granular_edmd::scene::Scene;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
@@ -311,7 +311,9 @@ fn cmd_golden(
     cases: Vec<String>,
     dir: &Path,
 ) -> Result<(), ExitError> {
-    use granular_edmd::golden::{CASES, GOLDEN_SEED, GoldenFile, bonferroni_t, compare, run_case};
+    use granular_edmd::studies::golden::{
+        CASES, GOLDEN_SEED, GoldenFile, bonferroni_t, compare, run_case,
+    };
     // Slices compared over the half-box symmetry where there is one (golden::comparable).
     if regenerate == check {
         return Err(ExitError::Usage(
@@ -349,7 +351,7 @@ fn cmd_golden(
             let (text, out) = run_case(scenes, case, opts, &mut Control::none())?;
             let g = GoldenFile::from_run(case, text, &out.summary, out.profiles, &cmd);
             let json = serde_json::to_vec_pretty(&g).map_err(|e| e.to_string())?;
-            granular_edmd::output::write_atomic(&dir.join(format!("{case}.json")), &json)
+            granular_edmd::io::output::write_atomic(&dir.join(format!("{case}.json")), &json)
                 .map_err(|e| e.to_string())?;
             println!(
                 "{case}: {} collisions in {:.0} s written to {}",
@@ -390,8 +392,8 @@ fn cmd_golden(
             let c = compare(
                 &g.case,
                 q,
-                &granular_edmd::golden::comparable(&g.case, &g.profiles),
-                &granular_edmd::golden::comparable(&g.case, &out.profiles),
+                &granular_edmd::studies::golden::comparable(&g.case, &g.profiles),
+                &granular_edmd::studies::golden::comparable(&g.case, &out.profiles),
                 thr,
             );
             all_pass &= c.pass;
@@ -426,7 +428,7 @@ fn update_report(report: &Path, name: &str, body: &str) -> Result<()> {
         (Some(a), Some(b)) if b > a => format!("{}{}{}", &old[..a], section, &old[b + end.len()..]),
         _ => format!("{}\n{}\n", old.trim_end(), section),
     };
-    granular_edmd::output::write_atomic(report, new.as_bytes())?;
+    granular_edmd::io::output::write_atomic(report, new.as_bytes())?;
     Ok(())
 }
 
@@ -439,7 +441,7 @@ fn provenance_line(cmd: &str) -> String {
 }
 
 fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError> {
-    use granular_edmd::validate::{Size, run_all, table};
+    use granular_edmd::studies::validate::{Size, run_all, table};
     std::fs::create_dir_all(out)
         .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", out.display())))?;
     let size = if quick { Size::quick() } else { Size::full() };
@@ -451,8 +453,10 @@ fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError>
     } else {
         "edmd validate"
     };
-    let mut groups: std::collections::BTreeMap<String, Vec<&granular_edmd::validate::Check>> =
-        Default::default();
+    let mut groups: std::collections::BTreeMap<
+        String,
+        Vec<&granular_edmd::studies::validate::Check>,
+    > = Default::default();
     for c in &checks {
         groups.entry(c.group.clone()).or_default().push(c);
     }
@@ -461,13 +465,13 @@ fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError>
             "command": cmd, "version": granular_edmd::run::VERSION,
             "commit": granular_edmd::run::COMMIT, "checks": cs,
         });
-        granular_edmd::output::write_atomic(
+        granular_edmd::io::output::write_atomic(
             &out.join(format!("{g}.json")),
             &serde_json::to_vec_pretty(&v).map_err(|e| ExitError::Failure(e.into()))?,
         )
         .map_err(|e| ExitError::Failure(e.into()))?;
     }
-    granular_edmd::output::write_atomic(
+    granular_edmd::io::output::write_atomic(
         &out.join("raw.json"),
         &serde_json::to_vec(&raw).map_err(|e| ExitError::Failure(e.into()))?,
     )
@@ -505,7 +509,7 @@ fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError>
         }
     }
     body += "\n";
-    body += granular_edmd::validate::COOLING_ESTIMATOR_NOTE;
+    body += granular_edmd::studies::validate::COOLING_ESTIMATOR_NOTE;
     for (file, caption) in plots {
         body += &format!("\n![{caption}]({}/{file})\n\n*{caption}*\n", out.display());
     }
@@ -531,7 +535,7 @@ fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError>
 }
 
 fn cmd_report(golden: &Path, figures: &Path, report: &Path, snap: u64) -> Result<(), ExitError> {
-    use granular_edmd::paper;
+    use granular_edmd::studies::paper;
     let goldens = paper::load_all(golden).map_err(ExitError::Usage)?;
     std::fs::create_dir_all(figures)
         .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", figures.display())))?;
@@ -542,21 +546,21 @@ fn cmd_report(golden: &Path, figures: &Path, report: &Path, snap: u64) -> Result
         let path = Path::new("scenes").join(format!("{case}.toml"));
         let scene = load_scene(&path)?;
         let opts = RunOptions {
-            seed: Some(granular_edmd::golden::GOLDEN_SEED),
+            seed: Some(granular_edmd::studies::golden::GOLDEN_SEED),
             collisions: Some(0),
             warmup: Some(snap),
         };
         let out = run_scene(&scene, opts, &mut Control::none())
             .map_err(|e| ExitError::Failure(e.into()))?;
         let f = figures.join(format!("fig1-{case}.svg"));
-        granular_edmd::output::write_atomic(
+        granular_edmd::io::output::write_atomic(
             &f,
-            granular_edmd::output::snapshot_svg(&scene, &out).as_bytes(),
+            granular_edmd::io::output::snapshot_svg(&scene, &out).as_bytes(),
         )
         .map_err(|e| ExitError::Failure(e.into()))?;
         fig1 += &format!("![{case}]({}) ", f.display());
     }
-    let pick = |names: &[&str]| -> Vec<&granular_edmd::golden::GoldenFile> {
+    let pick = |names: &[&str]| -> Vec<&granular_edmd::studies::golden::GoldenFile> {
         names
             .iter()
             .map(|n| goldens.iter().find(|g| g.case == *n).expect("loaded"))
@@ -669,7 +673,7 @@ fn cmd_report(golden: &Path, figures: &Path, report: &Path, snap: u64) -> Result
         .map_err(|e| ExitError::Failure(e.into()))?;
     let dir = figures.join("fig2-r0.95-run");
     std::fs::create_dir_all(&dir).map_err(|e| ExitError::Failure(e.into()))?;
-    granular_edmd::output::write_outputs(&dir, &scene, &out)
+    granular_edmd::io::output::write_outputs(&dir, &scene, &out)
         .map_err(|e| ExitError::Failure(e.into()))?;
     let s = &out.summary;
     let c = s.event_counts;
@@ -732,7 +736,7 @@ fn cmd_report(golden: &Path, figures: &Path, report: &Path, snap: u64) -> Result
     Ok(())
 }
 
-fn print_bench(rows: &[granular_edmd::bench::BenchResult]) -> String {
+fn print_bench(rows: &[granular_edmd::studies::bench::BenchResult]) -> String {
     let mut t = String::from(
         "| system | N | collisions/s | events/s | events per collision | cell crossings | line crossings | stale | bytes/particle |\n|---|---|---|---|---|---|---|---|---|\n",
     );
@@ -764,7 +768,7 @@ fn cmd_bench(
     json: &Path,
     report: Option<&Path>,
 ) -> Result<(), ExitError> {
-    use granular_edmd::bench;
+    use granular_edmd::studies::bench;
     if let Some(dir) = json.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)
             .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", dir.display())))?;
@@ -938,7 +942,7 @@ fn cmd_bench(
             update_report(rep, "performance", &body).map_err(ExitError::Failure)?;
         }
     }
-    granular_edmd::output::write_atomic(
+    granular_edmd::io::output::write_atomic(
         json,
         &serde_json::to_vec_pretty(&all).map_err(|e| ExitError::Failure(e.into()))?,
     )

@@ -171,7 +171,7 @@ pub fn cmd_plot(a: PlotArgs) -> Result<(), ExitError> {
             "no profiles to plot (did --scene match nothing?)".into(),
         ));
     }
-    granular_edmd::paper::profiles_figure(&series, &a.title, &a.lines, &a.out)
+    granular_edmd::studies::paper::profiles_figure(&series, &a.title, &a.lines, &a.out)
         .map_err(|e| ExitError::Failure(anyhow::anyhow!("{}: {e}", a.out.display())))?;
     println!("{} curves written to {}", series.len(), a.out.display());
     Ok(())

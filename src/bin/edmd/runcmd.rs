@@ -3,10 +3,10 @@
 
 use crate::ExitError;
 use anyhow::anyhow;
-use granular_edmd::engine::{Control, StopReason};
-use granular_edmd::output::write_outputs;
+use granular_edmd::core::engine::{Control, StopReason};
+use granular_edmd::io::output::write_outputs;
+use granular_edmd::io::scene::Scene;
 use granular_edmd::run::{Checkpointing, RunOptions};
-use granular_edmd::scene::Scene;
 use granular_edmd::sweep::{Sweep, TaskOutcome, is_sweep, parse_shard, run_task};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -247,7 +247,7 @@ fn execute(
 }
 
 fn resume(a: &RunArgs, path: &Path) -> Result<(), ExitError> {
-    let (header, body) = granular_edmd::checkpoint::read_file(path).map_err(usage)?;
+    let (header, body) = granular_edmd::io::checkpoint::read_file(path).map_err(usage)?;
     let scene = Scene::from_toml(&header.scene_text, &header.scene)
         .map_err(|e| usage(format!("{}: the scene stored in it: {e}", path.display())))?;
     if let Some(c) = a.collisions
@@ -419,7 +419,7 @@ pub fn cmd_sweep(c: SweepCmd) -> Result<(), ExitError> {
             let sw = load_sweep(&sweep)?;
             let bytes = sw.plan_csv();
             match csv {
-                Some(p) => granular_edmd::output::write_atomic(&p, &bytes)
+                Some(p) => granular_edmd::io::output::write_atomic(&p, &bytes)
                     .map_err(|e| ExitError::Failure(e.into()))?,
                 None => {
                     use std::io::Write;

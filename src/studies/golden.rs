@@ -2,11 +2,11 @@
 //! cases, stored with their provenance, and the statistical comparison of fresh runs
 //! (other seeds, usually shorter) against them.
 
-use crate::engine::Control;
+use crate::core::engine::Control;
+use crate::io::scene::Scene;
 use crate::observe::ProfileRow;
+use crate::observe::stats::MeanSe;
 use crate::run::{RunOptions, RunSummary, run_scene};
-use crate::scene::Scene;
-use crate::stats::MeanSe;
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 use std::path::Path;

@@ -8,13 +8,13 @@
 //! one, only the newly entered row of cells is scanned, unless the stored collision
 //! candidate has gone stale, in which case all nine cells are.
 
-use crate::cells::Cells;
+use crate::core::cells::Cells;
+use crate::core::queue::Tree;
+use crate::core::system::System;
+use crate::core::watchdog::Watchdog;
+use crate::effects::{Baths, PairRule};
 use crate::error::RunError;
-use crate::physics::{Baths, PairRule};
-use crate::queue::Tree;
-use crate::scene::Checker;
-use crate::system::System;
-use crate::watchdog::Watchdog;
+use crate::io::scene::Checker;
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -61,10 +61,10 @@ pub trait Observer {
         f64::INFINITY
     }
     /// Takes the sample due at time `t` (positions are virtual: `x + v (t − t_i)`).
-    fn sample(&mut self, _p: &[crate::system::Particle], _t: f64) {}
+    fn sample(&mut self, _p: &[crate::core::system::Particle], _t: f64) {}
     /// Called after each physical event, with the particles as they are after it.
     #[inline(always)]
-    fn on_physical(&mut self, _e: Physical, _p: &[crate::system::Particle]) {}
+    fn on_physical(&mut self, _e: Physical, _p: &[crate::core::system::Particle]) {}
     /// Shift stored times by `-offset`.
     fn rebase(&mut self, _offset: f64) {}
 }
@@ -111,7 +111,7 @@ pub enum StopReason {
     /// No event left (nothing moves).
     NoEvents,
     /// More than `max(10⁶, 1000 N)` events without a collision (e.g. all velocities
-    /// equal, or a single disk); never for an ideal gas ([`crate::physics::Ghost`]), whose
+    /// equal, or a single disk); never for an ideal gas ([`crate::effects::Ghost`]), whose
     /// runs end by time.
     NoCollisions,
     /// Interrupted (Ctrl-C).
@@ -185,14 +185,14 @@ pub struct Engine<P, B> {
     /// Scratch: the particles of the cells being scanned.
     ids: Vec<u32>,
     /// Scratch: their pair coefficients.
-    pre: Vec<crate::system::PairPre>,
+    pre: Vec<crate::core::system::PairPre>,
 }
 
 impl<P: PairRule, B: Baths> Engine<P, B> {
     /// Builds the engine around a system, fills the cells and predicts every event.
     pub fn new(mut sys: System<P, B>, checker: Checker) -> Self {
         let n = sys.n();
-        sys.p = crate::mem::copied(&sys.p);
+        sys.p = crate::core::mem::copied(&sys.p);
         let sigma_max = 2.0 * sys.p.iter().map(|q| q.radius).fold(0.0, f64::max);
         let rmin = sys.p.iter().map(|q| q.radius).fold(f64::INFINITY, f64::min);
         let cells = Cells::new(sys.l, sigma_max, rmin, n, 3 * n);
@@ -201,7 +201,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             sys,
             cells,
             tree: Tree::new(n),
-            ev: crate::mem::filled(n, EMPTY),
+            ev: crate::core::mem::filled(n, EMPTY),
             now: 0.0,
             counts: EventCounts::default(),
             checker,
@@ -223,8 +223,8 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
     /// Appends the engine's state (particles, physics, counters, the rebasing schedule and
     /// the watchdog) to a checkpoint. Queue, cells and stored candidates are derived
     /// data and are rebuilt by [`Engine::load`].
-    pub fn save(&self, w: &mut crate::checkpoint::Writer) {
-        use crate::checkpoint::Persist;
+    pub fn save(&self, w: &mut crate::io::checkpoint::Writer) {
+        use crate::io::checkpoint::Persist;
         self.sys.save(w);
         w.tag(b"ENGN");
         w.f64(self.now);
@@ -254,12 +254,12 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
     /// count of stale events can differ: fresh predictions have none pending.)
     ///
     /// # Errors
-    /// [`crate::checkpoint::CheckpointError::Mismatch`] if the state does not fit.
+    /// [`crate::io::checkpoint::CheckpointError::Mismatch`] if the state does not fit.
     pub fn load(
         &mut self,
-        r: &mut crate::checkpoint::Reader,
-    ) -> Result<(), crate::checkpoint::CheckpointError> {
-        use crate::checkpoint::Persist;
+        r: &mut crate::io::checkpoint::Reader,
+    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
+        use crate::io::checkpoint::Persist;
         self.sys.load(r)?;
         r.tag(b"ENGN")?;
         self.now = r.f64()?;
@@ -282,7 +282,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         let cell = r.u32s("cell indices", Some(n))?;
         let ncell = self.cells.nc[0] * self.cells.nc[1];
         if let Some(c) = cell.iter().find(|&&c| c as usize >= ncell) {
-            return Err(crate::checkpoint::CheckpointError::Mismatch(format!(
+            return Err(crate::io::checkpoint::CheckpointError::Mismatch(format!(
                 "cell index {c} outside the scene's {ncell} cells"
             )));
         }
@@ -321,7 +321,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
     /// Approximate bytes of engine state per particle.
     pub fn bytes_per_particle(&self) -> f64 {
         let n = self.sys.n().max(1) as f64;
-        let b = self.sys.p.len() * std::mem::size_of::<crate::system::Particle>()
+        let b = self.sys.p.len() * std::mem::size_of::<crate::core::system::Particle>()
             + self.ev.len() * std::mem::size_of::<Slot>()
             + self.tree.bytes()
             + self.cells.bytes();
@@ -429,7 +429,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             let w = hi - lo;
             // Offset from the lower bound, taken at the image nearest the cell centre.
             let mut d = pos[axis] - lo;
-            d += l * crate::kinematics::image_shift(d - 0.5 * w, l);
+            d += l * crate::core::kinematics::image_shift(d - 0.5 * w, l);
             let (dt, dir) = if v[axis] > 0.0 {
                 ((w - d).max(0.0) / v[axis], 1i8)
             } else if v[axis] < 0.0 {

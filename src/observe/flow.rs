@@ -18,9 +18,9 @@
 //! `A_st += δ_st (1 − 2 m_j φ_jᵀG⁻¹φ_j) + m_j φ_jᵀ G⁻¹ H_t G⁻¹ φ_j`, where
 //! `G = Σ_l m_l φ_l φ_lᵀ` and `H_t = Σ_{l∈t} m_l φ_l φ_lᵀ`. [`FlowFit::temperatures`]
 //! inverts it. With the uniform mode alone this is the zero-momentum correction of
-//! [`crate::theory::zero_momentum_temperatures`].
+//! [`crate::studies::theory::zero_momentum_temperatures`].
 
-use crate::system::Particle;
+use crate::core::system::Particle;
 use std::f64::consts::PI;
 
 /// Wave vectors `n = (n_x, n_y)` with `0 < |n| ≤ n_max`, one of each `±n` pair.
@@ -330,15 +330,17 @@ mod tests {
         } = sample(&mut rng, 40.0);
         let fit = FlowFit::new(&x, &m, [40.0, 40.0], 0).unwrap();
         let (_, a) = fit.peculiar(&v, &m, &s, 2);
-        let sp = |n: f64, mass: f64, t: f64| crate::theory::Sp {
+        let sp = |n: f64, mass: f64, t: f64| crate::studies::theory::Sp {
             a: 1.0,
             m: mass,
             n,
             t,
         };
         for (ts, tl) in [(1.0, 0.0), (0.0, 1.0)] {
-            let zm =
-                crate::theory::zero_momentum_temperatures(&[sp(74.0, 1.0, ts), sp(8.0, 8.0, tl)]);
+            let zm = crate::studies::theory::zero_momentum_temperatures(&[
+                sp(74.0, 1.0, ts),
+                sp(8.0, 8.0, tl),
+            ]);
             for sidx in 0..2 {
                 let pred = a[sidx][0] * ts + a[sidx][1] * tl;
                 assert!((pred - zm[sidx]).abs() < 1e-12, "{pred} vs {}", zm[sidx]);
@@ -369,7 +371,7 @@ mod tests {
             raw_l.push(fit.peculiar(&v, &m, &s, 2).0[1]);
         }
         for (x, want) in [(&ts, 1.0), (&tl, 1.3)] {
-            let ms = crate::stats::mean_se(x);
+            let ms = crate::observe::stats::mean_se(x);
             assert!(
                 (ms.mean - want).abs() < 4.5 * ms.se,
                 "{} ± {} against {want}",
@@ -379,7 +381,7 @@ mod tests {
         }
         // Without the correction the heavy disks' temperature is biased far beyond that
         // (13 modes remove much of the heat of 8 heavy disks): the check can fail.
-        let raw = crate::stats::mean_se(&raw_l);
+        let raw = crate::observe::stats::mean_se(&raw_l);
         assert!(raw.mean < 1.3 - 20.0 * raw.se, "{} ± {}", raw.mean, raw.se);
     }
 }

@@ -24,7 +24,7 @@
 //! index only, never on how tasks are distributed.
 
 use crate::error::SceneError;
-use crate::scene::Scene;
+use crate::io::scene::Scene;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -141,7 +141,7 @@ impl Sweep {
     /// As [`Sweep::from_file`].
     pub fn from_toml(text: &str, default_name: &str, base: &Path) -> Result<Sweep, SceneError> {
         let raw: RawSweepFile =
-            toml::from_str(text).map_err(|e| crate::scene::toml_error(text, &e))?;
+            toml::from_str(text).map_err(|e| crate::io::scene::toml_error(text, &e))?;
         if raw.version != 1 {
             return Err(SceneError::field(
                 "version",
@@ -268,7 +268,7 @@ impl Sweep {
                     let text = apply(&self.texts[si], &params).unwrap_or_default();
                     let hash = format!(
                         "{:016x}",
-                        crate::checkpoint::fnv1a(format!("{text}\u{0}{seed}").as_bytes())
+                        crate::io::checkpoint::fnv1a(format!("{text}\u{0}{seed}").as_bytes())
                     );
                     out.push(Task {
                         task: k,
@@ -606,7 +606,7 @@ pub fn run_task(
     sw: &Sweep,
     t: &Task,
     root: &Path,
-    ctl: &mut crate::engine::Control,
+    ctl: &mut crate::core::engine::Control,
     checkpoint_every: f64,
 ) -> Result<TaskOutcome, SweepError> {
     use crate::run::{Checkpointing, RunOptions, run_scene_checkpointed};
@@ -656,7 +656,7 @@ pub fn run_task(
     let ck_path = work.join("checkpoint.edmd");
     let mut resume = None;
     if ck_path.exists()
-        && let Ok((h, body)) = crate::checkpoint::read_file(&ck_path)
+        && let Ok((h, body)) = crate::io::checkpoint::read_file(&ck_path)
         && h.scene_text == text
         && h.seed == t.seed
     {
@@ -676,12 +676,12 @@ pub fn run_task(
                 source,
             }
         })?;
-    crate::output::write_outputs(&work, &scene, &out)
+    crate::io::output::write_outputs(&work, &scene, &out)
         .map_err(|e| out_err(format!("writing outputs: {e}")))?;
     let json = serde_json::to_vec_pretty(&record).expect("a task record serialises");
-    crate::output::write_atomic(&work.join("task.json"), &json)
+    crate::io::output::write_atomic(&work.join("task.json"), &json)
         .map_err(|e| out_err(e.to_string()))?;
-    if out.summary.stop_reason == crate::engine::StopReason::Interrupted {
+    if out.summary.stop_reason == crate::core::engine::StopReason::Interrupted {
         return Ok(TaskOutcome::Interrupted);
     }
     std::fs::rename(&work, &done).map_err(|e| {
@@ -787,7 +787,7 @@ pub fn merge(root: &Path, out: &Path) -> Result<MergeReport, String> {
     let mut write = |name: &str, w: csv::Writer<Vec<u8>>| -> Result<(), String> {
         let p = out.join(name);
         let bytes = w.into_inner().map_err(|e| e.to_string())?;
-        crate::output::write_atomic(&p, &bytes).map_err(|e| e.to_string())?;
+        crate::io::output::write_atomic(&p, &bytes).map_err(|e| e.to_string())?;
         rep.files.push(p);
         Ok(())
     };
@@ -917,16 +917,16 @@ pub fn merge(root: &Path, out: &Path) -> Result<MergeReport, String> {
     Ok(rep)
 }
 
-/// The segregation measure of [`crate::paper::segregation`] for profiles with species
+/// The segregation measure of [`crate::studies::paper::segregation`] for profiles with species
 /// named `small` and `large`; `None` otherwise.
 pub fn segregation_of(rows: &[crate::observe::ProfileRow]) -> Option<f64> {
-    let s: Vec<f64> = crate::paper::species(rows, "small")
+    let s: Vec<f64> = crate::studies::paper::species(rows, "small")
         .iter()
         .map(|r| r.density)
         .collect();
-    let l: Vec<f64> = crate::paper::species(rows, "large")
+    let l: Vec<f64> = crate::studies::paper::species(rows, "large")
         .iter()
         .map(|r| r.density)
         .collect();
-    (!s.is_empty() && s.len() == l.len()).then(|| crate::paper::segregation(&s, &l))
+    (!s.is_empty() && s.len() == l.len()).then(|| crate::studies::paper::segregation(&s, &l))
 }

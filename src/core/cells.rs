@@ -66,9 +66,9 @@ impl Cells {
             l,
             cap,
             inv_nx: (u64::MAX / nc[0] as u64) + 1,
-            members: crate::mem::filled(ncell * cap + GATHER, u32::MAX),
-            count: crate::mem::filled(ncell, 0),
-            cell: crate::mem::filled(n, u32::MAX),
+            members: crate::core::mem::filled(ncell * cap + GATHER, u32::MAX),
+            count: crate::core::mem::filled(ncell, 0),
+            cell: crate::core::mem::filled(n, u32::MAX),
         }
     }
 
@@ -125,7 +125,7 @@ impl Cells {
     fn grow(&mut self) {
         let ncell = self.count.len();
         let cap2 = self.cap * 2;
-        let mut m = crate::mem::filled(ncell * cap2 + GATHER, u32::MAX);
+        let mut m = crate::core::mem::filled(ncell * cap2 + GATHER, u32::MAX);
         for c in 0..ncell {
             let k = self.count[c] as usize;
             m[c * cap2..c * cap2 + k]

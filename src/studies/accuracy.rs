@@ -11,14 +11,14 @@
 //! blocking analysis over them (at least 8 blocks), and its error the distance from the
 //! reference (theory where it applies, the golden profile otherwise).
 
-use crate::engine::{Control, Engine, NoObserver, Observer, Stop, StopReason};
-use crate::golden::GoldenFile;
-use crate::physics::{Baths, PairRule};
+use crate::core::engine::{Control, Engine, NoObserver, Observer, Stop, StopReason};
+use crate::core::system::{Particle, wrap};
+use crate::effects::{Baths, PairRule};
+use crate::io::scene::{Checker, Scene};
+use crate::observe::stats::{blocked_se, blocking, mean_se};
 use crate::run::{WithEffects, build_system, dispatch};
-use crate::scene::{Checker, Scene};
-use crate::stats::{blocked_se, blocking, mean_se};
-use crate::system::{Particle, wrap};
-use crate::theory;
+use crate::studies::golden::GoldenFile;
+use crate::studies::theory;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -252,7 +252,7 @@ impl WithEffects for Measure {
 }
 
 /// Averages a periodic profile over the half-box shift (an exact symmetry of the
-/// T2/T1 = 1 paper cases; see [`crate::golden::comparable`]).
+/// T2/T1 = 1 paper cases; see [`crate::studies::golden::comparable`]).
 fn half_shift_mean(v: &[f64]) -> Vec<f64> {
     let n = v.len();
     (0..n).map(|z| 0.5 * (v[z] + v[(z + n / 2) % n])).collect()
@@ -358,7 +358,7 @@ pub fn study(
         series.push(make_series("T_L/T_S", &b.ratio, &b, r_ref, &r_src, r_unc));
     }
     // The profile of the largest species: RMS over slices, relative to the mean density.
-    let sym = crate::golden::has_half_box_symmetry(&scene.name);
+    let sym = crate::studies::golden::has_half_box_symmetry(&scene.name);
     let prof: Vec<Vec<f64>> = b
         .profile
         .iter()
@@ -367,7 +367,7 @@ pub fn study(
     let largest = scene.species[scene.largest_species()].name.clone();
     let flat = elastic_closed.then(|| (vec![1.0 / scene.slices as f64; scene.slices], 0.0));
     let reference: Option<(Vec<f64>, f64)> = golden.and_then(|g| {
-        let rows = crate::golden::comparable(&g.case, &g.profiles);
+        let rows = crate::studies::golden::comparable(&g.case, &g.profiles);
         let v: Vec<(f64, f64)> = rows
             .iter()
             .filter(|r| r.species == largest)
@@ -523,7 +523,7 @@ pub struct Blocking {
     /// Sampling interval.
     pub interval: f64,
     /// SE at block sizes 1, 2, 4, … samples.
-    pub levels: Vec<crate::stats::BlockLevel>,
+    pub levels: Vec<crate::observe::stats::BlockLevel>,
     /// Integrated correlation time `τ = Δt · (SE²_plateau / SE²_naive) / 2` (a lower
     /// bound when there is no plateau).
     pub correlation_time: f64,
@@ -640,8 +640,8 @@ pub fn tc_study(
                     let omega = 2.0 * sm.collisions as f64 / (sm.n as f64 * sm.sim_time);
                     let (rms, noise) = match golden {
                         Some(g) => {
-                            let a = crate::golden::comparable(&g.case, &g.profiles);
-                            let b = crate::golden::comparable(&g.case, &o.profiles);
+                            let a = crate::studies::golden::comparable(&g.case, &g.profiles);
+                            let b = crate::studies::golden::comparable(&g.case, &o.profiles);
                             let largest = s.species[s.largest_species()].name.clone();
                             let pairs: Vec<(f64, f64)> = a
                                 .iter()
@@ -713,7 +713,7 @@ pub struct TcHaffRow {
     /// `t_c` (0: constant restitution).
     pub tc: f64,
     /// Fitted `d ln T/dC` and its SE over replicas.
-    pub slope: crate::stats::MeanSe,
+    pub slope: crate::observe::stats::MeanSe,
     /// Haff with van Noije–Ernst a2.
     pub theory: f64,
     /// Fraction of collisions made elastic.
@@ -722,20 +722,27 @@ pub struct TcHaffRow {
 
 /// Haff slopes at `r` (N = 100, ν = 0.2, the suite's fit range) for each `t_c`.
 pub fn tc_haff(r: f64, tcs: &[f64], replicas: usize) -> Vec<TcHaffRow> {
-    use crate::physics::{Constant, Tc};
+    use crate::effects::{Constant, Tc};
     let (n, c0, c1, dc) = (100usize, 5.0, 40.0, 2.5);
     let th = theory::haff_slope(r, theory::a2_van_noije_ernst(r));
     tcs.iter()
         .map(|&tc| {
             let (slopes, frac) = if tc > 0.0 {
                 let rule = Tc::new(r, tc, n);
-                let (s, _, _) = crate::validate::cooling_series(&rule, n, replicas, c0, c1, dc);
+                let (s, _, _) =
+                    crate::studies::validate::cooling_series(&rule, n, replicas, c0, c1, dc);
                 // The elastic fraction of the same protocol, one replica per 8.
-                let f = crate::validate::tc_fraction_in_cooling(r, tc, n, c1, replicas.div_ceil(8));
+                let f = crate::studies::validate::tc_fraction_in_cooling(
+                    r,
+                    tc,
+                    n,
+                    c1,
+                    replicas.div_ceil(8),
+                );
                 (s, f)
             } else {
                 let (s, _, _) =
-                    crate::validate::cooling_series(&Constant(r), n, replicas, c0, c1, dc);
+                    crate::studies::validate::cooling_series(&Constant(r), n, replicas, c0, c1, dc);
                 (s, 0.0)
             };
             TcHaffRow {

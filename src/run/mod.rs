@@ -1,15 +1,17 @@
 //! A scene compiled to exactly the effects it names, run through warm-up and
 //! production, with everything the outputs need.
 
-use crate::checkpoint::CheckpointHeader;
-use crate::engine::{Control, Engine, EventCounts, NoObserver, Stop, StopReason};
+pub mod init;
+
+use crate::core::engine::{Control, Engine, EventCounts, NoObserver, Stop, StopReason};
+use crate::core::system::{Particle, System};
+use crate::effects::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng};
 use crate::error::RunError;
-use crate::init::initial_particles;
+use crate::io::checkpoint::CheckpointHeader;
+use crate::io::scene::Scene;
+use crate::observe::stats::MeanSe;
 use crate::observe::{Both, ProfileRow, Profiles, XyzFrames};
-use crate::physics::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng};
-use crate::scene::Scene;
-use crate::stats::MeanSe;
-use crate::system::{Particle, System};
+use crate::run::init::initial_particles;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -171,7 +173,7 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
         ));
     }
     e.push(format!("profiles ({} slices)", scene.slices));
-    if scene.checker != crate::scene::Checker::Off {
+    if scene.checker != crate::io::scene::Checker::Off {
         e.push(format!("checker {:?}", scene.checker).to_lowercase());
     }
     e
@@ -187,7 +189,7 @@ pub struct Checkpointing {
     pub every_seconds: f64,
     /// The scene file's text, stored in the checkpoint so that it can be resumed alone.
     pub scene_text: String,
-    /// Resume from this checkpoint (header and body from [`crate::checkpoint::read_file`]).
+    /// Resume from this checkpoint (header and body from [`crate::io::checkpoint::read_file`]).
     pub resume: Option<(CheckpointHeader, Vec<u8>)>,
 }
 
@@ -195,7 +197,7 @@ pub struct Checkpointing {
 const CHUNK: u64 = 1 << 18;
 
 /// Runs a scene with checkpoints, or resumes one. A resumed run continues bit-identically
-/// to the run that wrote the checkpoint (see [`crate::checkpoint`]); the summary's event
+/// to the run that wrote the checkpoint (see [`crate::io::checkpoint`]); the summary's event
 /// counts differ only in `events` and `stale` (fresh predictions after the restart).
 ///
 /// # Errors
@@ -319,7 +321,7 @@ fn write_checkpoint<P: PairRule, B: Baths>(
     wall: f64,
     reason: &str,
 ) -> Result<(), RunError> {
-    use crate::checkpoint::{Persist, Writer, encode};
+    use crate::io::checkpoint::{Persist, Writer, encode};
     let mut w = Writer::default();
     w.tag(b"RUN1");
     w.f64(e0);
@@ -356,7 +358,7 @@ fn write_checkpoint<P: PairRule, B: Baths>(
         wall_seconds: wall,
         reason: reason.into(),
     };
-    crate::output::write_atomic(path, &encode(&header, &w.into_bytes()))
+    crate::io::output::write_atomic(path, &encode(&header, &w.into_bytes()))
         .map_err(|e| RunError::Checkpoint(format!("cannot write {}: {e}", path.display())))
 }
 
@@ -396,8 +398,8 @@ fn go<P: PairRule, B: Baths>(
     let mut xyz: Option<XyzFrames> = None;
     let mut wall_before = 0.0;
     if let Some((header, body)) = &ck.resume {
-        use crate::checkpoint::{Persist, Reader};
-        let bad = |e: crate::checkpoint::CheckpointError| RunError::Checkpoint(e.to_string());
+        use crate::io::checkpoint::{Persist, Reader};
+        let bad = |e: crate::io::checkpoint::CheckpointError| RunError::Checkpoint(e.to_string());
         let mut r = Reader::new(body);
         r.tag(b"RUN1").map_err(bad)?;
         e0 = r.f64().map_err(bad)?;
@@ -512,7 +514,7 @@ fn go<P: PairRule, B: Baths>(
         x.finish().map_err(RunError::Output)?;
     }
     let wall = wall_before + start.elapsed().as_secs_f64();
-    if scene.checker != crate::scene::Checker::Off {
+    if scene.checker != crate::io::scene::Checker::Off {
         eng.check_all()?;
     }
     let sys = &eng.sys;
@@ -540,8 +542,8 @@ fn go<P: PairRule, B: Baths>(
             let mut q = sys.p[i];
             let x = sys.position_at(i, now);
             q.x = [
-                crate::system::wrap(x[0], sys.l[0]),
-                crate::system::wrap(x[1], sys.l[1]),
+                crate::core::system::wrap(x[0], sys.l[0]),
+                crate::core::system::wrap(x[1], sys.l[1]),
             ];
             q.t = now;
             q

@@ -3,11 +3,11 @@
 //! No cells, no queue, no stale events. It shares the state and the event processing
 //! with the fast engine, so the two must agree event by event, bit for bit.
 
-use crate::engine::{Observer, Physical};
+use crate::core::engine::{Observer, Physical};
+use crate::core::system::System;
+use crate::core::watchdog::Watchdog;
+use crate::effects::{Baths, PairRule};
 use crate::error::RunError;
-use crate::physics::{Baths, PairRule};
-use crate::system::System;
-use crate::watchdog::Watchdog;
 
 /// The reference engine.
 pub struct Reference<P, B> {

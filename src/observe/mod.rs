@@ -1,9 +1,12 @@
 //! Observers: time-averaged slice profiles per species with block-averaged errors,
 //! and an event log for tests.
 
-use crate::engine::{Observer, Physical};
-use crate::stats::{BlockAccumulator, mean_se};
-use crate::system::{Particle, wrap};
+pub mod flow;
+pub mod stats;
+
+use crate::core::engine::{Observer, Physical};
+use crate::core::system::{Particle, wrap};
+use crate::observe::stats::{BlockAccumulator, mean_se};
 use serde::Serialize;
 
 /// Density and temperature profiles along `z` (the box's second axis).
@@ -27,7 +30,7 @@ pub struct Profiles {
     lx: f64,
     grid: usize,
     cells: Vec<f64>,
-    cluster: crate::stats::BlockAccumulator,
+    cluster: crate::observe::stats::BlockAccumulator,
 }
 
 /// One row of a profile table.
@@ -95,7 +98,7 @@ impl Profiles {
     /// cell partition (disk areas counted at their centres), divided by the squared mean
     /// area fraction, averaged over samples, with its block SE. A homogeneous gas gives a
     /// small baseline (the r = 1 value); clusters raise it many times.
-    pub fn clustering(&self) -> crate::stats::MeanSe {
+    pub fn clustering(&self) -> crate::observe::stats::MeanSe {
         let bs = self.cluster.block_size() as f64;
         let v: Vec<f64> = self.cluster.blocks().iter().map(|b| b[0] / bs).collect();
         mean_se(&v)
@@ -148,7 +151,7 @@ impl Profiles {
 
     /// Time-averaged temperature `m⟨v²⟩/2` of each species over all samples, with its
     /// block standard error.
-    pub fn species_temperature(&self) -> Vec<crate::stats::MeanSe> {
+    pub fn species_temperature(&self) -> Vec<crate::observe::stats::MeanSe> {
         let ns = self.mass.len();
         (0..ns)
             .map(|k| {
@@ -213,8 +216,8 @@ impl Observer for Profiles {
     }
 }
 
-impl crate::checkpoint::Persist for Profiles {
-    fn save(&self, w: &mut crate::checkpoint::Writer) {
+impl crate::io::checkpoint::Persist for Profiles {
+    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
         w.tag(b"PROF");
         w.u64(self.slices as u64);
         w.f64(self.next);
@@ -224,12 +227,12 @@ impl crate::checkpoint::Persist for Profiles {
     }
     fn load(
         &mut self,
-        r: &mut crate::checkpoint::Reader,
-    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        r: &mut crate::io::checkpoint::Reader,
+    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
         r.tag(b"PROF")?;
         let slices = r.u64()? as usize;
         if slices != self.slices {
-            return Err(crate::checkpoint::CheckpointError::Mismatch(format!(
+            return Err(crate::io::checkpoint::CheckpointError::Mismatch(format!(
                 "profiles with {slices} slices, the scene has {}",
                 self.slices
             )));
@@ -352,8 +355,8 @@ impl XyzFrames {
     /// # Errors
     /// If the section is malformed.
     pub fn skip_saved(
-        r: &mut crate::checkpoint::Reader,
-    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        r: &mut crate::io::checkpoint::Reader,
+    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
         r.tag(b"XYZ1")?;
         for _ in 0..5 {
             r.u64()?;
@@ -472,8 +475,8 @@ impl Observer for XyzFrames {
     }
 }
 
-impl crate::checkpoint::Persist for XyzFrames {
-    fn save(&self, w: &mut crate::checkpoint::Writer) {
+impl crate::io::checkpoint::Persist for XyzFrames {
+    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
         w.tag(b"XYZ1");
         w.f64(self.next);
         w.f64(self.interval);
@@ -485,9 +488,9 @@ impl crate::checkpoint::Persist for XyzFrames {
     /// at the end of that segment) is cut to the frames the checkpoint covers.
     fn load(
         &mut self,
-        r: &mut crate::checkpoint::Reader,
-    ) -> Result<(), crate::checkpoint::CheckpointError> {
-        use crate::checkpoint::CheckpointError;
+        r: &mut crate::io::checkpoint::Reader,
+    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
+        use crate::io::checkpoint::CheckpointError;
         r.tag(b"XYZ1")?;
         self.next = r.f64()?;
         self.interval = r.f64()?;

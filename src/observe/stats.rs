@@ -164,8 +164,8 @@ impl BlockAccumulator {
     }
 }
 
-impl crate::checkpoint::Persist for BlockAccumulator {
-    fn save(&self, w: &mut crate::checkpoint::Writer) {
+impl crate::io::checkpoint::Persist for BlockAccumulator {
+    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
         w.tag(b"BLCK");
         w.u64(self.dim as u64);
         w.u64(self.target as u64);
@@ -179,13 +179,13 @@ impl crate::checkpoint::Persist for BlockAccumulator {
     }
     fn load(
         &mut self,
-        r: &mut crate::checkpoint::Reader,
-    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        r: &mut crate::io::checkpoint::Reader,
+    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
         r.tag(b"BLCK")?;
         let dim = r.u64()? as usize;
         let target = r.u64()? as usize;
         if dim != self.dim || target != self.target {
-            return Err(crate::checkpoint::CheckpointError::Mismatch(format!(
+            return Err(crate::io::checkpoint::CheckpointError::Mismatch(format!(
                 "block accumulator of {dim} values and {target} blocks, the scene needs {} and {}",
                 self.dim, self.target
             )));
@@ -195,7 +195,7 @@ impl crate::checkpoint::Persist for BlockAccumulator {
         self.current = r.f64s("block sums", Some(dim))?;
         let nb = r.u64()? as usize;
         if nb > 2 * target {
-            return Err(crate::checkpoint::CheckpointError::Mismatch(format!(
+            return Err(crate::io::checkpoint::CheckpointError::Mismatch(format!(
                 "{nb} blocks, at most {} expected",
                 2 * target
             )));

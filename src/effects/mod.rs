@@ -4,9 +4,9 @@
 //! exactly the effects it names and an absent effect is a zero-sized no-op that the
 //! compiler removes from the hot loop (static dispatch, no run-time flags).
 
-use crate::checkpoint::{CheckpointError, Reader, Writer};
-use crate::kinematics::{bath_speed, kinetic_energy};
-use crate::scene::{BathLine, SignMode};
+use crate::core::kinematics::{bath_speed, kinetic_energy};
+use crate::io::checkpoint::{CheckpointError, Reader, Writer};
+use crate::io::scene::{BathLine, SignMode};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -5,9 +5,9 @@
 //! of the stored states of the particles involved, so two engines that process the same
 //! events in the same order stay bit-identical (the reference test relies on it).
 
-use crate::kinematics::{self, collide, kinetic_energy};
-use crate::physics::{Baths, PairRule};
-use crate::stats::NeumaierSum;
+use crate::core::kinematics::{self, collide, kinetic_energy};
+use crate::effects::{Baths, PairRule};
+use crate::observe::stats::NeumaierSum;
 
 /// One disk. Position and velocity are those at the particle's own time `t`
 /// (Lubachevsky's delayed states).
@@ -500,8 +500,8 @@ fn pair_time_core(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma: f64, tref: f64, b
     tref + c / (-b + d.sqrt())
 }
 
-impl<P: PairRule, B: Baths> crate::checkpoint::Persist for System<P, B> {
-    fn save(&self, w: &mut crate::checkpoint::Writer) {
+impl<P: PairRule, B: Baths> crate::io::checkpoint::Persist for System<P, B> {
+    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
         w.tag(b"PART");
         w.u64(self.p.len() as u64);
         for q in &self.p {
@@ -538,9 +538,9 @@ impl<P: PairRule, B: Baths> crate::checkpoint::Persist for System<P, B> {
 
     fn load(
         &mut self,
-        r: &mut crate::checkpoint::Reader,
-    ) -> Result<(), crate::checkpoint::CheckpointError> {
-        use crate::checkpoint::CheckpointError;
+        r: &mut crate::io::checkpoint::Reader,
+    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
+        use crate::io::checkpoint::CheckpointError;
         r.tag(b"PART")?;
         let n = r.u64()? as usize;
         if n != self.p.len() {

@@ -1,9 +1,9 @@
 //! Output files, each written to a temporary file in the same folder and renamed into
 //! place, so an interrupted run never leaves a half-written file.
 
+use crate::io::scene::Scene;
 use crate::observe::ProfileRow;
 use crate::run::RunOutput;
-use crate::scene::Scene;
 use std::io::Write;
 use std::path::Path;
 

@@ -3,7 +3,7 @@
 //!
 //! What makes that possible: the state changes only at physical events and every
 //! predicted event time is a pure function of the stored particle states
-//! ([`crate::system`]). The event queue, the cell lists and the stored candidates are
+//! ([`crate::core::system`]). The event queue, the cell lists and the stored candidates are
 //! therefore *derived* data; a restart rebuilds them from the particles at the
 //! checkpoint's time and finds the same sequence of physical events. Everything that
 //! is not derived is saved exactly: every `f64` as its bit pattern (so infinities,
@@ -296,7 +296,7 @@ pub fn read_file(path: &Path) -> Result<(CheckpointHeader, Vec<u8>), CheckpointE
     decode(&bytes, &path.display().to_string())
 }
 
-impl Persist for crate::stats::NeumaierSum {
+impl Persist for crate::observe::stats::NeumaierSum {
     fn save(&self, w: &mut Writer) {
         let (s, c) = self.parts();
         w.f64(s);
@@ -305,7 +305,7 @@ impl Persist for crate::stats::NeumaierSum {
     fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
         let s = r.f64()?;
         let c = r.f64()?;
-        *self = crate::stats::NeumaierSum::from_parts(s, c);
+        *self = crate::observe::stats::NeumaierSum::from_parts(s, c);
         Ok(())
     }
 }

@@ -6,12 +6,12 @@
 //! `δ_th` the theory's stated accuracy and `k = K_SIGMA = 4.5`: a two-sided false-alarm
 //! rate of 7e-6 per check, under 2e-4 for the whole suite of about 30 checks.
 
-use crate::engine::{Control, Engine, NoObserver, Stop};
-use crate::physics::{Baths, Constant, Elastic, Ghost, Lines, NoBaths, PairRule, Tc, dynamics_rng};
+use crate::core::engine::{Control, Engine, NoObserver, Stop};
+use crate::effects::{Baths, Constant, Elastic, Ghost, Lines, NoBaths, PairRule, Tc, dynamics_rng};
+use crate::io::scene::{Checker, Scene};
+use crate::observe::stats::{MeanSe, mean_se};
 use crate::run::build_system;
-use crate::scene::{Checker, Scene};
-use crate::stats::{MeanSe, mean_se};
-use crate::theory;
+use crate::studies::theory;
 use serde::Serialize;
 
 /// Number of standard errors a statistical check may be off (see the module docs).
@@ -166,7 +166,7 @@ fn run_to<P: PairRule, B: Baths>(e: &mut Engine<P, B>, collisions: u64) {
         .expect("validation runs do not fail");
     assert_eq!(
         why,
-        crate::engine::StopReason::Collisions,
+        crate::core::engine::StopReason::Collisions,
         "validation run ended early"
     );
 }
@@ -468,7 +468,7 @@ pub fn hcs_mixture() -> [theory::Sp; 2] {
 }
 
 /// Flow modes removed from the cooling temperatures: `|n| ≤ 1`, the uniform mode and the
-/// four longest waves of the box (`K = 5` per component; [`crate::flow`]).
+/// four longest waves of the box (`K = 5` per component; [`crate::observe::flow`]).
 pub const COOLING_FLOW_MODES: u32 = 1;
 
 /// One checkpoint of a free-cooling replica.
@@ -500,17 +500,17 @@ fn cooling_replica<P: PairRule>(text: &str, rule: P, dc: f64, c_max: f64) -> Vec
     let mut c = 0.0;
     while c <= c_max + 1e-9 {
         run_to(&mut e, (c * n as f64 / 2.0).round() as u64);
-        // Temperatures relative to the box's longest-wavelength flow (crate::flow): the
+        // Temperatures relative to the box's longest-wavelength flow (crate::observe::flow): the
         // lab-frame kinetic energy also holds the shear flow, which cools more slowly
         // than the heat and made T_L/T_S drift and the Haff slope flatten.
-        let crate::flow::Snapshot {
+        let crate::observe::flow::Snapshot {
             x,
             v,
             m,
             species: sp,
-        } = crate::flow::snapshot(&e.sys.p, &e.sys.mass, e.sys.l, e.now);
+        } = crate::observe::flow::snapshot(&e.sys.p, &e.sys.mass, e.sys.l, e.now);
         let temps = |modes: u32| {
-            crate::flow::FlowFit::new(&x, &m, e.sys.l, modes)
+            crate::observe::flow::FlowFit::new(&x, &m, e.sys.l, modes)
                 .and_then(|f| f.temperatures(&v, &m, &sp, ns))
                 .unwrap_or_else(|| vec![f64::NAN; ns])
         };
@@ -695,7 +695,7 @@ fn cooling_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     }
     // T_L/T_S of the paper's mixture in a box of 1/16 the area (l = 40, 74 S + 8 L, below
     // L_c). Measured relative to the box's longest flow modes and mapped back to the
-    // true ratio under molecular chaos (crate::flow; with the uniform mode alone this is
+    // true ratio under molecular chaos (crate::observe::flow; with the uniform mode alone this is
     // the zero-momentum correction the check used before). The lab-frame ratio drifted
     // upward with C (1.14 at C = 5 to 1.28 at C = 28, against 1.141 corrected GD): the
     // box's shear flow, counted as heat and 8× more for the heavy disks.
@@ -800,7 +800,7 @@ struct RenewalEnergy {
 }
 
 impl RenewalEnergy {
-    fn new(p: &[crate::system::Particle], start: f64, stop: f64) -> Self {
+    fn new(p: &[crate::core::system::Particle], start: f64, stop: f64) -> Self {
         RenewalEnergy {
             start,
             stop,
@@ -834,9 +834,13 @@ impl RenewalEnergy {
     }
 }
 
-impl crate::engine::Observer for RenewalEnergy {
-    fn on_physical(&mut self, e: crate::engine::Physical, p: &[crate::system::Particle]) {
-        if let crate::engine::Physical::Line { i, t } = e {
+impl crate::core::engine::Observer for RenewalEnergy {
+    fn on_physical(
+        &mut self,
+        e: crate::core::engine::Physical,
+        p: &[crate::core::system::Particle],
+    ) {
+        if let crate::core::engine::Physical::Line { i, t } = e {
             if let Some((t0, e0)) = self.open[i].take() {
                 self.reward.push(e0 * (t - t0));
                 self.length.push(t - t0);
@@ -907,27 +911,31 @@ impl Pzz {
     }
 }
 
-impl crate::engine::Observer for Pzz {
+impl crate::core::engine::Observer for Pzz {
     fn next_due(&self) -> f64 {
         self.next
     }
-    fn sample(&mut self, p: &[crate::system::Particle], t: f64) {
+    fn sample(&mut self, p: &[crate::core::system::Particle], t: f64) {
         if t - self.block_start >= self.block_len && self.samples > 0.0 {
             self.close_block(t);
         }
         let dz = self.ly / self.n as f64;
         for q in p {
-            let y = crate::system::wrap(q.x[1] + q.v[1] * (t - q.t), self.ly);
+            let y = crate::core::system::wrap(q.x[1] + q.v[1] * (t - q.t), self.ly);
             let k = ((y / dz) as usize).min(self.n - 1);
             self.kin[k] += self.mass[q.species as usize] * q.v[1] * q.v[1];
         }
         self.samples += 1.0;
         self.next = t + self.interval;
     }
-    fn on_physical(&mut self, e: crate::engine::Physical, p: &[crate::system::Particle]) {
-        if let crate::engine::Physical::Collision { i, j, impulse, .. } = e {
+    fn on_physical(
+        &mut self,
+        e: crate::core::engine::Physical,
+        p: &[crate::core::system::Particle],
+    ) {
+        if let crate::core::engine::Physical::Collision { i, j, impulse, .. } = e {
             let (ya, yb) = (p[i].x[1], p[j].x[1]);
-            let d = crate::kinematics::min_image(ya - yb, self.ly);
+            let d = crate::core::kinematics::min_image(ya - yb, self.ly);
             let (lo, hi) = if d >= 0.0 { (yb, yb + d) } else { (yb + d, yb) };
             let dz = self.ly / self.n as f64;
             // Planes z_k = (k + ½) dz with lo < z_k + m·ly < hi for some integer m.
@@ -1026,7 +1034,7 @@ pub fn pzz_check(size: Size) -> Check {
     let spread = planes.iter().map(|m| m.mean).fold(f64::MIN, f64::max)
         / planes.iter().map(|m| m.mean).fold(f64::MAX, f64::min)
         - 1.0;
-    let thr = crate::golden::bonferroni_t(1e-4, np, (nb.max(3) - 1) as f64);
+    let thr = crate::studies::golden::bonferroni_t(1e-4, np, (nb.max(3) - 1) as f64);
     Check {
         diagnosis: String::new(),
         group: "baths".into(),
@@ -1076,7 +1084,7 @@ fn bath_checks(size: Size) -> Vec<Check> {
             .unwrap();
         assert_eq!(
             why,
-            crate::engine::StopReason::Time,
+            crate::core::engine::StopReason::Time,
             "ideal-gas warm-up ended early"
         );
         // No rebasing, so that event times stay absolute for the observer.
@@ -1094,7 +1102,7 @@ fn bath_checks(size: Size) -> Vec<Check> {
             .unwrap();
         assert_eq!(
             why,
-            crate::engine::StopReason::Time,
+            crate::core::engine::StopReason::Time,
             "ideal-gas run ended early"
         );
         let (m, flights) = obs.average();

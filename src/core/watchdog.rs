@@ -113,8 +113,8 @@ impl Watchdog {
     }
 }
 
-impl crate::checkpoint::Persist for Watchdog {
-    fn save(&self, w: &mut crate::checkpoint::Writer) {
+impl crate::io::checkpoint::Persist for Watchdog {
+    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
         w.tag(b"WDOG");
         w.u64(self.window);
         w.u64(self.in_window);
@@ -132,8 +132,8 @@ impl crate::checkpoint::Persist for Watchdog {
     }
     fn load(
         &mut self,
-        r: &mut crate::checkpoint::Reader,
-    ) -> Result<(), crate::checkpoint::CheckpointError> {
+        r: &mut crate::io::checkpoint::Reader,
+    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
         r.tag(b"WDOG")?;
         self.window = r.u64()?;
         self.in_window = r.u64()?;

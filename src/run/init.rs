@@ -1,9 +1,9 @@
 //! Initial states: non-overlapping placement and Maxwellian velocities, from the
 //! scene seed's ChaCha8 stream 0.
 
+use crate::core::system::Particle;
 use crate::error::RunError;
-use crate::scene::{Placement, Scene};
-use crate::system::Particle;
+use crate::io::scene::{Placement, Scene};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -159,8 +159,8 @@ fn random_placement(
                     let c = ((cy + ddy) % ncy) * ncx + (cx + ddx) % ncx;
                     for &k in &grid[c] {
                         let (y, sk) = placed[k];
-                        let dx = crate::kinematics::min_image(x[0] - y[0], lx);
-                        let dy = crate::kinematics::min_image(x[1] - y[1], ly);
+                        let dx = crate::core::kinematics::min_image(x[0] - y[0], lx);
+                        let dy = crate::core::kinematics::min_image(x[1] - y[1], ly);
                         let sig = r + scene.species[sk].radius;
                         if dx * dx + dy * dy < sig * sig * (1.0 + 1e-9) {
                             free = false;

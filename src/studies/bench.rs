@@ -1,11 +1,11 @@
 //! Throughput measurements for `edmd bench` and the criterion benches: the systems of
 //! issue 8, each warmed up, then timed over a fixed number of collisions.
 
-use crate::engine::{Control, Engine, EventCounts, NoObserver, Observer, Stop};
+use crate::core::engine::{Control, Engine, EventCounts, NoObserver, Observer, Stop};
+use crate::effects::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng};
+use crate::io::scene::{Checker, Scene};
 use crate::observe::Profiles;
-use crate::physics::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng};
 use crate::run::build_system;
-use crate::scene::{Checker, Scene};
 use serde::Serialize;
 use std::time::Instant;
 

@@ -1,8 +1,8 @@
 //! The paper's claims (PHYSICS.md §4.1) as checks on the golden profiles, the
 //! segregation and clustering table, and the paper's Figs. 1–3.
 
-use crate::golden::{CASES, GoldenFile, bonferroni_t};
 use crate::observe::ProfileRow;
+use crate::studies::golden::{CASES, GoldenFile, bonferroni_t};
 use plotters::prelude::*;
 use rand::{Rng, SeedableRng};
 use serde::Serialize;
@@ -61,7 +61,7 @@ pub fn resampled_se(
             f(&s, &l)
         })
         .collect();
-    crate::stats::mean_se(&vals).se * (vals.len() as f64).sqrt()
+    crate::observe::stats::mean_se(&vals).se * (vals.len() as f64).sqrt()
 }
 
 /// One row of the segregation table.

@@ -26,8 +26,8 @@ impl Tree {
     /// A tree with `n` leaves, all at infinite time.
     pub fn new(n: usize) -> Self {
         let size = n.max(2).next_power_of_two();
-        let leaf = crate::mem::filled(size, f64::INFINITY);
-        let mut node = crate::mem::filled(
+        let leaf = crate::core::mem::filled(size, f64::INFINITY);
+        let mut node = crate::core::mem::filled(
             size,
             Node {
                 t: f64::INFINITY,

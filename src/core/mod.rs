@@ -1,0 +1,10 @@
+//! The event core: kinematics, cells, queue, particle state, the event loop, the
+//! brute-force reference engine, the watchdog, and the seams the effects plug into.
+pub mod cells;
+pub mod engine;
+pub mod kinematics;
+pub mod mem;
+pub mod queue;
+pub mod reference;
+pub mod system;
+pub mod watchdog;
