@@ -9,12 +9,12 @@
 //! candidate has gone stale, in which case all nine cells are.
 
 use crate::core::cells::Cells;
+use crate::core::persist::{CheckpointError, Persist, Reader, Writer};
 use crate::core::queue::Tree;
+use crate::core::seams::{Ballistic, Baths, Boundary, Flight, PairRule, Periodic};
 use crate::core::system::System;
 use crate::core::watchdog::Watchdog;
-use crate::effects::{Baths, PairRule};
 use crate::error::RunError;
-use crate::io::scene::Checker;
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -23,10 +23,23 @@ const KIND_COLLISION: u8 = 0;
 pub const MAX_SAMPLES_PER_EVENT: u32 = 1_000_000;
 const KIND_LINE: u8 = 1;
 const KIND_CELL: u8 = 2;
+const KIND_BOUNDARY: u8 = 3;
 const _: () = assert!(
     std::mem::size_of::<Slot>() == 32,
     "a slot fits half a cache line"
 );
+
+/// How much state checking a run does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Checker {
+    /// No checks beyond the final state.
+    Off,
+    /// After each physical event, the particles it moved against their neighbours.
+    Local,
+    /// After each physical event, every pair of neighbours (slow; for tests).
+    Full,
+}
 
 /// What a physical event was (for observers and the event log).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,6 +62,15 @@ pub enum Physical {
         i: usize,
         /// Time.
         t: f64,
+    },
+    /// Contact of `i` with the boundary (a wall) at `t`.
+    Boundary {
+        /// Particle.
+        i: usize,
+        /// Time.
+        t: f64,
+        /// Momentum the boundary gave the particle.
+        impulse: [f64; 2],
     },
 }
 
@@ -163,10 +185,11 @@ const EMPTY: Slot = Slot {
     other_kind: KIND_CELL,
 };
 
-/// The fast engine, generic over the pair rule `P` and the baths `B`.
-pub struct Engine<P, B> {
+/// The fast engine, generic over the pair rule `P`, the baths `B`, the free flight `F`
+/// and the boundary `W` (see [`crate::core::seams`]).
+pub struct Engine<P, B, F = Ballistic, W = Periodic> {
     /// Particles and physics.
-    pub sys: System<P, B>,
+    pub sys: System<P, B, F, W>,
     cells: Cells,
     tree: Tree,
     ev: Vec<Slot>,
@@ -188,9 +211,9 @@ pub struct Engine<P, B> {
     pre: Vec<crate::core::system::PairPre>,
 }
 
-impl<P: PairRule, B: Baths> Engine<P, B> {
+impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// Builds the engine around a system, fills the cells and predicts every event.
-    pub fn new(mut sys: System<P, B>, checker: Checker) -> Self {
+    pub fn new(mut sys: System<P, B, F, W>, checker: Checker) -> Self {
         let n = sys.n();
         sys.p = crate::core::mem::copied(&sys.p);
         let sigma_max = 2.0 * sys.p.iter().map(|q| q.radius).fold(0.0, f64::max);
@@ -223,8 +246,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
     /// Appends the engine's state (particles, physics, counters, the rebasing schedule and
     /// the watchdog) to a checkpoint. Queue, cells and stored candidates are derived
     /// data and are rebuilt by [`Engine::load`].
-    pub fn save(&self, w: &mut crate::io::checkpoint::Writer) {
-        use crate::io::checkpoint::Persist;
+    pub fn save(&self, w: &mut Writer) {
         self.sys.save(w);
         w.tag(b"ENGN");
         w.f64(self.now);
@@ -254,12 +276,8 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
     /// count of stale events can differ: fresh predictions have none pending.)
     ///
     /// # Errors
-    /// [`crate::io::checkpoint::CheckpointError::Mismatch`] if the state does not fit.
-    pub fn load(
-        &mut self,
-        r: &mut crate::io::checkpoint::Reader,
-    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
-        use crate::io::checkpoint::Persist;
+    /// [`CheckpointError::Mismatch`] if the state does not fit.
+    pub fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
         self.sys.load(r)?;
         r.tag(b"ENGN")?;
         self.now = r.f64()?;
@@ -282,7 +300,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         let cell = r.u32s("cell indices", Some(n))?;
         let ncell = self.cells.nc[0] * self.cells.nc[1];
         if let Some(c) = cell.iter().find(|&&c| c as usize >= ncell) {
-            return Err(crate::io::checkpoint::CheckpointError::Mismatch(format!(
+            return Err(CheckpointError::Mismatch(format!(
                 "cell index {c} outside the scene's {ncell} cells"
             )));
         }
@@ -369,10 +387,11 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         self.schedule(i);
     }
 
-    /// Cell and line crossing of `i`, the earlier one kept (the line on ties). A pure
-    /// function of the particle's state and `now`: the line time is at or after `now`
-    /// whenever it is asked for again after a cell crossing (an earlier one would have
-    /// been processed first), so recomputing it gives the same bits.
+    /// Cell crossing, line crossing and boundary contact of `i`, the earliest kept (on
+    /// ties the line, then the boundary, then the cell). A pure function of the
+    /// particle's state and `now`: the line and boundary times are at or after `now`
+    /// whenever they are asked for again after a cell crossing (an earlier one would have
+    /// been processed first), so recomputing them gives the same bits.
     #[inline(always)]
     fn predict_other(&mut self, i: usize) {
         let ct = self.predict_cross(i);
@@ -388,6 +407,14 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         } else {
             s.other_t = ct;
             s.other_kind = KIND_CELL;
+        }
+        if W::CONTACTS {
+            let wt = self.sys.boundary_time(i).max(self.now);
+            let s = &mut self.ev[i];
+            if wt < s.other_t || (wt == s.other_t && s.other_kind == KIND_CELL) {
+                s.other_t = wt;
+                s.other_kind = KIND_BOUNDARY;
+            }
         }
     }
 
@@ -421,7 +448,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
         let (cx, cy) = self.cells.split(c);
         let cxy = [cx, cy];
         let pos = self.sys.position_at(i, self.now);
-        let v = self.sys.p[i].v;
+        let v = self.sys.velocity_at(i, self.now);
         let mut best = (f64::INFINITY, 0u8, 0i8);
         for axis in 0..2 {
             let (lo, hi) = self.cells.bounds(axis, cxy[axis]);
@@ -430,13 +457,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
             // Offset from the lower bound, taken at the image nearest the cell centre.
             let mut d = pos[axis] - lo;
             d += l * crate::core::kinematics::image_shift(d - 0.5 * w, l);
-            let (dt, dir) = if v[axis] > 0.0 {
-                ((w - d).max(0.0) / v[axis], 1i8)
-            } else if v[axis] < 0.0 {
-                (d.max(0.0) / -v[axis], -1i8)
-            } else {
-                (f64::INFINITY, 0)
-            };
+            let (dt, dir) = self.sys.flight.exit_time(axis, v[axis], d, w - d);
             if dt < best.0 {
                 best = (dt, axis as u8, dir);
             }
@@ -523,6 +544,13 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
                 self.after_physical(e, obs)?;
                 Ok(Some(e))
             }
+            KIND_BOUNDARY if W::CONTACTS => {
+                let impulse = self.sys.boundary_contact(i, t);
+                self.predict_full(i);
+                let e = Physical::Boundary { i, t, impulse };
+                self.after_physical(e, obs)?;
+                Ok(Some(e))
+            }
             _ => {
                 self.counts.cell_crossings += 1;
                 self.since_collision += 1;
@@ -566,7 +594,7 @@ impl<P: PairRule, B: Baths> Engine<P, B> {
                     self.check_local(i)?;
                     self.check_local(j)?;
                 }
-                Physical::Line { i, .. } => self.check_local(i)?,
+                Physical::Line { i, .. } | Physical::Boundary { i, .. } => self.check_local(i)?,
             }
             if self.checker == Checker::Full {
                 self.check_all()?;

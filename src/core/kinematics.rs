@@ -166,3 +166,24 @@ mod tests {
         assert_eq!(t, 4.0);
     }
 }
+
+/// Wraps a coordinate into `[0, l)`.
+#[inline(always)]
+pub fn wrap(x: f64, l: f64) -> f64 {
+    if x >= l {
+        let y = x - l;
+        if y < l { y } else { x.rem_euclid(l) }
+    } else if x < 0.0 {
+        let y = x + l;
+        // `x + l` can round up to `l` for tiny negative `x`.
+        if y < l && y >= 0.0 {
+            y
+        } else if y >= l {
+            l.next_down()
+        } else {
+            x.rem_euclid(l)
+        }
+    } else {
+        x
+    }
+}

@@ -1,18 +1,19 @@
 //! Brute-force reference engine for small N: every step examines all pairs (through
-//! the nine nearest periodic images) and all line crossings, and processes the earliest.
+//! the nine nearest periodic images, fewer along walled axes), all line crossings and all
+//! boundary contacts, and processes the earliest.
 //! No cells, no queue, no stale events. It shares the state and the event processing
 //! with the fast engine, so the two must agree event by event, bit for bit.
 
 use crate::core::engine::{Observer, Physical};
+use crate::core::seams::{Ballistic, Baths, Boundary, Flight, PairRule, Periodic};
 use crate::core::system::System;
 use crate::core::watchdog::Watchdog;
-use crate::effects::{Baths, PairRule};
 use crate::error::RunError;
 
 /// The reference engine.
-pub struct Reference<P, B> {
+pub struct Reference<P, B, F = Ballistic, W = Periodic> {
     /// Particles and physics.
-    pub sys: System<P, B>,
+    pub sys: System<P, B, F, W>,
     /// Current time.
     pub now: f64,
     /// Physical events between time rebasings (0: never); must match the fast engine's.
@@ -22,9 +23,9 @@ pub struct Reference<P, B> {
     watchdog: Watchdog,
 }
 
-impl<P: PairRule, B: Baths> Reference<P, B> {
+impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
     /// Wraps a system.
-    pub fn new(sys: System<P, B>) -> Self {
+    pub fn new(sys: System<P, B, F, W>) -> Self {
         let n = sys.n();
         Reference {
             sys,
@@ -45,11 +46,11 @@ impl<P: PairRule, B: Baths> Reference<P, B> {
     /// changes) and the search repeats.
     pub fn step<O: Observer>(&mut self, obs: &mut O) -> Result<Option<Physical>, RunError> {
         loop {
-            let vmax = self
-                .sys
-                .p
-                .iter()
-                .map(|q| (q.v[0] * q.v[0] + q.v[1] * q.v[1]).sqrt())
+            let vmax = (0..self.sys.n())
+                .map(|i| {
+                    let v = self.sys.velocity_at(i, self.now);
+                    (v[0] * v[0] + v[1] * v[1]).sqrt()
+                })
                 .fold(0.0, f64::max);
             if vmax == 0.0 {
                 return Ok(None);
@@ -69,14 +70,21 @@ impl<P: PairRule, B: Baths> Reference<P, B> {
     ) -> Result<Option<Physical>, RunError> {
         let n = self.sys.n();
         let mut best = (f64::INFINITY, usize::MAX, usize::MAX);
+        let images = |axis: usize| {
+            if self.sys.boundary.periodic(axis) {
+                -1..=1
+            } else {
+                0..=0
+            }
+        };
         for i in 0..n {
             if !P::COLLIDES {
                 break;
             }
             for j in i + 1..n {
                 let k0 = self.sys.image_at(i, j, self.now);
-                for kx in -1..=1 {
-                    for ky in -1..=1 {
+                for kx in images(0) {
+                    for ky in images(1) {
                         let k = [k0[0] + kx as f64, k0[1] + ky as f64];
                         let t = self.sys.pair_time_image(i, j, k).max(self.now);
                         if t < best.0 {
@@ -86,12 +94,21 @@ impl<P: PairRule, B: Baths> Reference<P, B> {
                 }
             }
         }
-        let mut line = None;
+        let mut one = None;
         for i in 0..n {
             let t = self.sys.line_time(i).max(self.now);
             if t < best.0 {
                 best = (t, i, usize::MAX);
-                line = Some(i);
+                one = Some((i, false));
+            }
+        }
+        if W::CONTACTS {
+            for i in 0..n {
+                let t = self.sys.boundary_time(i).max(self.now);
+                if t < best.0 {
+                    best = (t, i, usize::MAX);
+                    one = Some((i, true));
+                }
             }
         }
         let (t, i, j) = best;
@@ -104,9 +121,14 @@ impl<P: PairRule, B: Baths> Reference<P, B> {
         }
         self.now = t;
         self.events += 1;
-        let e = if let Some(i) = line {
-            self.sys.line_cross(i, t);
-            Physical::Line { i, t }
+        let e = if let Some((i, wall)) = one {
+            if wall {
+                let impulse = self.sys.boundary_contact(i, t);
+                Physical::Boundary { i, t, impulse }
+            } else {
+                self.sys.line_cross(i, t);
+                Physical::Line { i, t }
+            }
         } else {
             let impulse = self.sys.collide(i, j, t);
             self.watchdog

@@ -5,27 +5,13 @@
 //! of the stored states of the particles involved, so two engines that process the same
 //! events in the same order stay bit-identical (the reference test relies on it).
 
-use crate::core::kinematics::{self, collide, kinetic_energy};
-use crate::effects::{Baths, PairRule};
-use crate::observe::stats::NeumaierSum;
+use crate::core::kinematics::kinetic_energy;
+use crate::core::persist::{CheckpointError, Persist, Reader, Writer};
+use crate::core::seams::{Ballistic, Baths, Boundary, Contact, Flight, PairRule, Periodic};
+use crate::core::sum::NeumaierSum;
 
-/// One disk. Position and velocity are those at the particle's own time `t`
-/// (Lubachevsky's delayed states).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Particle {
-    /// Position at time `t`, each component in `[0, l)`.
-    pub x: [f64; 2],
-    /// Velocity.
-    pub v: [f64; 2],
-    /// The particle's own time.
-    pub t: f64,
-    /// Radius.
-    pub radius: f64,
-    /// Number of velocity changes so far (stale-event detection).
-    pub count: u32,
-    /// Species index.
-    pub species: u32,
-}
+pub use crate::core::kinematics::wrap;
+pub use crate::core::particle::Particle;
 
 /// Counts and energy bookkeeping of a run.
 #[derive(Clone, Debug, Default)]
@@ -50,6 +36,10 @@ pub struct Tally {
     pub bath_removed: NeumaierSum,
     /// `Σ |ΔE|` over all events, the scale of round-off in the budget.
     pub gross_flux: NeumaierSum,
+    /// Boundary contacts (walls; none in a periodic box).
+    pub boundary_contacts: u64,
+    /// Energy injected by boundary contacts, net (thermal and moving walls).
+    pub boundary_input: NeumaierSum,
     /// Collisional virial `Σ σ_ij J`, `J = (1+r) μ |v_n|` (PHYSICS.md §2.5).
     pub virial: NeumaierSum,
 }
@@ -68,9 +58,11 @@ impl Tally {
     }
 }
 
-/// Particles, box, species and the pluggable physics.
+/// Particles, box, species and the pluggable physics: the pair rule `P`, the bath lines
+/// `B`, the free flight `F` and the boundary `W` (straight flight in a periodic box
+/// unless named).
 #[derive(Clone, Debug)]
-pub struct System<P, B> {
+pub struct System<P, B, F = Ballistic, W = Periodic> {
     /// The particles.
     pub p: Vec<Particle>,
     /// Box sides.
@@ -81,6 +73,10 @@ pub struct System<P, B> {
     pub rule: P,
     /// Bath lines (or none).
     pub baths: B,
+    /// Free flight between events.
+    pub flight: F,
+    /// The box's edges.
+    pub boundary: W,
     /// Counters and energy budget.
     pub tally: Tally,
     /// Time removed by rebasing so far: absolute time = `time_offset + t`.
@@ -88,8 +84,25 @@ pub struct System<P, B> {
 }
 
 impl<P: PairRule, B: Baths> System<P, B> {
-    /// Builds a system; `baths.init` is called with the initial heights.
-    pub fn new(p: Vec<Particle>, l: [f64; 2], mass: Vec<f64>, rule: P, mut baths: B) -> Self {
+    /// Builds a system with straight flight in a periodic box; `baths.init` is called
+    /// with the initial heights.
+    pub fn new(p: Vec<Particle>, l: [f64; 2], mass: Vec<f64>, rule: P, baths: B) -> Self {
+        System::with_flight(p, l, mass, rule, baths, Ballistic, Periodic)
+    }
+}
+
+impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
+    /// Builds a system with every seam named; `baths.init` is called with the initial
+    /// heights.
+    pub fn with_flight(
+        p: Vec<Particle>,
+        l: [f64; 2],
+        mass: Vec<f64>,
+        rule: P,
+        mut baths: B,
+        flight: F,
+        boundary: W,
+    ) -> Self {
         let y: Vec<f64> = p.iter().map(|q| q.x[1]).collect();
         baths.init(&y);
         let ns = mass.len();
@@ -99,6 +112,8 @@ impl<P: PairRule, B: Baths> System<P, B> {
             mass,
             rule,
             baths,
+            flight,
+            boundary,
             tally: Tally {
                 pair_collisions: vec![0; ns * ns],
                 ..Tally::default()
@@ -116,8 +131,15 @@ impl<P: PairRule, B: Baths> System<P, B> {
     #[inline(always)]
     pub fn position_at(&self, i: usize, t: f64) -> [f64; 2] {
         let q = &self.p[i];
-        let dt = t - q.t;
-        [q.x[0] + q.v[0] * dt, q.x[1] + q.v[1] * dt]
+        let d = self.flight.displacement(q.v, t - q.t);
+        [q.x[0] + d[0], q.x[1] + d[1]]
+    }
+
+    /// Velocity of particle `i` at time `t` (virtual).
+    #[inline(always)]
+    pub fn velocity_at(&self, i: usize, t: f64) -> [f64; 2] {
+        let q = &self.p[i];
+        self.flight.velocity_after(q.v, t - q.t)
     }
 
     /// Moves particle `i` to time `t` and wraps it into the box.
@@ -126,13 +148,12 @@ impl<P: PairRule, B: Baths> System<P, B> {
         let q = &mut self.p[i];
         let dt = t - q.t;
         if dt != 0.0 {
-            let mut x = q.x[0] + q.v[0] * dt;
-            let mut y = q.x[1] + q.v[1] * dt;
-            let dy = q.v[1] * dt;
-            x = wrap(x, self.l[0]);
-            y = wrap(y, self.l[1]);
+            let d = self.flight.displacement(q.v, dt);
+            let x = self.boundary.wrap(0, q.x[0] + d[0], self.l[0]);
+            let y = self.boundary.wrap(1, q.x[1] + d[1], self.l[1]);
             q.x = [x, y];
-            self.baths.on_move(i, dy);
+            q.v = self.flight.velocity_after(q.v, dt);
+            self.baths.on_move(i, d[1]);
         }
         q.t = t;
     }
@@ -146,11 +167,13 @@ impl<P: PairRule, B: Baths> System<P, B> {
         let pa = &self.p[a];
         let pb = &self.p[b];
         let tref = pa.t.max(pb.t);
-        let da = tref - pa.t;
-        let db = tref - pb.t;
-        let dx = (pa.x[0] + pa.v[0] * da) - (pb.x[0] + pb.v[0] * db);
-        let dy = (pa.x[1] + pa.v[1] * da) - (pb.x[1] + pb.v[1] * db);
-        let dv = [pa.v[0] - pb.v[0], pa.v[1] - pb.v[1]];
+        let da = self.flight.displacement(pa.v, tref - pa.t);
+        let db = self.flight.displacement(pb.v, tref - pb.t);
+        let va = self.flight.velocity_after(pa.v, tref - pa.t);
+        let vb = self.flight.velocity_after(pb.v, tref - pb.t);
+        let dx = (pa.x[0] + da[0]) - (pb.x[0] + db[0]);
+        let dy = (pa.x[1] + da[1]) - (pb.x[1] + db[1]);
+        let dv = [va[0] - vb[0], va[1] - vb[1]];
         ([dx, dy], dv, pa.radius + pb.radius, tref)
     }
 
@@ -163,7 +186,15 @@ impl<P: PairRule, B: Baths> System<P, B> {
     /// beat it is rejected before the square root (the result is then infinite).
     #[inline(always)]
     pub fn pair_time(&self, i: usize, j: usize, now: f64, bound: f64) -> f64 {
-        let s = pair_pre(&self.p[i], &self.p[j], j as u32, self.l, now);
+        let s = pair_pre(
+            &self.p[i],
+            &self.p[j],
+            j as u32,
+            self.l,
+            now,
+            &self.flight,
+            &self.boundary,
+        );
         pair_time_core(s.dx, s.dy, s.dvx, s.dvy, s.sigma, s.tref, bound)
     }
 
@@ -193,7 +224,15 @@ impl<P: PairRule, B: Baths> System<P, B> {
         let bound0 = best.0;
         let mut k = 0usize;
         for &j in ids {
-            let s = pair_pre(&pi, &self.p[j as usize], j, self.l, now);
+            let s = pair_pre(
+                &pi,
+                &self.p[j as usize],
+                j,
+                self.l,
+                now,
+                &self.flight,
+                &self.boundary,
+            );
             let b = s.dx * s.dvx + s.dy * s.dvy;
             let r2 = s.dx * s.dx + s.dy * s.dy;
             let a = s.dvx * s.dvx + s.dvy * s.dvy;
@@ -228,8 +267,8 @@ impl<P: PairRule, B: Baths> System<P, B> {
         let xa = self.position_at(a, now);
         let xb = self.position_at(b, now);
         [
-            kinematics::image_shift(xa[0] - xb[0], self.l[0]),
-            kinematics::image_shift(xa[1] - xb[1], self.l[1]),
+            self.boundary.image_shift(0, xa[0] - xb[0], self.l[0]),
+            self.boundary.image_shift(1, xa[1] - xb[1], self.l[1]),
         ]
     }
 
@@ -237,7 +276,13 @@ impl<P: PairRule, B: Baths> System<P, B> {
     #[inline(always)]
     pub fn line_time(&self, i: usize) -> f64 {
         let q = &self.p[i];
-        self.baths.crossing_time(i, q.t, q.v[1])
+        self.baths.crossing_time(i, q.t, q.v, &self.flight)
+    }
+
+    /// Absolute time of the next boundary contact of `i` (infinite in a periodic box).
+    #[inline(always)]
+    pub fn boundary_time(&self, i: usize) -> f64 {
+        self.boundary.contact_time(i, &self.p[i], &self.flight)
     }
 
     /// Processes the collision of `i` and `j` at time `t`: moves both, applies Eq. (1)
@@ -249,8 +294,8 @@ impl<P: PairRule, B: Baths> System<P, B> {
         self.advance(b, t);
         let (pa, pb) = (self.p[a], self.p[b]);
         let n = [
-            kinematics::min_image(pa.x[0] - pb.x[0], self.l[0]),
-            kinematics::min_image(pa.x[1] - pb.x[1], self.l[1]),
+            self.min_image(0, pa.x[0] - pb.x[0]),
+            self.min_image(1, pa.x[1] - pb.x[1]),
         ];
         let (sa, sb) = (pa.species as usize, pb.species as usize);
         let (ma, mb) = (self.mass[sa], self.mass[sb]);
@@ -267,8 +312,17 @@ impl<P: PairRule, B: Baths> System<P, B> {
             self.tally.grazing += 1;
             return [0.0, 0.0];
         }
-        let r = self.rule.restitution(a, b, t);
-        let out = collide(pa.v, pb.v, ma, mb, n, r);
+        let out = self.rule.collide(&Contact {
+            a,
+            b,
+            t,
+            va: pa.v,
+            vb: pb.v,
+            ma,
+            mb,
+            n,
+        });
+        let r = out.r;
         let impulse = [ma * (out.v1[0] - pa.v[0]), ma * (out.v1[1] - pa.v[1])];
         self.p[a].v = out.v1;
         self.p[b].v = out.v2;
@@ -307,12 +361,34 @@ impl<P: PairRule, B: Baths> System<P, B> {
         self.tally.add_bath(de);
     }
 
+    /// Processes the boundary contact of `i` at time `t`; returns the momentum the
+    /// boundary gave the particle.
+    pub fn boundary_contact(&mut self, i: usize, t: f64) -> [f64; 2] {
+        self.advance(i, t);
+        let m = self.mass[self.p[i].species as usize];
+        let mut q = self.p[i];
+        let hit = self.boundary.contact(i, m, &mut q);
+        q.count = q.count.wrapping_add(1);
+        self.p[i] = q;
+        self.tally.boundary_contacts += 1;
+        self.tally.boundary_input.add(hit.energy);
+        self.tally.gross_flux.add(hit.energy.abs());
+        hit.impulse
+    }
+
+    /// Separation `d` along `axis` in the image the boundary prescribes.
+    #[inline(always)]
+    pub fn min_image(&self, axis: usize, d: f64) -> f64 {
+        d + self.l[axis] * self.boundary.image_shift(axis, d, self.l[axis])
+    }
+
     /// Subtracts `offset` from every stored time (time rebasing; the caller re-predicts).
     pub fn rebase(&mut self, offset: f64) {
         for q in &mut self.p {
             q.t -= offset;
         }
         self.rule.rebase(offset);
+        self.boundary.rebase(offset);
         self.time_offset += offset;
     }
 
@@ -334,6 +410,15 @@ impl<P: PairRule, B: Baths> System<P, B> {
         e
     }
 
+    /// Total potential energy in the field of the free flight (zero without one).
+    pub fn potential_energy(&self) -> f64 {
+        let mut s = NeumaierSum::default();
+        for q in &self.p {
+            s.add(self.flight.potential(self.mass[q.species as usize], q.x));
+        }
+        s.value()
+    }
+
     /// Total momentum.
     pub fn momentum(&self) -> [f64; 2] {
         let mut px = NeumaierSum::default();
@@ -351,8 +436,8 @@ impl<P: PairRule, B: Baths> System<P, B> {
     pub fn overlap(&self, i: usize, j: usize, now: f64, tol: f64) -> Option<String> {
         let xa = self.position_at(i, now);
         let xb = self.position_at(j, now);
-        let dx = kinematics::min_image(xa[0] - xb[0], self.l[0]);
-        let dy = kinematics::min_image(xa[1] - xb[1], self.l[1]);
+        let dx = self.min_image(0, xa[0] - xb[0]);
+        let dy = self.min_image(1, xa[1] - xb[1]);
         let d = (dx * dx + dy * dy).sqrt();
         let sigma = self.p[i].radius + self.p[j].radius;
         if d < sigma * (1.0 - tol) {
@@ -388,45 +473,37 @@ impl<P: PairRule, B: Baths> System<P, B> {
 /// The collision rule uses the same test, so prediction and collision always agree.
 pub const GRAZING2: f64 = 1e-20;
 
-/// Wraps a coordinate into `[0, l)`.
-#[inline(always)]
-pub fn wrap(x: f64, l: f64) -> f64 {
-    if x >= l {
-        let y = x - l;
-        if y < l { y } else { x.rem_euclid(l) }
-    } else if x < 0.0 {
-        let y = x + l;
-        // `x + l` can round up to `l` for tiny negative `x`.
-        if y < l && y >= 0.0 {
-            y
-        } else if y >= l {
-            l.next_down()
-        } else {
-            x.rem_euclid(l)
-        }
-    } else {
-        x
-    }
-}
-
 /// The pair `(i, j)` at its reference time `tref = max(t_i, t_j)`, in the minimum image
 /// of its separation at `now`: separation, relative velocity, contact distance, `tref`.
 /// Every pair prediction starts from exactly these numbers. Taken in the other order, the
 /// separation and the relative velocity are negated exactly (IEEE subtraction is odd, the
 /// image shift too) and every quantity the collision rule uses is even in them, so the
 /// predicted time has the same bits either way (`tests/kinematics.rs` checks it).
+///
+/// Both disks are brought to `tref` by the free flight; their relative motion after
+/// that is linear under any uniform field, which is why the rule needs no other input.
 #[inline(always)]
-fn pair_pre(pi: &Particle, q: &Particle, j: u32, l: [f64; 2], now: f64) -> PairPre {
+fn pair_pre<F: Flight, W: Boundary>(
+    pi: &Particle,
+    q: &Particle,
+    j: u32,
+    l: [f64; 2],
+    now: f64,
+    flight: &F,
+    boundary: &W,
+) -> PairPre {
     let tref = pi.t.max(q.t);
-    let di = tref - pi.t;
-    let dj = tref - q.t;
-    let mut dx = (pi.x[0] + pi.v[0] * di) - (q.x[0] + q.v[0] * dj);
-    let mut dy = (pi.x[1] + pi.v[1] * di) - (q.x[1] + q.v[1] * dj);
-    let dvx = pi.v[0] - q.v[0];
-    let dvy = pi.v[1] - q.v[1];
+    let di = flight.displacement(pi.v, tref - pi.t);
+    let dj = flight.displacement(q.v, tref - q.t);
+    let vi = flight.velocity_after(pi.v, tref - pi.t);
+    let vj = flight.velocity_after(q.v, tref - q.t);
+    let mut dx = (pi.x[0] + di[0]) - (q.x[0] + dj[0]);
+    let mut dy = (pi.x[1] + di[1]) - (q.x[1] + dj[1]);
+    let dvx = vi[0] - vj[0];
+    let dvy = vi[1] - vj[1];
     let dn = now - tref;
-    dx += l[0] * kinematics::image_shift(dx + dvx * dn, l[0]);
-    dy += l[1] * kinematics::image_shift(dy + dvy * dn, l[1]);
+    dx += l[0] * boundary.image_shift(0, dx + dvx * dn, l[0]);
+    dy += l[1] * boundary.image_shift(1, dy + dvy * dn, l[1]);
     PairPre {
         dx,
         dy,
@@ -500,8 +577,8 @@ fn pair_time_core(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma: f64, tref: f64, b
     tref + c / (-b + d.sqrt())
 }
 
-impl<P: PairRule, B: Baths> crate::io::checkpoint::Persist for System<P, B> {
-    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
+impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Persist for System<P, B, F, W> {
+    fn save(&self, w: &mut Writer) {
         w.tag(b"PART");
         w.u64(self.p.len() as u64);
         for q in &self.p {
@@ -534,13 +611,15 @@ impl<P: PairRule, B: Baths> crate::io::checkpoint::Persist for System<P, B> {
         }
         self.rule.save(w);
         self.baths.save(w);
+        if W::CONTACTS {
+            w.tag(b"BNDY");
+            w.u64(t.boundary_contacts);
+            t.boundary_input.save(w);
+            self.boundary.save(w);
+        }
     }
 
-    fn load(
-        &mut self,
-        r: &mut crate::io::checkpoint::Reader,
-    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
-        use crate::io::checkpoint::CheckpointError;
+    fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
         r.tag(b"PART")?;
         let n = r.u64()? as usize;
         if n != self.p.len() {
@@ -592,6 +671,12 @@ impl<P: PairRule, B: Baths> crate::io::checkpoint::Persist for System<P, B> {
         }
         self.rule.load(r)?;
         self.baths.load(r)?;
+        if W::CONTACTS {
+            r.tag(b"BNDY")?;
+            self.tally.boundary_contacts = r.u64()?;
+            self.tally.boundary_input.load(r)?;
+            self.boundary.load(r)?;
+        }
         Ok(())
     }
 }

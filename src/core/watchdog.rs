@@ -113,8 +113,8 @@ impl Watchdog {
     }
 }
 
-impl crate::io::checkpoint::Persist for Watchdog {
-    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
+impl crate::core::persist::Persist for Watchdog {
+    fn save(&self, w: &mut crate::core::persist::Writer) {
         w.tag(b"WDOG");
         w.u64(self.window);
         w.u64(self.in_window);
@@ -132,8 +132,8 @@ impl crate::io::checkpoint::Persist for Watchdog {
     }
     fn load(
         &mut self,
-        r: &mut crate::io::checkpoint::Reader,
-    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
+        r: &mut crate::core::persist::Reader,
+    ) -> Result<(), crate::core::persist::CheckpointError> {
         r.tag(b"WDOG")?;
         self.window = r.u64()?;
         self.in_window = r.u64()?;

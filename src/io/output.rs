@@ -1,11 +1,111 @@
 //! Output files, each written to a temporary file in the same folder and renamed into
-//! place, so an interrupted run never leaves a half-written file.
+//! place, so an interrupted run never leaves a half-written file; and the data they
+//! hold ([`RunOutput`]).
 
+use crate::core::engine::{EventCounts, StopReason};
+use crate::core::system::Particle;
 use crate::io::scene::Scene;
 use crate::observe::ProfileRow;
-use crate::run::RunOutput;
+use crate::observe::stats::MeanSe;
+use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
+
+/// Energy budget of a run: `ΔE_kin = bath input − collision loss` (PHYSICS.md §1.1).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct EnergyBudget {
+    /// Kinetic energy at the start.
+    pub initial: f64,
+    /// Kinetic energy at the end.
+    pub r#final: f64,
+    /// Energy injected by the baths, net (`bath_injected − bath_removed`).
+    pub bath_input: f64,
+    /// Total gain of the bath events that raised a particle's energy.
+    pub bath_injected: f64,
+    /// Total loss of the bath events that lowered it.
+    pub bath_removed: f64,
+    /// Energy lost in collisions.
+    pub collision_loss: f64,
+    /// `final − initial − (bath_input − collision_loss)`.
+    pub residual: f64,
+    /// `|residual| / max(initial, final, Σ|ΔE|)`.
+    pub relative_residual: f64,
+}
+
+/// Everything a run produces: the data behind `summary.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunSummary {
+    /// Scene name.
+    pub scene: String,
+    /// Seed used.
+    pub seed: u64,
+    /// Crate version.
+    pub version: String,
+    /// Git commit.
+    pub commit: String,
+    /// Random number generator.
+    pub rng: String,
+    /// Number of disks.
+    pub n: usize,
+    /// Area fraction.
+    pub area_fraction: f64,
+    /// Effects the scene compiled to.
+    pub effects: Vec<String>,
+    /// Warm-up collisions.
+    pub warmup_collisions: u64,
+    /// All collisions (warm-up and production).
+    pub collisions: u64,
+    /// All events (all kinds, warm-up and production).
+    pub events: u64,
+    /// Events by kind.
+    pub event_counts: EventCounts,
+    /// Grazing contacts left unchanged.
+    pub grazing: u64,
+    /// Post-collision bath resets.
+    pub resets: u64,
+    /// Collisions the TC model made elastic.
+    pub tc_elastic: u64,
+    /// Collisions per species pair, keyed `a-b`.
+    pub pair_collisions: std::collections::BTreeMap<String, u64>,
+    /// Simulated time (absolute).
+    pub sim_time: f64,
+    /// Wall-clock seconds of warm-up and production.
+    pub wall_seconds: f64,
+    /// Collisions per wall second.
+    pub collisions_per_second: f64,
+    /// Events per wall second.
+    pub events_per_second: f64,
+    /// Energy budget.
+    pub energy: EnergyBudget,
+    /// Final kinetic energy per species.
+    pub kinetic_energy_by_species: std::collections::BTreeMap<String, f64>,
+    /// Time-averaged temperature `m⟨v²⟩/2` per species over the production samples.
+    pub temperature_by_species: std::collections::BTreeMap<String, MeanSe>,
+    /// Final total momentum.
+    pub momentum: [f64; 2],
+    /// Profile samples used.
+    pub profile_samples: usize,
+    /// Clustering index (variance of the local area fraction on a 16×16 grid over its
+    /// squared mean), time average with block SE.
+    pub clustering: MeanSe,
+    /// Cells per direction.
+    pub cells: [usize; 2],
+    /// Engine bytes per particle.
+    pub bytes_per_particle: f64,
+    /// Why the run stopped.
+    pub stop_reason: StopReason,
+}
+
+/// A finished run.
+#[derive(Clone, Debug)]
+pub struct RunOutput {
+    /// The summary.
+    pub summary: RunSummary,
+    /// Profile rows.
+    pub profiles: Vec<ProfileRow>,
+    /// Final positions at the end time (wrapped into the box), with radius and species.
+    pub final_particles: Vec<Particle>,
+}
 
 /// Writes `bytes` to `path` atomically (temporary file + rename).
 ///

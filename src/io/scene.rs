@@ -4,6 +4,8 @@
 //! Units: lengths in small-disk radii `a`, masses in `m_S`, temperatures with `k_B = 1`,
 //! times in `τ0 = a √(m_S/T)` at `T = 1` (PHYSICS.md §0).
 
+pub use crate::core::engine::Checker;
+pub use crate::effects::lines::{BathLine, SignMode};
 use crate::error::SceneError;
 use serde::Deserialize;
 use std::path::Path;
@@ -91,18 +93,6 @@ struct RawProfiles {
     z_unit: Option<f64>,
 }
 
-/// Sign rule of Eq. (2) at a bath line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SignMode {
-    /// Random ± with equal probability (the paper).
-    Random,
-    /// Always −: the line reflects, each slab keeps its particles.
-    Minus,
-    /// Always +: the direction of motion is kept.
-    Plus,
-}
-
 /// How the initial positions are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -111,18 +101,6 @@ pub enum Placement {
     Random,
     /// A triangular lattice (for dense packings), species shuffled over the sites.
     Lattice,
-}
-
-/// How much state checking a run does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Checker {
-    /// No checks beyond the final state.
-    Off,
-    /// After each physical event, the particles it moved against their neighbours.
-    Local,
-    /// After each physical event, every pair of neighbours (slow; for tests).
-    Full,
 }
 
 /// One species of disks.
@@ -136,17 +114,6 @@ pub struct Species {
     pub mass: f64,
     /// Number of disks.
     pub count: usize,
-}
-
-/// One heat-bath line `z = const` across the whole width (the paper's Eq. (2)).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct BathLine {
-    /// Height of the line, in `[0, ly)`.
-    pub z: f64,
-    /// Bath temperature `T_j`.
-    pub temperature: f64,
-    /// Sign rule of Eq. (2).
-    pub sign: SignMode,
 }
 
 /// Validated scene parameters.

@@ -240,20 +240,21 @@ fn invert(mut a: Vec<Vec<f64>>) -> Option<Vec<Vec<f64>>> {
     Some(b)
 }
 
+/// Synthetic snapshots for the tests here and in the theory module.
 #[cfg(test)]
-mod tests {
+pub(crate) mod testdata {
     use super::*;
-    use rand::{RngExt, SeedableRng};
+    use rand::RngExt;
     use rand_chacha::ChaCha8Rng;
 
-    fn gauss(rng: &mut ChaCha8Rng) -> f64 {
+    pub(crate) fn gauss(rng: &mut ChaCha8Rng) -> f64 {
         let u: f64 = rng.random::<f64>().max(1e-300);
         let w: f64 = rng.random();
         (-2.0 * u.ln()).sqrt() * (2.0 * PI * w).cos()
     }
 
     /// 74 light (m = 1, T = 1) and 8 heavy (m = 8, T = 1.3) disks, uniform positions.
-    fn sample(rng: &mut ChaCha8Rng, l: f64) -> Snapshot {
+    pub(crate) fn sample(rng: &mut ChaCha8Rng, l: f64) -> Snapshot {
         let (mut x, mut v, mut m, mut s) = (vec![], vec![], vec![], vec![]);
         for j in 0..82 {
             let (mj, tj, sj): (f64, f64, usize) =
@@ -271,6 +272,14 @@ mod tests {
             species: s,
         }
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::testdata::*;
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
 
     #[test]
     fn wave_vector_counts() {
@@ -315,37 +324,6 @@ mod tests {
             .peculiar(&w, &m, &s, 2)
             .0;
         assert!(lab[0] > 1.05 * t1[0]);
-    }
-
-    /// With the uniform mode alone, the independence matrix is the zero-momentum
-    /// correction of the theory module, exactly.
-    #[test]
-    fn uniform_mode_is_the_zero_momentum_correction() {
-        let mut rng = ChaCha8Rng::seed_from_u64(6);
-        let Snapshot {
-            x,
-            v,
-            m,
-            species: s,
-        } = sample(&mut rng, 40.0);
-        let fit = FlowFit::new(&x, &m, [40.0, 40.0], 0).unwrap();
-        let (_, a) = fit.peculiar(&v, &m, &s, 2);
-        let sp = |n: f64, mass: f64, t: f64| crate::studies::theory::Sp {
-            a: 1.0,
-            m: mass,
-            n,
-            t,
-        };
-        for (ts, tl) in [(1.0, 0.0), (0.0, 1.0)] {
-            let zm = crate::studies::theory::zero_momentum_temperatures(&[
-                sp(74.0, 1.0, ts),
-                sp(8.0, 8.0, tl),
-            ]);
-            for sidx in 0..2 {
-                let pred = a[sidx][0] * ts + a[sidx][1] * tl;
-                assert!((pred - zm[sidx]).abs() < 1e-12, "{pred} vs {}", zm[sidx]);
-            }
-        }
     }
 
     /// Under molecular chaos the inverted temperatures are unbiased: 4000 independent

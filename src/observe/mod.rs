@@ -216,8 +216,8 @@ impl Observer for Profiles {
     }
 }
 
-impl crate::io::checkpoint::Persist for Profiles {
-    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
+impl crate::core::persist::Persist for Profiles {
+    fn save(&self, w: &mut crate::core::persist::Writer) {
         w.tag(b"PROF");
         w.u64(self.slices as u64);
         w.f64(self.next);
@@ -227,12 +227,12 @@ impl crate::io::checkpoint::Persist for Profiles {
     }
     fn load(
         &mut self,
-        r: &mut crate::io::checkpoint::Reader,
-    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
+        r: &mut crate::core::persist::Reader,
+    ) -> Result<(), crate::core::persist::CheckpointError> {
         r.tag(b"PROF")?;
         let slices = r.u64()? as usize;
         if slices != self.slices {
-            return Err(crate::io::checkpoint::CheckpointError::Mismatch(format!(
+            return Err(crate::core::persist::CheckpointError::Mismatch(format!(
                 "profiles with {slices} slices, the scene has {}",
                 self.slices
             )));
@@ -355,8 +355,8 @@ impl XyzFrames {
     /// # Errors
     /// If the section is malformed.
     pub fn skip_saved(
-        r: &mut crate::io::checkpoint::Reader,
-    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
+        r: &mut crate::core::persist::Reader,
+    ) -> Result<(), crate::core::persist::CheckpointError> {
         r.tag(b"XYZ1")?;
         for _ in 0..5 {
             r.u64()?;
@@ -475,8 +475,8 @@ impl Observer for XyzFrames {
     }
 }
 
-impl crate::io::checkpoint::Persist for XyzFrames {
-    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
+impl crate::core::persist::Persist for XyzFrames {
+    fn save(&self, w: &mut crate::core::persist::Writer) {
         w.tag(b"XYZ1");
         w.f64(self.next);
         w.f64(self.interval);
@@ -488,9 +488,9 @@ impl crate::io::checkpoint::Persist for XyzFrames {
     /// at the end of that segment) is cut to the frames the checkpoint covers.
     fn load(
         &mut self,
-        r: &mut crate::io::checkpoint::Reader,
-    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
-        use crate::io::checkpoint::CheckpointError;
+        r: &mut crate::core::persist::Reader,
+    ) -> Result<(), crate::core::persist::CheckpointError> {
+        use crate::core::persist::CheckpointError;
         r.tag(b"XYZ1")?;
         self.next = r.f64()?;
         self.interval = r.f64()?;

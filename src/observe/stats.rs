@@ -3,38 +3,7 @@
 
 use serde::Serialize;
 
-/// Neumaier's compensated sum: the error does not grow with the number of terms.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct NeumaierSum {
-    sum: f64,
-    comp: f64,
-}
-
-impl NeumaierSum {
-    /// Adds a term.
-    #[inline]
-    pub fn add(&mut self, x: f64) {
-        let t = self.sum + x;
-        if self.sum.abs() >= x.abs() {
-            self.comp += (self.sum - t) + x;
-        } else {
-            self.comp += (x - t) + self.sum;
-        }
-        self.sum = t;
-    }
-    /// The sum.
-    pub fn value(&self) -> f64 {
-        self.sum + self.comp
-    }
-    /// The running sum and its compensation term (for checkpoints).
-    pub fn parts(&self) -> (f64, f64) {
-        (self.sum, self.comp)
-    }
-    /// Rebuilds a sum from [`NeumaierSum::parts`].
-    pub fn from_parts(sum: f64, comp: f64) -> Self {
-        NeumaierSum { sum, comp }
-    }
-}
+pub use crate::core::sum::NeumaierSum;
 
 /// Mean and standard error of a series of equally weighted block values.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
@@ -164,8 +133,8 @@ impl BlockAccumulator {
     }
 }
 
-impl crate::io::checkpoint::Persist for BlockAccumulator {
-    fn save(&self, w: &mut crate::io::checkpoint::Writer) {
+impl crate::core::persist::Persist for BlockAccumulator {
+    fn save(&self, w: &mut crate::core::persist::Writer) {
         w.tag(b"BLCK");
         w.u64(self.dim as u64);
         w.u64(self.target as u64);
@@ -179,13 +148,13 @@ impl crate::io::checkpoint::Persist for BlockAccumulator {
     }
     fn load(
         &mut self,
-        r: &mut crate::io::checkpoint::Reader,
-    ) -> Result<(), crate::io::checkpoint::CheckpointError> {
+        r: &mut crate::core::persist::Reader,
+    ) -> Result<(), crate::core::persist::CheckpointError> {
         r.tag(b"BLCK")?;
         let dim = r.u64()? as usize;
         let target = r.u64()? as usize;
         if dim != self.dim || target != self.target {
-            return Err(crate::io::checkpoint::CheckpointError::Mismatch(format!(
+            return Err(crate::core::persist::CheckpointError::Mismatch(format!(
                 "block accumulator of {dim} values and {target} blocks, the scene needs {} and {}",
                 self.dim, self.target
             )));
@@ -195,7 +164,7 @@ impl crate::io::checkpoint::Persist for BlockAccumulator {
         self.current = r.f64s("block sums", Some(dim))?;
         let nb = r.u64()? as usize;
         if nb > 2 * target {
-            return Err(crate::io::checkpoint::CheckpointError::Mismatch(format!(
+            return Err(crate::core::persist::CheckpointError::Mismatch(format!(
                 "{nb} blocks, at most {} expected",
                 2 * target
             )));

@@ -672,7 +672,8 @@ pub fn tc_study(
                         collisions: sm.collisions,
                         elastic_fraction: sm.tc_elastic as f64 / sm.collisions as f64,
                         poisson_estimate: theory::tc_elastic_fraction(omega, tc),
-                        segregation: crate::sweep::segregation_of(&o.profiles).unwrap_or(f64::NAN),
+                        segregation: crate::studies::paper::segregation_of(&o.profiles)
+                            .unwrap_or(f64::NAN),
                         clustering: sm.clustering.mean,
                         collisions_per_second: sm.collisions_per_second,
                         sim_time_per_second: sm.sim_time / sm.wall_seconds,

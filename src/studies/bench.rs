@@ -2,7 +2,9 @@
 //! issue 8, each warmed up, then timed over a fixed number of collisions.
 
 use crate::core::engine::{Control, Engine, EventCounts, NoObserver, Observer, Stop};
-use crate::effects::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng};
+use crate::effects::{
+    Baths, Constant, Elastic, Flight, Lines, NoBaths, PairRule, Tc, dynamics_rng,
+};
 use crate::io::scene::{Checker, Scene};
 use crate::observe::Profiles;
 use crate::run::build_system;
@@ -318,9 +320,9 @@ impl Baths for DynBaths {
         }
     }
     #[inline]
-    fn crossing_time(&self, i: usize, t: f64, vy: f64) -> f64 {
+    fn crossing_time<F: Flight>(&self, i: usize, t: f64, v: [f64; 2], flight: &F) -> f64 {
         match &self.0 {
-            Some(l) => l.crossing_time(i, t, vy),
+            Some(l) => l.crossing_time(i, t, v, flight),
             None => f64::INFINITY,
         }
     }

@@ -439,3 +439,11 @@ pub fn profiles_figure(
     root.present()?;
     Ok(())
 }
+
+/// The segregation measure of [`segregation`] for profiles with species
+/// named `small` and `large`; `None` otherwise.
+pub fn segregation_of(rows: &[crate::observe::ProfileRow]) -> Option<f64> {
+    let s: Vec<f64> = species(rows, "small").iter().map(|r| r.density).collect();
+    let l: Vec<f64> = species(rows, "large").iter().map(|r| r.density).collect();
+    (!s.is_empty() && s.len() == l.len()).then(|| segregation(&s, &l))
+}

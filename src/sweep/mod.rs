@@ -891,7 +891,9 @@ pub fn merge(root: &Path, out: &Path) -> Result<MergeReport, String> {
     w.write_record(&h).map_err(|e| e.to_string())?;
     for (rec, s, rows) in &recs {
         let mut v = key(&rec.task);
-        let seg = segregation_of(rows).map(f).unwrap_or_default();
+        let seg = crate::studies::paper::segregation_of(rows)
+            .map(f)
+            .unwrap_or_default();
         let g = |k: &str| s[k].to_string().trim_matches('"').to_string();
         v.extend([
             rec.task.hash.clone(),
@@ -915,18 +917,4 @@ pub fn merge(root: &Path, out: &Path) -> Result<MergeReport, String> {
     write("summary.csv", w)?;
     rep.tasks = recs.len();
     Ok(rep)
-}
-
-/// The segregation measure of [`crate::studies::paper::segregation`] for profiles with species
-/// named `small` and `large`; `None` otherwise.
-pub fn segregation_of(rows: &[crate::observe::ProfileRow]) -> Option<f64> {
-    let s: Vec<f64> = crate::studies::paper::species(rows, "small")
-        .iter()
-        .map(|r| r.density)
-        .collect();
-    let l: Vec<f64> = crate::studies::paper::species(rows, "large")
-        .iter()
-        .map(|r| r.density)
-        .collect();
-    (!s.is_empty() && s.len() == l.len()).then(|| crate::studies::paper::segregation(&s, &l))
 }

@@ -1,0 +1,19 @@
+//! The particle record.
+
+/// One disk. Position and velocity are those at the particle's own time `t`
+/// (Lubachevsky's delayed states).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Particle {
+    /// Position at time `t`, each component in `[0, l)`.
+    pub x: [f64; 2],
+    /// Velocity.
+    pub v: [f64; 2],
+    /// The particle's own time.
+    pub t: f64,
+    /// Radius.
+    pub radius: f64,
+    /// Number of velocity changes so far (stale-event detection).
+    pub count: u32,
+    /// Species index.
+    pub species: u32,
+}

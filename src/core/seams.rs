@@ -1,0 +1,276 @@
+//! The seams: the contracts through which effects plug into the event core, and the
+//! zero-sized absent case of each. The core names no effect; it calls these traits, and
+//! every engine is monomorphised over them, so an absent effect costs nothing.
+//!
+//! | seam | what it decides | absent case | effects |
+//! |---|---|---|---|
+//! | [`PairRule`] | what a collision does to the pair | (always present) | `effects::restitution` |
+//! | [`Baths`] | one-particle events at fixed heights | [`NoBaths`] | `effects::lines` |
+//! | [`Flight`] | motion between events; one-particle crossing times | [`Ballistic`] | gravity (next) |
+//! | [`Boundary`] | images and wrapping per axis; wall contacts | [`Periodic`] | walls (next) |
+//!
+//! Pair predictions never ask the flight for a root: under any uniform field the
+//! relative motion of two disks stays linear, so the pair rule of
+//! [`crate::core::kinematics`] holds once both are brought to a common time with
+//! [`Flight::displacement`] and [`Flight::velocity_after`].
+
+use crate::core::kinematics;
+use crate::core::particle::Particle;
+use crate::core::persist::{CheckpointError, Reader, Writer};
+
+/// One collision as the core hands it to a [`PairRule`]: the pair `a < b` at its
+/// contact time `t`, their velocities and masses, and the separation `n = x_a − x_b`
+/// (minimum image, not normalised).
+#[derive(Clone, Copy, Debug)]
+pub struct Contact {
+    /// Lower index.
+    pub a: usize,
+    /// Higher index.
+    pub b: usize,
+    /// Time of contact.
+    pub t: f64,
+    /// Velocity of `a` before.
+    pub va: [f64; 2],
+    /// Velocity of `b` before.
+    pub vb: [f64; 2],
+    /// Mass of `a`.
+    pub ma: f64,
+    /// Mass of `b`.
+    pub mb: f64,
+    /// Separation `x_a − x_b` at contact (minimum image).
+    pub n: [f64; 2],
+}
+
+/// What a [`PairRule`] made of a collision.
+#[derive(Clone, Copy, Debug)]
+pub struct PairOutcome {
+    /// New velocity of `a`.
+    pub v1: [f64; 2],
+    /// New velocity of `b`.
+    pub v2: [f64; 2],
+    /// Normal relative velocity before, `(v_a − v_b)·n̂`.
+    pub vn: f64,
+    /// Energy lost (all degrees of freedom the rule keeps).
+    pub energy_loss: f64,
+    /// Normal restitution applied (the virial books `σ (1 + r) μ |v_n|`).
+    pub r: f64,
+}
+
+/// A rule giving the restitution coefficient of each collision.
+pub trait PairRule {
+    /// Whether disks collide at all; `false` only for [`crate::effects::Ghost`] (an ideal gas), and then
+    /// the engines skip the pair scans at compile time.
+    const COLLIDES: bool = true;
+    /// Restitution for a collision of `i` and `j` at time `t`; records what the rule needs.
+    fn restitution(&mut self, i: usize, j: usize, t: f64) -> f64;
+    /// Applies the collision of `c.a` and `c.b`: the new velocities and what the budget
+    /// books. The default is the smooth rule of the paper's Eq. (1)
+    /// ([`kinematics::collide`]) with [`PairRule::restitution`]; a rule that needs more
+    /// (rough disks: tangential restitution, angular velocities and moments of inertia,
+    /// kept per particle by the rule itself) overrides it.
+    #[inline(always)]
+    fn collide(&mut self, c: &Contact) -> PairOutcome {
+        let r = self.restitution(c.a, c.b, c.t);
+        let o = kinematics::collide(c.va, c.vb, c.ma, c.mb, c.n, r);
+        PairOutcome {
+            v1: o.v1,
+            v2: o.v2,
+            vn: o.vn,
+            energy_loss: o.energy_loss,
+            r,
+        }
+    }
+    /// Shift all stored times by `-offset` (time rebasing).
+    fn rebase(&mut self, _offset: f64) {}
+    /// Collisions the rule made elastic although `r < 1` (TC model).
+    fn elastic_overrides(&self) -> u64 {
+        0
+    }
+    /// Appends the rule's state to a checkpoint (stateless rules write nothing).
+    fn save(&self, _w: &mut Writer) {}
+    /// Restores what [`PairRule::save`] wrote.
+    ///
+    /// # Errors
+    /// If the saved state does not fit.
+    fn load(&mut self, _r: &mut Reader) -> Result<(), CheckpointError> {
+        Ok(())
+    }
+}
+
+/// Result of a bath reset: the energy it injected (may be negative).
+pub type EnergyChange = f64;
+
+/// One-particle events tied to horizontal lines (heat baths).
+pub trait Baths {
+    /// Whether this effect exists (for reporting only; never tested in the hot loop).
+    const ACTIVE: bool;
+    /// Sets up per-particle state from the initial heights `y`.
+    fn init(&mut self, y: &[f64]);
+    /// The particle moved vertically by `dy` in free flight.
+    fn on_move(&mut self, i: usize, dy: f64);
+    /// Absolute time of the next line crossing of particle `i`, from its state at time `t`
+    /// with velocity `v` in the free flight `flight`; infinite if none. A pure function of
+    /// the state.
+    fn crossing_time<F: Flight>(&self, i: usize, t: f64, v: [f64; 2], flight: &F) -> f64;
+    /// Applies the crossing of particle `i` (already moved to the line): sets `y` exactly on
+    /// the line, resets the velocity by Eq. (2) and returns the energy injected.
+    fn cross(&mut self, i: usize, mass: f64, y: &mut f64, v: &mut [f64; 2]) -> EnergyChange;
+    /// After a collision: resets `v` by Eq. (2) if the particle is within the reset distance
+    /// of a line. Returns the energy injected, or `None` if not near a line.
+    fn after_collision(&mut self, i: usize, mass: f64, v: &mut [f64; 2]) -> Option<EnergyChange>;
+    /// Index of the slab (region between consecutive lines) that particle `i` belongs to.
+    fn slab(&self, i: usize) -> usize;
+    /// Appends the per-particle state and the random stream's position to a checkpoint.
+    fn save(&self, _w: &mut Writer) {}
+    /// Restores what [`Baths::save`] wrote.
+    ///
+    /// # Errors
+    /// If the saved state does not fit.
+    fn load(&mut self, _r: &mut Reader) -> Result<(), CheckpointError> {
+        Ok(())
+    }
+}
+
+/// No baths: every method is a no-op.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoBaths;
+
+impl Baths for NoBaths {
+    const ACTIVE: bool = false;
+    #[inline(always)]
+    fn init(&mut self, _y: &[f64]) {}
+    #[inline(always)]
+    fn on_move(&mut self, _i: usize, _dy: f64) {}
+    #[inline(always)]
+    fn crossing_time<F: Flight>(&self, _i: usize, _t: f64, _v: [f64; 2], _f: &F) -> f64 {
+        f64::INFINITY
+    }
+    #[inline(always)]
+    fn cross(&mut self, _i: usize, _m: f64, _y: &mut f64, _v: &mut [f64; 2]) -> EnergyChange {
+        0.0
+    }
+    #[inline(always)]
+    fn after_collision(&mut self, _i: usize, _m: f64, _v: &mut [f64; 2]) -> Option<EnergyChange> {
+        None
+    }
+    #[inline(always)]
+    fn slab(&self, _i: usize) -> usize {
+        0
+    }
+}
+
+/// Free flight between events (PHYSICS.md §6.3 for the uniform field). The state of a
+/// particle is stored at its own time; everything else is asked of the flight.
+pub trait Flight: Clone + std::fmt::Debug {
+    /// Whether a force acts (for reporting only; never tested in the hot loop).
+    const ACTIVE: bool;
+    /// Displacement after a flight of `dt` with initial velocity `v`.
+    fn displacement(&self, v: [f64; 2], dt: f64) -> [f64; 2];
+    /// Velocity after a flight of `dt` with initial velocity `v`.
+    fn velocity_after(&self, v: [f64; 2], dt: f64) -> [f64; 2];
+    /// Time until a coordinate moving along `axis` with velocity `v` (component along that
+    /// axis) first leaves the interval `[−below, above]` around where it is now, and the
+    /// side it leaves by (`+1` above, `−1` below); `(∞, 0)` if never. Negative distances
+    /// count as zero (round-off at a boundary).
+    fn exit_time(&self, axis: usize, v: f64, below: f64, above: f64) -> (f64, i8);
+    /// Potential energy of a particle of mass `m` at `x` (zero without a field).
+    #[inline(always)]
+    fn potential(&self, _m: f64, _x: [f64; 2]) -> f64 {
+        0.0
+    }
+}
+
+/// Straight-line flight at constant velocity (no field).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Ballistic;
+
+impl Flight for Ballistic {
+    const ACTIVE: bool = false;
+    #[inline(always)]
+    fn displacement(&self, v: [f64; 2], dt: f64) -> [f64; 2] {
+        [v[0] * dt, v[1] * dt]
+    }
+    #[inline(always)]
+    fn velocity_after(&self, v: [f64; 2], _dt: f64) -> [f64; 2] {
+        v
+    }
+    #[inline(always)]
+    fn exit_time(&self, _axis: usize, v: f64, below: f64, above: f64) -> (f64, i8) {
+        if v > 0.0 {
+            (above.max(0.0) / v, 1)
+        } else if v < 0.0 {
+            (below.max(0.0) / -v, -1)
+        } else {
+            (f64::INFINITY, 0)
+        }
+    }
+}
+
+/// What a boundary contact did: the energy it injected (negative if it removed energy)
+/// and the momentum it gave the particle (for the mechanical pressure on the wall).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BoundaryContact {
+    /// Energy injected.
+    pub energy: f64,
+    /// Momentum given to the particle.
+    pub impulse: [f64; 2],
+}
+
+/// The box's edges, per axis: periodic (minimum images, wrapping) or walls, which are
+/// one more kind of one-particle event.
+pub trait Boundary: Clone + std::fmt::Debug {
+    /// Whether there are contact events at all; `false` for a periodic box, and then the
+    /// engines compile them out.
+    const CONTACTS: bool;
+    /// Whether `axis` is periodic (the reference engine looks through images only there).
+    fn periodic(&self, axis: usize) -> bool;
+    /// Image shift `k` (in box lengths `l`) making `d + k l` the separation to use along
+    /// `axis`: the minimum image on a periodic axis, zero between walls.
+    fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64;
+    /// A coordinate brought back into `[0, l)` along `axis` after free flight.
+    fn wrap(&self, axis: usize, x: f64, l: f64) -> f64;
+    /// Absolute time of particle `i`'s next contact with the boundary from its stored
+    /// state; infinite if none. A pure function of the state (and of the boundary's own
+    /// clock, for a moving wall).
+    #[inline(always)]
+    fn contact_time<F: Flight>(&self, _i: usize, _q: &Particle, _flight: &F) -> f64 {
+        f64::INFINITY
+    }
+    /// Applies the contact of particle `i` (already moved to the contact time): new
+    /// velocity, position exactly at contact distance.
+    #[inline(always)]
+    fn contact(&mut self, _i: usize, _mass: f64, _q: &mut Particle) -> BoundaryContact {
+        BoundaryContact::default()
+    }
+    /// Shift stored times by `-offset` (time rebasing; a moving wall keeps its phase).
+    fn rebase(&mut self, _offset: f64) {}
+    /// Appends the boundary's state to a checkpoint (a periodic box writes nothing).
+    fn save(&self, _w: &mut Writer) {}
+    /// Restores what [`Boundary::save`] wrote.
+    ///
+    /// # Errors
+    /// If the saved state does not fit.
+    fn load(&mut self, _r: &mut Reader) -> Result<(), CheckpointError> {
+        Ok(())
+    }
+}
+
+/// Periodic along both axes: no contacts, minimum images, wrapping.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Periodic;
+
+impl Boundary for Periodic {
+    const CONTACTS: bool = false;
+    #[inline(always)]
+    fn periodic(&self, _axis: usize) -> bool {
+        true
+    }
+    #[inline(always)]
+    fn image_shift(&self, _axis: usize, d: f64, l: f64) -> f64 {
+        kinematics::image_shift(d, l)
+    }
+    #[inline(always)]
+    fn wrap(&self, _axis: usize, x: f64, l: f64) -> f64 {
+        kinematics::wrap(x, l)
+    }
+}

@@ -1,0 +1,256 @@
+//! Heat-bath lines (the paper's Eq. (2)): one-particle events at fixed heights, and the
+//! post-collision reset next to a line.
+
+use crate::core::kinematics::{bath_speed, kinetic_energy};
+use crate::core::persist::{CheckpointError, Reader, Writer};
+use crate::core::seams::{Baths, EnergyChange, Flight};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+
+/// Sign rule of Eq. (2) at a bath line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SignMode {
+    /// Random ± with equal probability (the paper).
+    Random,
+    /// Always −: the line reflects, each slab keeps its particles.
+    Minus,
+    /// Always +: the direction of motion is kept.
+    Plus,
+}
+
+/// One heat-bath line `z = const` across the whole width (the paper's Eq. (2)).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BathLine {
+    /// Height of the line, in `[0, ly)`.
+    pub z: f64,
+    /// Bath temperature `T_j`.
+    pub temperature: f64,
+    /// Sign rule of Eq. (2).
+    pub sign: SignMode,
+}
+
+/// Heat-bath lines by the paper's Eq. (2): a particle crossing line `j` gets
+/// `v' = ± v^{T_j} v/|v|`, with `v^{T_j} = √(2T_j/m) √(−ln U)` (Eqs. (3)–(4)); the same
+/// reset is applied after a collision to a particle whose centre is closer than the
+/// reset distance to a line (the paper: `a_L`).
+///
+/// Each particle belongs to a slab (between two consecutive lines, periodic) and carries
+/// its height above the slab's lower line, `ζ ∈ [0, w]`. Crossings are predicted from
+/// `ζ`, so a particle placed exactly on a line after a crossing belongs to the side its
+/// new velocity points into and never re-crosses at zero time. A particle at rest gets
+/// a uniformly random direction. Random numbers come from a ChaCha8 stream.
+#[derive(Clone, Debug)]
+pub struct Lines {
+    lines: Vec<BathLine>,
+    widths: Vec<f64>,
+    ly: f64,
+    reset_distance: f64,
+    slab: Vec<u32>,
+    zeta: Vec<f64>,
+    rng: ChaCha8Rng,
+    /// Number of post-collision resets applied.
+    pub resets: u64,
+}
+
+impl Lines {
+    /// Lines sorted by `z` (as the scene gives them), in a box of height `ly`.
+    pub fn new(lines: Vec<BathLine>, ly: f64, reset_distance: f64, rng: ChaCha8Rng) -> Self {
+        let m = lines.len();
+        let widths = (0..m)
+            .map(|s| {
+                if s + 1 < m {
+                    lines[s + 1].z - lines[s].z
+                } else {
+                    lines[0].z + ly - lines[m - 1].z
+                }
+            })
+            .collect();
+        Lines {
+            lines,
+            widths,
+            ly,
+            reset_distance,
+            slab: Vec::new(),
+            zeta: Vec::new(),
+            rng,
+            resets: 0,
+        }
+    }
+
+    /// A uniform number in (0, 1], portable: `1 − k 2⁻⁵³` for a 53-bit integer `k`.
+    #[inline]
+    fn uniform_open0(&mut self) -> f64 {
+        1.0 - (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// New velocity by Eq. (2) for a particle of mass `mass` at line `line`. After a
+    /// collision (`crossing == false`) the "always −" rule keeps the direction instead:
+    /// reversing both partners of a collision next to a reflecting line would send them
+    /// back into each other, forever.
+    fn reset(&mut self, line: usize, mass: f64, v: &mut [f64; 2], crossing: bool) -> EnergyChange {
+        let before = kinetic_energy(mass, *v);
+        let speed = bath_speed(self.lines[line].temperature, mass, self.uniform_open0());
+        let sign = match self.lines[line].sign {
+            SignMode::Plus => 1.0,
+            SignMode::Minus if crossing => -1.0,
+            SignMode::Minus => 1.0,
+            SignMode::Random => {
+                if self.rng.next_u32() & 1 == 0 {
+                    1.0
+                } else {
+                    -1.0
+                }
+            }
+        };
+        let norm = (v[0] * v[0] + v[1] * v[1]).sqrt();
+        let dir = if norm > 0.0 {
+            [v[0] / norm, v[1] / norm]
+        } else {
+            let phi = 2.0 * std::f64::consts::PI * self.uniform_open0();
+            [phi.cos(), phi.sin()]
+        };
+        *v = [sign * speed * dir[0], sign * speed * dir[1]];
+        kinetic_energy(mass, *v) - before
+    }
+
+    /// Height above the lower line of the slab, `ζ`.
+    pub fn zeta(&self, i: usize) -> f64 {
+        self.zeta[i]
+    }
+}
+
+impl Baths for Lines {
+    const ACTIVE: bool = true;
+
+    fn init(&mut self, y: &[f64]) {
+        let m = self.lines.len();
+        if m == 0 {
+            // No lines: every particle in one slab that never ends.
+            self.slab = vec![0; y.len()];
+            self.zeta = vec![0.0; y.len()];
+            self.widths = vec![f64::INFINITY];
+            return;
+        }
+        self.slab = Vec::with_capacity(y.len());
+        self.zeta = Vec::with_capacity(y.len());
+        for &yi in y {
+            // Slab s spans [z_s, z_{s+1}); below the first line is the last slab.
+            let s = match self.lines.iter().rposition(|l| l.z <= yi) {
+                Some(s) => s,
+                None => m - 1,
+            };
+            let zeta = (yi - self.lines[s].z)
+                .rem_euclid(self.ly)
+                .min(self.widths[s]);
+            self.slab.push(s as u32);
+            self.zeta.push(zeta);
+        }
+    }
+
+    #[inline(always)]
+    fn on_move(&mut self, i: usize, dy: f64) {
+        self.zeta[i] += dy;
+    }
+
+    #[inline]
+    fn crossing_time<F: Flight>(&self, i: usize, t: f64, v: [f64; 2], flight: &F) -> f64 {
+        if self.lines.is_empty() {
+            return f64::INFINITY;
+        }
+        let s = self.slab[i] as usize;
+        let z = self.zeta[i];
+        let (dt, _) = flight.exit_time(1, v[1], z, self.widths[s] - z);
+        t + dt
+    }
+
+    fn cross(&mut self, i: usize, mass: f64, y: &mut f64, v: &mut [f64; 2]) -> EnergyChange {
+        let m = self.lines.len();
+        let s = self.slab[i] as usize;
+        // Moving up, the particle meets the upper line of its slab (line s+1); moving
+        // down, the lower one (line s).
+        let line = if v[1] > 0.0 { (s + 1) % m } else { s };
+        *y = self.lines[line].z;
+        let de = self.reset(line, mass, v, true);
+        if v[1] >= 0.0 {
+            // Into the slab above the line: at its lower edge.
+            self.slab[i] = line as u32;
+            self.zeta[i] = 0.0;
+        } else {
+            // Into the slab below the line: at its upper edge.
+            let below = (line + m - 1) % m;
+            self.slab[i] = below as u32;
+            self.zeta[i] = self.widths[below];
+        }
+        de
+    }
+
+    fn after_collision(&mut self, i: usize, mass: f64, v: &mut [f64; 2]) -> Option<EnergyChange> {
+        if self.lines.is_empty() {
+            return None;
+        }
+        let s = self.slab[i] as usize;
+        let z = self.zeta[i];
+        let m = self.lines.len();
+        let (line, dist) = if z <= self.widths[s] - z {
+            (s, z)
+        } else {
+            ((s + 1) % m, self.widths[s] - z)
+        };
+        if dist < self.reset_distance {
+            self.resets += 1;
+            Some(self.reset(line, mass, v, false))
+        } else {
+            None
+        }
+    }
+
+    fn slab(&self, i: usize) -> usize {
+        self.slab[i] as usize
+    }
+
+    fn save(&self, w: &mut Writer) {
+        w.tag(b"LINE");
+        w.u32s(&self.slab);
+        w.f64s(&self.zeta);
+        w.u64(self.resets);
+        // The stream is identified by seed and stream number; its position is a 128-bit
+        // word offset (rand_chacha's get/set_word_pos restore it exactly).
+        for c in self.rng.get_seed().chunks_exact(8) {
+            w.u64(u64::from_le_bytes(c.try_into().expect("8 bytes")));
+        }
+        w.u64(self.rng.get_stream());
+        let pos = self.rng.get_word_pos();
+        w.u64(pos as u64);
+        w.u64((pos >> 64) as u64);
+    }
+
+    fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
+        r.tag(b"LINE")?;
+        let n = self.slab.len();
+        self.slab = r.u32s("bath slab indices", Some(n))?;
+        self.zeta = r.f64s("bath heights", Some(n))?;
+        self.resets = r.u64()?;
+        let mut seed = [0u8; 32];
+        for c in seed.chunks_exact_mut(8) {
+            c.copy_from_slice(&r.u64()?.to_le_bytes());
+        }
+        let stream = r.u64()?;
+        let lo = r.u64()? as u128;
+        let hi = r.u64()? as u128;
+        let mut rng = ChaCha8Rng::from_seed(seed);
+        rng.set_stream(stream);
+        rng.set_word_pos(lo | (hi << 64));
+        self.rng = rng;
+        Ok(())
+    }
+}
+
+/// The dynamics random stream for a run: ChaCha8 seeded from the scene seed, stream 1
+/// (stream 0 builds the initial state), so the two never share numbers.
+pub fn dynamics_rng(seed: u64) -> ChaCha8Rng {
+    let mut r = ChaCha8Rng::seed_from_u64(seed);
+    r.set_stream(1);
+    r
+}
