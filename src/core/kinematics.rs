@@ -149,24 +149,6 @@ pub fn bath_speed(temperature: f64, mass: f64, u: f64) -> f64 {
     (2.0 * temperature / mass).sqrt() * (-u.ln()).sqrt()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn min_image_example_from_physics_md() {
-        assert_eq!(min_image(150.0, 160.0), -10.0);
-        assert_eq!(min_image(-155.0, 160.0), 5.0);
-    }
-
-    #[test]
-    fn head_on_contact_time() {
-        // Two disks 10 apart along x approaching at relative speed 2, sigma 2: t = 4.
-        let t = contact_time([-10.0, 0.0], [2.0, 0.0], 2.0).unwrap();
-        assert_eq!(t, 4.0);
-    }
-}
-
 /// Wraps a coordinate into `[0, l)`.
 #[inline(always)]
 pub fn wrap(x: f64, l: f64) -> f64 {
@@ -185,5 +167,23 @@ pub fn wrap(x: f64, l: f64) -> f64 {
         }
     } else {
         x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn min_image_example_from_physics_md() {
+        assert_eq!(min_image(150.0, 160.0), -10.0);
+        assert_eq!(min_image(-155.0, 160.0), 5.0);
+    }
+
+    #[test]
+    fn head_on_contact_time() {
+        // Two disks 10 apart along x approaching at relative speed 2, sigma 2: t = 4.
+        let t = contact_time([-10.0, 0.0], [2.0, 0.0], 2.0).unwrap();
+        assert_eq!(t, 4.0);
     }
 }

@@ -1,0 +1,97 @@
+//! `edmd validate`: the statistical validation suite and its report section.
+
+use super::*;
+
+pub(crate) fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError> {
+    use granular_edmd::studies::validate::{Size, run_all, table};
+    std::fs::create_dir_all(out)
+        .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", out.display())))?;
+    let size = if quick { Size::quick() } else { Size::full() };
+    let start = std::time::Instant::now();
+    let (checks, raw) = run_all(size);
+    let secs = start.elapsed().as_secs_f64();
+    let cmd = if quick {
+        "edmd validate --quick"
+    } else {
+        "edmd validate"
+    };
+    let mut groups: std::collections::BTreeMap<
+        String,
+        Vec<&granular_edmd::studies::validate::Check>,
+    > = Default::default();
+    for c in &checks {
+        groups.entry(c.group.clone()).or_default().push(c);
+    }
+    for (g, cs) in &groups {
+        let v = serde_json::json!({
+            "command": cmd, "version": granular_edmd::run::VERSION,
+            "commit": granular_edmd::run::COMMIT, "checks": cs,
+        });
+        granular_edmd::io::output::write_atomic(
+            &out.join(format!("{g}.json")),
+            &serde_json::to_vec_pretty(&v).map_err(|e| ExitError::Failure(e.into()))?,
+        )
+        .map_err(|e| ExitError::Failure(e.into()))?;
+    }
+    granular_edmd::io::output::write_atomic(
+        &out.join("raw.json"),
+        &serde_json::to_vec(&raw).map_err(|e| ExitError::Failure(e.into()))?,
+    )
+    .map_err(|e| ExitError::Failure(e.into()))?;
+    let plots = granular_edmd::plots::validation_plots(&raw, out)
+        .map_err(|e| ExitError::Failure(anyhow::anyhow!("plots: {e}")))?;
+    let passed = checks.iter().filter(|c| c.pass).count();
+    let mut body = format!(
+        "## Validation\n\n{}\n{} of {} checks pass ({:.0} s of runs). Tolerance: |measured − theory| ≤ √((4.5·SE)² + δ_th²), \
+         δ_th the theory's stated accuracy (PHYSICS.md §5.1); false-alarm rate 7e-6 per statistical check. \
+         Raw numbers: `validation/*.json`.\n\n",
+        provenance_line(cmd),
+        passed,
+        checks.len(),
+        secs
+    );
+    body += &table(&checks);
+    let failed: Vec<_> = checks.iter().filter(|c| !c.pass).collect();
+    if !failed.is_empty() {
+        body += "\n### Failing checks and what we found\n\n";
+        for c in failed {
+            body += &format!(
+                "- **{}**: measured {:.6} ± {:.2e}, theory {:.6} (z = {:.1}). {}\n",
+                c.name,
+                c.measured,
+                c.se,
+                c.theory,
+                c.z,
+                if c.diagnosis.is_empty() {
+                    "Not yet explained: treat as a bug until shown otherwise."
+                } else {
+                    &c.diagnosis
+                }
+            );
+        }
+    }
+    body += "\n";
+    body += granular_edmd::studies::validate::COOLING_ESTIMATOR_NOTE;
+    for (file, caption) in plots {
+        body += &format!("\n![{caption}]({}/{file})\n\n*{caption}*\n", out.display());
+    }
+    update_report(report, "validation", &body).map_err(ExitError::Failure)?;
+    println!(
+        "{passed} of {} checks pass; report section written to {}",
+        checks.len(),
+        report.display()
+    );
+    for c in checks.iter().filter(|c| !c.pass) {
+        println!(
+            "FAILED: {} — measured {} ± {}, theory {} (tolerance {})",
+            c.name, c.measured, c.se, c.theory, c.tolerance
+        );
+    }
+    if passed < checks.len() {
+        return Err(ExitError::Failure(anyhow::anyhow!(
+            "{} checks failed",
+            checks.len() - passed
+        )));
+    }
+    Ok(())
+}

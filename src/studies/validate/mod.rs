@@ -1,0 +1,221 @@
+//! The statistical validation suite (issue 3, PHYSICS.md §1–§5). Each check reports
+//! its measured value, standard error, theory value with source, tolerance, z-score
+//! and verdict. `quick` runs shortened versions for `cargo test`.
+//!
+//! Tolerance policy (PHYSICS.md §5.1): pass if `|x − x_th| ≤ √((k·SE)² + δ_th²)`, with
+//! `δ_th` the theory's stated accuracy and `k = K_SIGMA = 4.5`: a two-sided false-alarm
+//! rate of 7e-6 per check, under 2e-4 for the whole suite of about 30 checks.
+
+use crate::core::engine::{Control, Engine, NoObserver, Stop};
+use crate::effects::{Baths, Constant, Elastic, Ghost, Lines, NoBaths, PairRule, Tc, dynamics_rng};
+use crate::io::scene::{Checker, Scene};
+use crate::observe::stats::{MeanSe, mean_se};
+use crate::run::build_system;
+use crate::studies::theory;
+use serde::Serialize;
+
+mod baths;
+mod cooling;
+mod equilibrium;
+mod long_runs;
+
+use baths::bath_checks;
+pub use baths::pzz_check;
+use cooling::cooling_checks;
+pub use cooling::{
+    COOLING_ESTIMATOR_NOTE, COOLING_FLOW_MODES, CoolingPoint, HCS_BOX, HCS_MIXTURE, cooling_series,
+    haff_check, hcs_mixture, tc_fraction_in_cooling,
+};
+use equilibrium::equilibrium_checks;
+pub use equilibrium::{KS_CRIT_1E4, ks_exp};
+use long_runs::long_run_checks;
+
+/// Number of standard errors a statistical check may be off (see the module docs).
+pub const K_SIGMA: f64 = 4.5;
+
+/// One validation check.
+#[derive(Clone, Debug, Serialize)]
+pub struct Check {
+    /// Group (file name under `validation/`).
+    pub group: String,
+    /// What is checked.
+    pub name: String,
+    /// Measured value.
+    pub measured: f64,
+    /// Its standard error (0 for exact identities).
+    pub se: f64,
+    /// Theory value.
+    pub theory: f64,
+    /// Source of the theory value.
+    pub source: String,
+    /// Allowed `|measured − theory|`.
+    pub tolerance: f64,
+    /// `(measured − theory)/SE` (0 when SE is 0).
+    pub z: f64,
+    /// Verdict.
+    pub pass: bool,
+    /// Remarks: run length, what limits the check.
+    pub note: String,
+    /// What was found about this check's range of validity while building it: shown in
+    /// the report when the check fails (engine, estimator or theory at fault).
+    pub diagnosis: String,
+}
+
+fn check(
+    group: &str,
+    name: &str,
+    m: MeanSe,
+    theory: f64,
+    delta_th: f64,
+    source: &str,
+    note: String,
+) -> Check {
+    let tol = ((K_SIGMA * m.se).powi(2) + delta_th * delta_th).sqrt();
+    Check {
+        group: group.into(),
+        name: name.into(),
+        measured: m.mean,
+        se: m.se,
+        theory,
+        source: source.into(),
+        tolerance: tol,
+        z: if m.se > 0.0 {
+            (m.mean - theory) / m.se
+        } else {
+            0.0
+        },
+        pass: (m.mean - theory).abs() <= tol && m.mean.is_finite(),
+        note,
+        diagnosis: String::new(),
+    }
+}
+
+/// Raw data kept for plots.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Raw {
+    /// Reduced energies `m v²/(2T)` of the elastic monodisperse gas at ν = 0.2 (pooled snapshots).
+    pub reduced_energy: Vec<f64>,
+    /// Velocity components `v_x √(m/T)` of the same gas.
+    pub velocity_component: Vec<f64>,
+    /// `(ν, Z measured, SE)` of the monodisperse equation-of-state runs.
+    pub eos: Vec<(f64, f64, f64)>,
+    /// `(r, C, ⟨ln T⟩, SE)` of the cooling runs.
+    pub haff: Vec<(f64, f64, f64, f64)>,
+    /// `(r, γ measured, SE, γ Garzó–Dufty)`.
+    pub gamma: Vec<(f64, f64, f64, f64)>,
+    /// `(r, C, γ relative to the flow, SE, γ lab frame, SE)` of the same runs.
+    pub gamma_curve: Vec<(f64, f64, f64, f64, f64, f64)>,
+}
+
+/// Sizes of the runs.
+#[derive(Clone, Copy, Debug)]
+pub struct Size {
+    /// Equilibrium blocks.
+    pub blocks: usize,
+    /// Collisions per particle per block.
+    pub block_cpp: f64,
+    /// Cooling replicas.
+    pub replicas: usize,
+    /// Ideal-gas run time.
+    pub ideal_time: f64,
+    /// Collisions of the long elastic run.
+    pub long_collisions: u64,
+}
+
+impl Size {
+    /// Full-length runs for `edmd validate`.
+    pub fn full() -> Self {
+        Size {
+            blocks: 100,
+            block_cpp: 50.0,
+            replicas: 400,
+            ideal_time: 60_000.0,
+            long_collisions: 100_000_000,
+        }
+    }
+    /// Shortened runs for `cargo test`.
+    pub fn quick() -> Self {
+        Size {
+            blocks: 40,
+            block_cpp: 10.0,
+            replicas: 48,
+            ideal_time: 12_000.0,
+            long_collisions: 1_000_000,
+        }
+    }
+}
+
+fn scene_text(species: &[(f64, f64, usize)], l: f64, seed: u64, extra: &str) -> String {
+    let mut t = format!("version = 1\nseed = {seed}\n[box]\nlx = {l}\nly = {l}\n");
+    for (k, (a, m, n)) in species.iter().enumerate() {
+        t += &format!("[[species]]\nname = \"s{k}\"\nradius = {a}\nmass = {m}\ncount = {n}\n");
+    }
+    t + extra
+}
+
+fn box_for(species: &[(f64, f64, usize)], nu: f64) -> f64 {
+    let area: f64 = species
+        .iter()
+        .map(|(a, _, n)| std::f64::consts::PI * a * a * *n as f64)
+        .sum();
+    (area / nu).sqrt()
+}
+
+fn engine_for<P: PairRule, B: Baths>(text: &str, rule: P, baths: B) -> Engine<P, B> {
+    let s = Scene::from_toml(text, "validate").expect("validation scenes are valid");
+    Engine::new(
+        build_system(&s, rule, baths).expect("placement"),
+        Checker::Off,
+    )
+}
+
+fn run_to<P: PairRule, B: Baths>(e: &mut Engine<P, B>, collisions: u64) {
+    let why = e
+        .run(
+            Stop {
+                collisions,
+                time: None,
+            },
+            &mut NoObserver,
+            &mut Control::none(),
+        )
+        .expect("validation runs do not fail");
+    assert_eq!(
+        why,
+        crate::core::engine::StopReason::Collisions,
+        "validation run ended early"
+    );
+}
+
+/// All checks, grouped; with raw data for the plots.
+pub fn run_all(size: Size) -> (Vec<Check>, Raw) {
+    let mut raw = Raw::default();
+    let mut all = equilibrium_checks(size, &mut raw);
+    all.extend(cooling_checks(size, &mut raw));
+    all.extend(bath_checks(size));
+    all.extend(long_run_checks(size));
+    (all, raw)
+}
+
+/// A markdown table of checks.
+pub fn table(checks: &[Check]) -> String {
+    let mut s = String::from(
+        "| group | check | measured | SE | theory | tolerance | z | pass | source | notes |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for c in checks {
+        s += &format!(
+            "| {} | {} | {:.6} | {:.2e} | {:.6} | {:.2e} | {:.2} | {} | {} | {} |\n",
+            c.group,
+            c.name,
+            c.measured,
+            c.se,
+            c.theory,
+            c.tolerance,
+            c.z,
+            if c.pass { "yes" } else { "**NO**" },
+            c.source,
+            c.note
+        );
+    }
+    s
+}
