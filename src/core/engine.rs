@@ -82,8 +82,10 @@ pub trait Observer {
     fn next_due(&self) -> f64 {
         f64::INFINITY
     }
-    /// Takes the sample due at time `t` (positions are virtual: `x + v (t − t_i)`).
-    fn sample(&mut self, _p: &[crate::core::system::Particle], _t: f64) {}
+    /// Takes the sample due at time `t`. Positions and velocities are virtual: each
+    /// particle's stored state carried to `t` by the free flight
+    /// ([`crate::core::seams::position_at`], [`crate::core::seams::velocity_at`]).
+    fn sample<F: Flight>(&mut self, _p: &[crate::core::system::Particle], _flight: &F, _t: f64) {}
     /// Called after each physical event, with the particles as they are after it.
     #[inline(always)]
     fn on_physical(&mut self, _e: Physical, _p: &[crate::core::system::Particle]) {}
@@ -499,7 +501,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         let mut samples = 0u32;
         while obs.next_due() <= t {
             let due = obs.next_due();
-            obs.sample(&self.sys.p, due);
+            obs.sample(&self.sys.p, &self.sys.flight, due);
             samples += 1;
             if samples > MAX_SAMPLES_PER_EVENT {
                 return Err(self.state_error(format!(
@@ -702,7 +704,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 let tl = tmax - self.sys.time_offset;
                 while obs.next_due() <= tl {
                     let due = obs.next_due();
-                    obs.sample(&self.sys.p, due);
+                    obs.sample(&self.sys.p, &self.sys.flight, due);
                 }
                 return Ok(StopReason::Time);
             }

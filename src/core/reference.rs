@@ -117,7 +117,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
         }
         while obs.next_due() <= t {
             let due = obs.next_due();
-            obs.sample(&self.sys.p, due);
+            obs.sample(&self.sys.p, &self.sys.flight, due);
         }
         self.now = t;
         self.events += 1;

@@ -168,6 +168,13 @@ pub trait Flight: Clone + std::fmt::Debug {
     fn displacement(&self, v: [f64; 2], dt: f64) -> [f64; 2];
     /// Velocity after a flight of `dt` with initial velocity `v`.
     fn velocity_after(&self, v: [f64; 2], dt: f64) -> [f64; 2];
+    /// Position and velocity after a flight of `dt` from `x` with velocity `v` (not
+    /// wrapped): `x + displacement` and [`Flight::velocity_after`], bit for bit.
+    #[inline(always)]
+    fn advance(&self, x: [f64; 2], v: [f64; 2], dt: f64) -> ([f64; 2], [f64; 2]) {
+        let d = self.displacement(v, dt);
+        ([x[0] + d[0], x[1] + d[1]], self.velocity_after(v, dt))
+    }
     /// Time until a coordinate moving along `axis` with velocity `v` (component along that
     /// axis) first leaves the interval `[−below, above]` around where it is now, and the
     /// side it leaves by (`+1` above, `−1` below); `(∞, 0)` if never. Negative distances
@@ -178,6 +185,18 @@ pub trait Flight: Clone + std::fmt::Debug {
     fn potential(&self, _m: f64, _x: [f64; 2]) -> f64 {
         0.0
     }
+}
+
+/// Position of `q` at time `t` under `flight` (virtual; not wrapped).
+#[inline(always)]
+pub fn position_at<F: Flight>(flight: &F, q: &Particle, t: f64) -> [f64; 2] {
+    flight.advance(q.x, q.v, t - q.t).0
+}
+
+/// Velocity of `q` at time `t` under `flight` (virtual).
+#[inline(always)]
+pub fn velocity_at<F: Flight>(flight: &F, q: &Particle, t: f64) -> [f64; 2] {
+    flight.velocity_after(q.v, t - q.t)
 }
 
 /// Straight-line flight at constant velocity (no field).
@@ -193,6 +212,10 @@ impl Flight for Ballistic {
     #[inline(always)]
     fn velocity_after(&self, v: [f64; 2], _dt: f64) -> [f64; 2] {
         v
+    }
+    #[inline(always)]
+    fn advance(&self, x: [f64; 2], v: [f64; 2], dt: f64) -> ([f64; 2], [f64; 2]) {
+        ([x[0] + v[0] * dt, x[1] + v[1] * dt], v)
     }
     #[inline(always)]
     fn exit_time(&self, _axis: usize, v: f64, below: f64, above: f64) -> (f64, i8) {
@@ -222,6 +245,9 @@ pub trait Boundary: Clone + std::fmt::Debug {
     /// Whether there are contact events at all; `false` for a periodic box, and then the
     /// engines compile them out.
     const CONTACTS: bool;
+    /// Whether both axes are periodic (then [`Boundary::image_shift`] must be the minimum
+    /// image, [`kinematics::image_shift`], and the pair scan calls that directly).
+    const ALL_PERIODIC: bool = false;
     /// Whether `axis` is periodic (the reference engine looks through images only there).
     fn periodic(&self, axis: usize) -> bool;
     /// Image shift `k` (in box lengths `l`) making `d + k l` the separation to use along
@@ -261,6 +287,7 @@ pub struct Periodic;
 
 impl Boundary for Periodic {
     const CONTACTS: bool = false;
+    const ALL_PERIODIC: bool = true;
     #[inline(always)]
     fn periodic(&self, _axis: usize) -> bool {
         true

@@ -5,9 +5,9 @@
 //! of the stored states of the particles involved, so two engines that process the same
 //! events in the same order stay bit-identical (the reference test relies on it).
 
-use crate::core::kinematics::kinetic_energy;
+use crate::core::kinematics::{self, kinetic_energy};
 use crate::core::persist::{CheckpointError, Persist, Reader, Writer};
-use crate::core::seams::{Ballistic, Baths, Boundary, Contact, Flight, PairRule, Periodic};
+use crate::core::seams::{self, Ballistic, Baths, Boundary, Contact, Flight, PairRule, Periodic};
 use crate::core::sum::NeumaierSum;
 
 pub use crate::core::kinematics::wrap;
@@ -130,16 +130,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// Position of particle `i` at time `t` (virtual; nothing is written), not wrapped.
     #[inline(always)]
     pub fn position_at(&self, i: usize, t: f64) -> [f64; 2] {
-        let q = &self.p[i];
-        let d = self.flight.displacement(q.v, t - q.t);
-        [q.x[0] + d[0], q.x[1] + d[1]]
+        seams::position_at(&self.flight, &self.p[i], t)
     }
 
     /// Velocity of particle `i` at time `t` (virtual).
     #[inline(always)]
     pub fn velocity_at(&self, i: usize, t: f64) -> [f64; 2] {
-        let q = &self.p[i];
-        self.flight.velocity_after(q.v, t - q.t)
+        seams::velocity_at(&self.flight, &self.p[i], t)
     }
 
     /// Moves particle `i` to time `t` and wraps it into the box.
@@ -167,12 +164,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         let pa = &self.p[a];
         let pb = &self.p[b];
         let tref = pa.t.max(pb.t);
-        let da = self.flight.displacement(pa.v, tref - pa.t);
-        let db = self.flight.displacement(pb.v, tref - pb.t);
-        let va = self.flight.velocity_after(pa.v, tref - pa.t);
-        let vb = self.flight.velocity_after(pb.v, tref - pb.t);
-        let dx = (pa.x[0] + da[0]) - (pb.x[0] + db[0]);
-        let dy = (pa.x[1] + da[1]) - (pb.x[1] + db[1]);
+        let (xa, va) = self.flight.advance(pa.x, pa.v, tref - pa.t);
+        let (xb, vb) = self.flight.advance(pb.x, pb.v, tref - pb.t);
+        let dx = xa[0] - xb[0];
+        let dy = xa[1] - xb[1];
         let dv = [va[0] - vb[0], va[1] - vb[1]];
         ([dx, dy], dv, pa.radius + pb.radius, tref)
     }
@@ -182,7 +177,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// The periodic image is the minimum image of the pair's separation at time `now`;
     /// the time itself is computed from the stored states at `max(t_i, t_j)`, so the
     /// result depends only on the two states and the image (bit for bit, in either
-    /// order: see [`pair_pre`]). `bound` is the best time found so far: a pair that cannot
+    /// order: see `pair_pre`). `bound` is the best time found so far: a pair that cannot
     /// beat it is rejected before the square root (the result is then infinite).
     #[inline(always)]
     pub fn pair_time(&self, i: usize, j: usize, now: f64, bound: f64) -> f64 {
@@ -493,17 +488,23 @@ fn pair_pre<F: Flight, W: Boundary>(
     boundary: &W,
 ) -> PairPre {
     let tref = pi.t.max(q.t);
-    let di = flight.displacement(pi.v, tref - pi.t);
-    let dj = flight.displacement(q.v, tref - q.t);
-    let vi = flight.velocity_after(pi.v, tref - pi.t);
-    let vj = flight.velocity_after(q.v, tref - q.t);
-    let mut dx = (pi.x[0] + di[0]) - (q.x[0] + dj[0]);
-    let mut dy = (pi.x[1] + di[1]) - (q.x[1] + dj[1]);
+    let (xi, vi) = flight.advance(pi.x, pi.v, tref - pi.t);
+    let (xj, vj) = flight.advance(q.x, q.v, tref - q.t);
+    let mut dx = xi[0] - xj[0];
+    let mut dy = xi[1] - xj[1];
     let dvx = vi[0] - vj[0];
     let dvy = vi[1] - vj[1];
     let dn = now - tref;
-    dx += l[0] * boundary.image_shift(0, dx + dvx * dn, l[0]);
-    dy += l[1] * boundary.image_shift(1, dy + dvy * dn, l[1]);
+    if W::ALL_PERIODIC {
+        // The same shift as `boundary.image_shift`, called directly: through the trait
+        // LLVM vectorises the scan's first pass less well (4 % more instructions in
+        // `predict_full`, callgrind), although the inlined code computes the same.
+        dx += l[0] * kinematics::image_shift(dx + dvx * dn, l[0]);
+        dy += l[1] * kinematics::image_shift(dy + dvy * dn, l[1]);
+    } else {
+        dx += l[0] * boundary.image_shift(0, dx + dvx * dn, l[0]);
+        dy += l[1] * boundary.image_shift(1, dy + dvy * dn, l[1]);
+    }
     PairPre {
         dx,
         dy,

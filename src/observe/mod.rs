@@ -5,6 +5,7 @@ pub mod flow;
 pub mod stats;
 
 use crate::core::engine::{Observer, Physical};
+use crate::core::seams::{Flight, position_at, velocity_at};
 use crate::core::system::{Particle, wrap};
 use crate::observe::stats::{BlockAccumulator, mean_se};
 use serde::Serialize;
@@ -181,20 +182,22 @@ impl Observer for Profiles {
         self.next
     }
 
-    fn sample(&mut self, p: &[Particle], t: f64) {
+    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
         self.buf.iter_mut().for_each(|x| *x = 0.0);
         self.cells.iter_mut().for_each(|x| *x = 0.0);
         let width = self.ly / self.slices as f64;
         let g = self.grid;
         let (gx, gy) = (self.lx / g as f64, self.ly / g as f64);
         for q in p {
-            let y = wrap(q.x[1] + q.v[1] * (t - q.t), self.ly);
+            let pos = position_at(flight, q, t);
+            let v = velocity_at(flight, q, t);
+            let y = wrap(pos[1], self.ly);
             let z = ((y / width) as usize).min(self.slices - 1);
             let k = q.species as usize;
             let idx = (k * self.slices + z) * 2;
             self.buf[idx] += 1.0;
-            self.buf[idx + 1] += 0.5 * self.mass[k] * (q.v[0] * q.v[0] + q.v[1] * q.v[1]);
-            let x = wrap(q.x[0] + q.v[0] * (t - q.t), self.lx);
+            self.buf[idx + 1] += 0.5 * self.mass[k] * (v[0] * v[0] + v[1] * v[1]);
+            let x = wrap(pos[0], self.lx);
             let c = ((y / gy) as usize).min(g - 1) * g + ((x / gx) as usize).min(g - 1);
             self.cells[c] += std::f64::consts::PI * self.radius[k] * self.radius[k];
         }
@@ -266,12 +269,12 @@ impl<A: Observer, B: Observer> Observer for Both<'_, A, B> {
     fn next_due(&self) -> f64 {
         self.0.next_due().min(self.1.next_due())
     }
-    fn sample(&mut self, p: &[Particle], t: f64) {
+    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
         if self.0.next_due() <= t {
-            self.0.sample(p, t);
+            self.0.sample(p, flight, t);
         }
         if self.1.next_due() <= t {
-            self.1.sample(p, t);
+            self.1.sample(p, flight, t);
         }
     }
     #[inline(always)]
@@ -427,7 +430,7 @@ impl Observer for XyzFrames {
         self.next
     }
 
-    fn sample(&mut self, p: &[Particle], t: f64) {
+    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
         use std::io::Write;
         self.next = t + self.interval;
         if self.error.is_some() {
@@ -453,11 +456,13 @@ impl Observer for XyzFrames {
             self.info
         ));
         for q in p {
-            let x = wrap(q.x[0] + q.v[0] * (t - q.t), self.l[0]);
-            let y = wrap(q.x[1] + q.v[1] * (t - q.t), self.l[1]);
+            let pos = position_at(flight, q, t);
+            let v = velocity_at(flight, q, t);
+            let x = wrap(pos[0], self.l[0]);
+            let y = wrap(pos[1], self.l[1]);
             s.push_str(&format!(
                 "{} {x:.10} {y:.10} 0 {} {:.10e} {:.10e} 0\n",
-                self.names[q.species as usize], q.radius, q.v[0], q.v[1]
+                self.names[q.species as usize], q.radius, v[0], v[1]
             ));
         }
         match f.write_all(s.as_bytes()) {

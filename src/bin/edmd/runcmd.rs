@@ -20,7 +20,7 @@ pub struct RunArgs {
     /// Scene file or sweep file (TOML). Not needed with --resume.
     #[arg(required_unless_present = "resume")]
     pub scene: Option<PathBuf>,
-    /// Output folder (a sweep: the root of the task folders; default out/<sweep name>).
+    /// Output folder (a sweep: the root of the task folders; default out/NAME, NAME the sweep's name).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Seed (overrides the scene's).
@@ -401,7 +401,7 @@ pub enum SweepCmd {
         /// Tasks in parallel.
         #[arg(long, default_value_t = 1)]
         jobs: usize,
-        /// Root of the task folders (default out/<sweep name>).
+        /// Root of the task folders (default out/NAME, NAME the sweep's name).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Wall seconds between checkpoints of each task.

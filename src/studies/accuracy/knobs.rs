@@ -345,10 +345,10 @@ impl<O: Observer> Observer for Many<'_, O> {
             .map(|o| o.next_due())
             .fold(f64::INFINITY, f64::min)
     }
-    fn sample(&mut self, p: &[Particle], t: f64) {
+    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
         for o in self.0.iter_mut() {
             if o.next_due() <= t {
-                o.sample(p, t);
+                o.sample(p, flight, t);
             }
         }
     }

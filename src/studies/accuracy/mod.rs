@@ -12,6 +12,7 @@
 //! reference (theory where it applies, the golden profile otherwise).
 
 use crate::core::engine::{Control, Engine, NoObserver, Observer, Stop, StopReason};
+use crate::core::seams::{Flight, position_at, velocity_at};
 use crate::core::system::{Particle, wrap};
 use crate::effects::{Baths, PairRule};
 use crate::io::scene::{Checker, Scene};
@@ -153,14 +154,15 @@ impl Observer for BlockObs {
     fn next_due(&self) -> f64 {
         self.next
     }
-    fn sample(&mut self, p: &[Particle], t: f64) {
+    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
         let w = self.ly / self.slices as f64;
         for q in p {
             let k = q.species as usize;
-            self.ke[k] += 0.5 * self.mass[k] * (q.v[0] * q.v[0] + q.v[1] * q.v[1]);
+            let v = velocity_at(flight, q, t);
+            self.ke[k] += 0.5 * self.mass[k] * (v[0] * v[0] + v[1] * v[1]);
             self.count[k] += 1.0;
             if q.species == self.largest {
-                let y = wrap(q.x[1] + q.v[1] * (t - q.t), self.ly);
+                let y = wrap(position_at(flight, q, t)[1], self.ly);
                 let z = ((y / w) as usize).min(self.slices - 1);
                 self.dens[z] += 1.0;
             }

@@ -2,6 +2,7 @@
 //! the sign rules (PHYSICS.md §4).
 
 use super::*;
+use crate::core::seams::{Flight, position_at, velocity_at};
 
 /// Renewal-reward estimate of the long-run time average of a particle's kinetic energy
 /// in the ideal gas: `Σ E_k τ_k / Σ τ_k` over complete flights (line to line) that start
@@ -138,15 +139,16 @@ impl crate::core::engine::Observer for Pzz {
     fn next_due(&self) -> f64 {
         self.next
     }
-    fn sample(&mut self, p: &[crate::core::system::Particle], t: f64) {
+    fn sample<F: Flight>(&mut self, p: &[crate::core::system::Particle], flight: &F, t: f64) {
         if t - self.block_start >= self.block_len && self.samples > 0.0 {
             self.close_block(t);
         }
         let dz = self.ly / self.n as f64;
         for q in p {
-            let y = crate::core::system::wrap(q.x[1] + q.v[1] * (t - q.t), self.ly);
+            let y = crate::core::system::wrap(position_at(flight, q, t)[1], self.ly);
+            let vz = velocity_at(flight, q, t)[1];
             let k = ((y / dz) as usize).min(self.n - 1);
-            self.kin[k] += self.mass[q.species as usize] * q.v[1] * q.v[1];
+            self.kin[k] += self.mass[q.species as usize] * vz * vz;
         }
         self.samples += 1.0;
         self.next = t + self.interval;

@@ -13,7 +13,7 @@ flow at its longest wavelengths that decays by viscosity, not at the cooling rat
 heat it grows, also below the shear-instability length L_c, and m u²/2 weighs 8× more on the heavy disks. \
 The estimator was at fault, not the engine or the theory: kinetic theory's temperature is that of the velocity \
 relative to the local flow. The checks now fit the flow as the uniform mode plus the box's four longest waves \
-(K = 5 per component, mass-weighted least squares, `src/flow.rs`), take the temperatures of what is left, and \
+(K = 5 per component, mass-weighted least squares, `src/observe/flow.rs`), take the temperatures of what is left, and \
 undo the heat removed with the fit under molecular chaos (exact for independent velocities; tested on \
 independent samples and on the elastic mixture, where T_L/T_S = 1 comes back and the uncorrected ratio is 0.78). \
 Windows, seeds and tolerances are those the checks had before.
