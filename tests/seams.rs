@@ -50,7 +50,7 @@ impl Boundary for HardWalls {
             self.ly - q.radius
         };
         let impulse = [0.0, -(1.0 + self.gain) * mass * q.v[1]];
-        q.v[1] = -self.gain * q.v[1];
+        q.v[1] *= -self.gain;
         BoundaryContact {
             energy: 0.0,
             impulse,
