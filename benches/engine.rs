@@ -1,5 +1,5 @@
 //! Criterion benches: throughput in collisions (the criterion "elements") for the
-//! systems of issue 8, and the event queue on its own. `cargo bench`.
+//! systems of the performance targets, and the event queue on its own. `cargo bench`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use granular_edmd::core::engine::{Control, Engine, NoObserver, Stop};

@@ -80,7 +80,7 @@ fn same_scene_and_seed_give_bit_identical_results() {
 
 #[test]
 fn energy_budget_closes_to_round_off() {
-    // Issue 2: bath input − collision loss = ΔE_kin to 1e-9 relative (to the larger of the
+    // The energy budget: bath input − collision loss = ΔE_kin to 1e-9 relative (to the larger of the
     // kinetic energy and the gross energy flux). Exact identity: no statistics.
     for sign in ["random", "minus", "plus"] {
         let s = paper_scene(0.9, sign, "collisions = 150000");

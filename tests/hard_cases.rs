@@ -1,4 +1,4 @@
-//! Numerical hard cases (issue 5): grazing contacts, round-off overlaps, inelastic
+//! Numerical hard cases: grazing contacts, round-off overlaps, inelastic
 //! collapse, extreme ratios, degenerate states, and random scenes, each run with the
 //! state checker after every physical event.
 

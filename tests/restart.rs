@@ -1,5 +1,5 @@
-//! Restart from a checkpoint continues bit-identically to a run that never stopped
-//! (issue 7). Exact comparisons: every particle's position, velocity and time, the
+//! Restart from a checkpoint continues bit-identically to a run that never stopped.
+//! Exact comparisons: every particle's position, velocity and time, the
 //! energy budget's compensated sums, the profiles and their block errors.
 
 mod common;

@@ -1,4 +1,4 @@
-//! Sweeps (issue 7): the task list is deterministic, results do not depend on how the
+//! Sweeps: the task list is deterministic, results do not depend on how the
 //! tasks are distributed (threads, shards, a Slurm array, GNU parallel), finished tasks
 //! are skipped, interrupted ones resume bit-identically, and merge/plot read the result.
 

@@ -40,7 +40,7 @@ fn haff_check_catches_restitution_applied_twice() {
     assert!(bad.measured / good.measured > 1.7);
 }
 
-/// The accuracy study (issue 6) on the monodisperse elastic gas (`scenes/elastic-mono.toml`,
+/// The accuracy study on the monodisperse elastic gas (`scenes/elastic-mono.toml`,
 /// its fixed seed 1; 10⁶ collisions in 64 blocks): estimates against theory within
 /// their SE, the SE falling with run length, and the cost table following from the
 /// longest run by 1/SE². Tolerance: √((4.5·SE)² + δ_th²) with δ_th Henderson's accuracy

@@ -1,5 +1,5 @@
 //! Throughput measurements for `edmd bench` and the criterion benches: the systems of
-//! issue 8, each warmed up, then timed over a fixed number of collisions.
+//! the performance targets, each warmed up, then timed over a fixed number of collisions.
 
 use crate::core::engine::{Control, Engine, EventCounts, NoObserver, Observer, Stop};
 use crate::effects::{
@@ -119,7 +119,7 @@ fn lines_for(text: &str) -> Lines {
     )
 }
 
-/// The standard systems of issue 8. `scale` multiplies the timed collisions (1.0 for
+/// The standard systems of the performance targets. `scale` multiplies the timed collisions (1.0 for
 /// `edmd bench`; smaller for a quick look).
 pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
     let k = |c: f64| (c * scale).max(1000.0) as u64;
@@ -166,7 +166,7 @@ pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
     out
 }
 
-/// The cost of each effect alone on the paper's mixture (issue 6), measured in one run:
+/// The cost of each effect alone on the paper's mixture, measured in one run:
 /// the bare elastic scene, then with one effect added. Each configuration is timed three
 /// times, round robin (so that a slow spell of the machine hits all of them alike), and
 /// the median run is kept.

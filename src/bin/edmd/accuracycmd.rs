@@ -1,4 +1,4 @@
-//! `edmd accuracy`: what accuracy costs in time, for any scene (issue 6).
+//! `edmd accuracy`: what accuracy costs in time, for any scene.
 
 use crate::ExitError;
 use granular_edmd::io::scene::Scene;

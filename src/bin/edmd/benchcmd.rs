@@ -129,7 +129,7 @@ pub(crate) fn cmd_bench(
                  perfectly predicted.\n",
                 100.0 * spread
             );
-            // Targets of issue 8 and the growth of the cost per event with N.
+            // The performance targets and the growth of the cost per event with N.
             let find = |name: &str| std_rows.iter().find(|r| r.name == name);
             let targets = [
                 ("paper mixture, baths, r = 0.95", 1.3e6, 4.6e5),
@@ -200,7 +200,7 @@ pub(crate) fn cmd_bench(
                  raw numbers in `{}`.\n\n{t1}\n![collisions per second against N]({})\n\n*Collisions per second against N, \
                  equal disks at ν = 0.2 (log–log).*\n\n### What each effect costs\n\nThe paper's mixture, elastic and without baths \
                  or observers, then with one effect added (each its own monomorphised engine).\n\n{t3}\n{t2}\n\
-                 ### Against the targets of issue 8\n\n{t4}",
+                 ### Against the performance targets\n\n{t4}",
                 provenance_line(&cmd),
                 json.display(),
                 fig.display()

@@ -126,7 +126,7 @@ enum Cmd {
         #[arg(long, default_value_t = 3_000_000)]
         snapshot_collisions: u64,
     },
-    /// Events per second: a scene, or the standard systems of issue 8 and the cost of each effect.
+    /// Events per second: a scene, or the standard systems (the performance targets) and the cost of each effect.
     Bench {
         /// A scene to time instead of the standard systems.
         scene: Option<PathBuf>,

@@ -1,4 +1,4 @@
-//! What accuracy costs in time (issue 6): how the error and the standard error of the
+//! What accuracy costs in time: how the error and the standard error of the
 //! observables a physicist asks for shrink with run length, in collisions and in CPU
 //! seconds, and what that costs on this machine; and the systematic knobs (TC model,
 //! slices, sampling interval, state checker).

@@ -2,7 +2,7 @@
 
 use super::*;
 
-/// A long elastic run without baths (issue 5, case 6): energy and momentum must stay at
+/// A long elastic run without baths: energy and momentum must stay at
 /// round-off, no overlap at the end, time rebasing all along.
 ///
 /// Bound: each collision changes the kinetic energy by a rounding error of a few ulps of

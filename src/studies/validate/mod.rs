@@ -1,4 +1,4 @@
-//! The statistical validation suite (issue 3, PHYSICS.md §1–§5). Each check reports
+//! The statistical validation suite (PHYSICS.md §1–§5). Each check reports
 //! its measured value, standard error, theory value with source, tolerance, z-score
 //! and verdict. `quick` runs shortened versions for `cargo test`.
 //!
