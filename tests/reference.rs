@@ -1,7 +1,10 @@
 //! The fast engine against the brute-force reference engine, event by event and bit
 //! for bit (times and participants), with and without baths, over at least 10⁴ events.
 
-use granular_edmd::core::engine::{Engine, NoObserver, Physical};
+mod common;
+
+use common::same_event;
+use granular_edmd::core::engine::{Engine, NoObserver};
 use granular_edmd::core::reference::Reference;
 use granular_edmd::effects::{
     Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng,
@@ -65,28 +68,10 @@ fn compare<P: PairRule + Clone, B: Baths + Clone>(scene: &Scene, rule: P, baths:
             .step(&mut NoObserver)
             .unwrap()
             .expect("reference ran out of events");
-        let same = match (e, &r) {
-            (
-                Physical::Collision { i, j, t, impulse },
-                Physical::Collision {
-                    i: a,
-                    j: b,
-                    t: tb,
-                    impulse: ib,
-                },
-            ) => {
-                i == a
-                    && j == b
-                    && t.to_bits() == tb.to_bits()
-                    && impulse[0].to_bits() == ib[0].to_bits()
-                    && impulse[1].to_bits() == ib[1].to_bits()
-            }
-            (Physical::Line { i, t }, Physical::Line { i: a, t: tb }) => {
-                i == a && t.to_bits() == tb.to_bits()
-            }
-            _ => false,
-        };
-        assert!(same, "event {n}: fast engine {e:?}, reference {r:?}");
+        assert!(
+            same_event(e, &r),
+            "event {n}: fast engine {e:?}, reference {r:?}"
+        );
     }
     assert_eq!(fast.sys.p, reference.sys.p, "final states differ");
     assert_eq!(

@@ -2,6 +2,9 @@
 //! here, outside the crate, plug into the fast engine and the reference engine without
 //! a change to either event loop, and the two agree event by event, bit for bit.
 
+mod common;
+
+use common::same_event;
 use granular_edmd::core::engine::{Engine, NoObserver, Physical};
 use granular_edmd::core::kinematics;
 use granular_edmd::core::reference::Reference;
@@ -124,32 +127,6 @@ count = 6
     )
 }
 
-fn same(e: &Physical, r: &Physical) -> bool {
-    let bits = |a: [f64; 2], b: [f64; 2]| {
-        a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()
-    };
-    match (e, r) {
-        (
-            Physical::Collision { i, j, t, impulse },
-            Physical::Collision {
-                i: a,
-                j: b,
-                t: tb,
-                impulse: ib,
-            },
-        ) => i == a && j == b && t.to_bits() == tb.to_bits() && bits(*impulse, *ib),
-        (
-            Physical::Boundary { i, t, impulse },
-            Physical::Boundary {
-                i: a,
-                t: tb,
-                impulse: ib,
-            },
-        ) => i == a && t.to_bits() == tb.to_bits() && bits(*impulse, *ib),
-        _ => false,
-    }
-}
-
 /// Walls and a rule defined in this file: the fast engine (full state check after every
 /// event) and the reference engine process the same 10⁴ events, bit for bit; the disks
 /// stay between the walls; the rule was handed every collision.
@@ -172,7 +149,7 @@ fn a_boundary_and_a_pair_rule_from_outside_match_the_reference() {
     assert!(walls > 500, "only {walls} wall contacts in 10^4 events");
     for (n, e) in log.events.iter().enumerate() {
         let r = reference.step(&mut NoObserver).unwrap().expect("an event");
-        assert!(same(e, &r), "event {n}: fast {e:?}, reference {r:?}");
+        assert!(same_event(e, &r), "event {n}: fast {e:?}, reference {r:?}");
     }
     assert_eq!(fast.sys.p, reference.sys.p);
     assert_eq!(fast.sys.rule.handed, fast.sys.tally.collisions);
