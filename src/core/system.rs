@@ -405,15 +405,6 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         e
     }
 
-    /// Total potential energy in the field of the free flight (zero without one).
-    pub fn potential_energy(&self) -> f64 {
-        let mut s = NeumaierSum::default();
-        for q in &self.p {
-            s.add(self.flight.potential(self.mass[q.species as usize], q.x));
-        }
-        s.value()
-    }
-
     /// Total momentum.
     pub fn momentum(&self) -> [f64; 2] {
         let mut px = NeumaierSum::default();
