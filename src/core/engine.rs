@@ -55,6 +55,10 @@ pub enum Physical {
         /// Momentum given to `i` by the collision, `−(1+r) μ v_n n` (`j` gets the opposite;
         /// zero for a grazing contact). Bath resets after the collision are not included.
         impulse: [f64; 2],
+        /// Separation `x_i − x_j` at contact, through the boundary (the minimum image in
+        /// a periodic box): with `impulse` it gives the collisional stress
+        /// `r_α J_β` without the observer knowing the geometry.
+        separation: [f64; 2],
     },
     /// Bath-line crossing of `i` at `t`.
     Line {
@@ -523,7 +527,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     self.predict_candidate(i);
                     return Ok(None);
                 }
-                let impulse = self.sys.collide(i, j, t);
+                let (impulse, separation) = self.sys.collide(i, j, t);
                 self.counts.collisions += 1;
                 self.since_collision = 0;
                 self.predict_full(i);
@@ -534,6 +538,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     j: b,
                     t,
                     impulse,
+                    separation,
                 };
                 self.after_physical(e, obs)?;
                 Ok(Some(e))

@@ -130,10 +130,16 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
                 Physical::Line { i, t }
             }
         } else {
-            let impulse = self.sys.collide(i, j, t);
+            let (impulse, separation) = self.sys.collide(i, j, t);
             self.watchdog
                 .collision(i, j, self.sys.time_offset + t, self.events)?;
-            Physical::Collision { i, j, t, impulse }
+            Physical::Collision {
+                i,
+                j,
+                t,
+                impulse,
+                separation,
+            }
         };
         obs.on_physical(e, &self.sys.p);
         self.since_rebase += 1;

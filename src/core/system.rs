@@ -282,8 +282,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
 
     /// Processes the collision of `i` and `j` at time `t`: moves both, applies Eq. (1)
     /// with the pair rule's restitution, then the post-collision bath resets in index order.
-    /// Returns the momentum given to the lower-index particle by the collision.
-    pub fn collide(&mut self, i: usize, j: usize, t: f64) -> [f64; 2] {
+    /// Returns the momentum given to the lower-index particle by the collision and the
+    /// separation `x_a − x_b` at contact (through the boundary: the minimum image).
+    pub fn collide(&mut self, i: usize, j: usize, t: f64) -> ([f64; 2], [f64; 2]) {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
         self.advance(a, t);
         self.advance(b, t);
@@ -305,7 +306,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         let n2 = n[0] * n[0] + n[1] * n[1];
         if vn >= 0.0 || vn.is_nan() || vn * vn <= GRAZING2 * n2 * dv2 {
             self.tally.grazing += 1;
-            return [0.0, 0.0];
+            return ([0.0, 0.0], n);
         }
         let out = self.rule.collide(&Contact {
             a,
@@ -338,7 +339,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
                 }
             }
         }
-        impulse
+        (impulse, n)
     }
 
     /// Processes the line crossing of `i` at time `t`.

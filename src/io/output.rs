@@ -65,8 +65,15 @@ pub struct RunSummary {
     pub resets: u64,
     /// Collisions the TC model made elastic.
     pub tc_elastic: u64,
-    /// Collisions per species pair, keyed `a-b`.
+    /// Collisions per species pair, keyed `a-b` (warm-up and production).
     pub pair_collisions: std::collections::BTreeMap<String, u64>,
+    /// Collision frequency over the production samples: `a-b` is how often one disk of
+    /// species `a` meets a disk of species `b` per unit time, `a-all` with any disk
+    /// (a collision of two `a`-disks counts for both); block SE.
+    pub collision_frequency: std::collections::BTreeMap<String, MeanSe>,
+    /// Pressure tensor over the production samples, kinetic and collisional parts, with
+    /// block SE, and `Z = P A/(N T)` where one temperature applies (no bath lines).
+    pub pressure: crate::observe::PressureSummary,
     /// Simulated time (absolute).
     pub sim_time: f64,
     /// Wall-clock seconds of warm-up and production.

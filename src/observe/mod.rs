@@ -2,7 +2,10 @@
 //! and an event log for tests.
 
 pub mod flow;
+pub mod pressure;
 pub mod stats;
+
+pub use pressure::{Pressure, PressureSummary};
 
 use crate::core::engine::{Observer, Physical};
 use crate::core::seams::{Flight, position_at, velocity_at};
@@ -53,6 +56,39 @@ pub struct ProfileRow {
     pub temperature_se: f64,
     /// Mean number of particles of the species in the slice per sample.
     pub mean_count: f64,
+    /// `n_k T_k`: the species' kinetic pressure in the slice, `Σ ½ m v² / (l_x dz)`
+    /// (2D; summed over species, the kinetic part of the isotropic pressure).
+    #[serde(default = "nan")]
+    pub n_t: f64,
+    /// Standard error of `n_t`.
+    #[serde(default = "nan")]
+    pub n_t_se: f64,
+    /// `P_zz` of the whole mixture at the plane through the slice centre (method of
+    /// planes, [`pressure::Pressure`]), the same in every species' row; NaN where the
+    /// run did not measure it.
+    #[serde(default = "nan")]
+    pub p_zz: f64,
+    /// Standard error of `p_zz`.
+    #[serde(default = "nan")]
+    pub p_zz_se: f64,
+}
+
+fn nan() -> f64 {
+    f64::NAN
+}
+
+/// Fills `p_zz` of the profile rows (species-major, slices in `z` order, as
+/// [`Profiles::table`] makes them) from a pressure observer with as many planes.
+pub fn attach_pzz(rows: &mut [ProfileRow], pressure: &Pressure) {
+    let planes = pressure.pzz_profile();
+    if planes.is_empty() {
+        return;
+    }
+    for (i, r) in rows.iter_mut().enumerate() {
+        let (p, _) = planes[i % planes.len()];
+        r.p_zz = p.mean;
+        r.p_zz_se = p.se;
+    }
 }
 
 impl Profiles {
@@ -135,6 +171,11 @@ impl Profiles {
                     .fold((0.0, 0.0), |a, b| (a.0 + b[idx], a.1 + b[idx + 1]));
                 let d = mean_se(&dens);
                 let t = mean_se(&temps);
+                let nt: Vec<f64> = blocks
+                    .iter()
+                    .map(|b| b[idx + 1] / (bs * self.lx * width))
+                    .collect();
+                let nt = mean_se(&nt);
                 rows.push(ProfileRow {
                     z_paper: (z as f64 + 0.5) * width / z_unit,
                     species: names[k].clone(),
@@ -144,6 +185,10 @@ impl Profiles {
                     temperature: if c_tot > 0.0 { e_tot / c_tot } else { f64::NAN },
                     temperature_se: t.se,
                     mean_count: c_tot / (blocks.len() as f64 * bs),
+                    n_t: nt.mean,
+                    n_t_se: nt.se,
+                    p_zz: f64::NAN,
+                    p_zz_se: f64::NAN,
                 });
             }
         }

@@ -9,7 +9,7 @@ use crate::effects::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dyn
 use crate::error::RunError;
 use crate::io::checkpoint::CheckpointHeader;
 use crate::io::scene::Scene;
-use crate::observe::{Both, Profiles, XyzFrames};
+use crate::observe::{Both, Pressure, Profiles, XyzFrames};
 use crate::run::init::initial_particles;
 use std::time::Instant;
 
@@ -212,13 +212,53 @@ fn new_profiles(scene: &Scene, start: f64) -> Profiles {
     )
 }
 
+fn new_pressure(scene: &Scene, start: f64) -> Pressure {
+    Pressure::new(
+        scene.box_l,
+        scene.slices,
+        scene.species.iter().map(|s| s.mass).collect(),
+        scene.species.iter().map(|s| s.count).collect(),
+        start,
+        scene.sample_interval,
+    )
+}
+
+/// The production observers of a run: profiles and pressure.
+struct Measures {
+    prof: Profiles,
+    press: Pressure,
+}
+
+impl Measures {
+    fn new(scene: &Scene, start: f64) -> Self {
+        Measures {
+            prof: new_profiles(scene, start),
+            press: new_pressure(scene, start),
+        }
+    }
+}
+
+impl crate::core::persist::Persist for Measures {
+    fn save(&self, w: &mut crate::core::persist::Writer) {
+        self.prof.save(w);
+        self.press.save(w);
+    }
+    fn load(
+        &mut self,
+        r: &mut crate::core::persist::Reader,
+    ) -> Result<(), crate::core::persist::CheckpointError> {
+        self.prof.load(r)?;
+        self.press.load(r)
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn write_checkpoint<P: PairRule, B: Baths>(
     path: &std::path::Path,
     scene: &Scene,
     text: &str,
     eng: &Engine<P, B>,
-    prof: &Profiles,
+    prof: &Measures,
     xyz: Option<&mut XyzFrames>,
     phase: u64,
     e0: f64,
@@ -278,7 +318,7 @@ fn go<P: PairRule, B: Baths>(
     let mut e0 = sys.kinetic_energy();
     let mut eng = Engine::new(sys, scene.checker);
     let mut phase = PHASE_WARMUP;
-    let mut prof = new_profiles(scene, 0.0);
+    let mut prof = Measures::new(scene, 0.0);
     let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
     let make_xyz = |start: f64, offset: f64| -> Result<Option<XyzFrames>, RunError> {
         xyz_opt
@@ -339,7 +379,7 @@ fn go<P: PairRule, B: Baths>(
     let mut last_ck = Instant::now();
     // Writes a checkpoint if the run keeps them (no-op otherwise).
     let save = |eng: &Engine<P, B>,
-                prof: &Profiles,
+                prof: &Measures,
                 xyz: Option<&mut XyzFrames>,
                 phase: u64,
                 why: &str|
@@ -373,7 +413,7 @@ fn go<P: PairRule, B: Baths>(
                 break;
             }
             phase = PHASE_PRODUCTION;
-            prof = new_profiles(scene, eng.now);
+            prof = Measures::new(scene, eng.now);
             xyz = make_xyz(eng.now, eng.sys.time_offset)?;
         }
         let target = if phase == PHASE_WARMUP {
@@ -391,8 +431,12 @@ fn go<P: PairRule, B: Baths>(
         };
         reason = match (phase == PHASE_WARMUP, xyz.as_mut()) {
             (true, _) => eng.run(stop, &mut NoObserver, ctl)?,
-            (false, None) => eng.run(stop, &mut prof, ctl)?,
-            (false, Some(x)) => eng.run(stop, &mut Both(&mut prof, x), ctl)?,
+            (false, None) => eng.run(stop, &mut Both(&mut prof.prof, &mut prof.press), ctl)?,
+            (false, Some(x)) => eng.run(
+                stop,
+                &mut Both(&mut Both(&mut prof.prof, &mut prof.press), x),
+                ctl,
+            )?,
         };
         if reason != StopReason::Collisions {
             break;
@@ -439,7 +483,16 @@ fn go<P: PairRule, B: Baths>(
         }
     }
     let ke = sys.kinetic_energy_by_species();
-    let temps = prof.species_temperature();
+    let temps = prof.prof.species_temperature();
+    let freq = prof.press.frequencies();
+    let mut collision_frequency = std::collections::BTreeMap::new();
+    for a in 0..ns {
+        for b in 0..ns {
+            collision_frequency.insert(format!("{}-{}", names[a], names[b]), freq[a][b]);
+        }
+        let all = prof.press.frequency_with_all(a);
+        collision_frequency.insert(format!("{}-all", names[a]), all);
+    }
     let now = eng.now;
     let final_particles = (0..sys.n())
         .map(|i| {
@@ -470,6 +523,8 @@ fn go<P: PairRule, B: Baths>(
         resets: t.resets,
         tc_elastic: sys.rule.elastic_overrides(),
         pair_collisions: pair,
+        collision_frequency,
+        pressure: prof.press.summary(scene.lines.is_empty()),
         sim_time: eng.time(),
         wall_seconds: wall,
         collisions_per_second: t.collisions as f64 / wall,
@@ -487,14 +542,16 @@ fn go<P: PairRule, B: Baths>(
         kinetic_energy_by_species: names.iter().cloned().zip(ke).collect(),
         temperature_by_species: names.iter().cloned().zip(temps).collect(),
         momentum: sys.momentum(),
-        profile_samples: prof.samples(),
-        clustering: prof.clustering(),
+        profile_samples: prof.prof.samples(),
+        clustering: prof.prof.clustering(),
         cells: eng.cell_grid(),
         bytes_per_particle: eng.bytes_per_particle(),
         stop_reason: reason,
     };
+    let mut profiles = prof.prof.table(&names, scene.z_unit);
+    crate::observe::attach_pzz(&mut profiles, &prof.press);
     Ok(RunOutput {
-        profiles: prof.table(&names, scene.z_unit),
+        profiles,
         summary,
         final_particles,
     })

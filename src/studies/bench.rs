@@ -230,6 +230,23 @@ fn effects_once(scale: f64) -> Vec<BenchResult> {
     let mut e = engine(&t, Elastic, NoBaths);
     let r = time_engine("+ profile sampling every 1 τ0", &mut e, warm, k, &mut prof);
     out.push(r);
+    let mut press = crate::observe::Pressure::new(
+        [160.0, 160.0],
+        80,
+        vec![1.0, 8.0],
+        vec![1176, 120],
+        0.0,
+        1.0,
+    );
+    let mut e = engine(&t, Elastic, NoBaths);
+    let r = time_engine(
+        "+ pressure tensor, P_zz planes, collision frequencies (every collision; sampled every 1 τ0)",
+        &mut e,
+        warm,
+        k,
+        &mut press,
+    );
+    out.push(r);
     let dir = std::env::temp_dir().join(format!("edmd-bench-{}", std::process::id()));
     let _ = std::fs::create_dir_all(&dir);
     let path = dir.join("frames.xyz");

@@ -110,6 +110,10 @@ pub fn merge(root: &Path, out: &Path) -> Result<MergeReport, String> {
             "temperature",
             "temperature_se",
             "mean_count",
+            "n_t",
+            "n_t_se",
+            "p_zz",
+            "p_zz_se",
         ]
         .map(String::from),
     );
@@ -126,6 +130,10 @@ pub fn merge(root: &Path, out: &Path) -> Result<MergeReport, String> {
                 f(r.temperature),
                 f(r.temperature_se),
                 f(r.mean_count),
+                f(r.n_t),
+                f(r.n_t_se),
+                f(r.p_zz),
+                f(r.p_zz_se),
             ]);
             w.write_record(&v).map_err(|e| e.to_string())?;
         }

@@ -22,22 +22,35 @@ pub fn physics_only(mut v: serde_json::Value) -> serde_json::Value {
     v
 }
 
-/// Whether two physical events are the same, bit for bit: kind, particles, time and
-/// impulse.
+/// Whether two physical events are the same, bit for bit: kind, particles, time,
+/// impulse and separation.
 pub fn same_event(e: &Physical, r: &Physical) -> bool {
     let bits = |a: [f64; 2], b: [f64; 2]| {
         a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()
     };
     match (e, r) {
         (
-            Physical::Collision { i, j, t, impulse },
+            Physical::Collision {
+                i,
+                j,
+                t,
+                impulse,
+                separation,
+            },
             Physical::Collision {
                 i: a,
                 j: b,
                 t: tb,
                 impulse: ib,
+                separation: sb,
             },
-        ) => i == a && j == b && t.to_bits() == tb.to_bits() && bits(*impulse, *ib),
+        ) => {
+            i == a
+                && j == b
+                && t.to_bits() == tb.to_bits()
+                && bits(*impulse, *ib)
+                && bits(*separation, *sb)
+        }
         (Physical::Line { i, t }, Physical::Line { i: a, t: tb }) => {
             i == a && t.to_bits() == tb.to_bits()
         }

@@ -2,7 +2,6 @@
 //! the sign rules (PHYSICS.md §4).
 
 use super::*;
-use crate::core::seams::{Flight, position_at, velocity_at};
 
 /// Renewal-reward estimate of the long-run time average of a particle's kinetic energy
 /// in the ideal gas: `Σ E_k τ_k / Σ τ_k` over complete flights (line to line) that start
@@ -77,107 +76,6 @@ impl crate::core::engine::Observer for RenewalEnergy {
     }
 }
 
-/// `P_zz(z)` by the method of planes (PHYSICS.md §2.5), at `n` planes `z_k = (k + ½) dz`:
-/// kinetic part `⟨Σ_{bin k} m v_z²⟩/(l_x dz)` from samples in the bin around each plane,
-/// collisional part `Σ |J_z| / (l_x t)` over the collisions whose centre line crosses the
-/// plane. Accumulated in time blocks for the standard errors.
-struct Pzz {
-    n: usize,
-    lx: f64,
-    ly: f64,
-    mass: Vec<f64>,
-    next: f64,
-    interval: f64,
-    block_len: f64,
-    block_start: f64,
-    kin: Vec<f64>,
-    samples: f64,
-    coll: Vec<f64>,
-    blocks: Vec<Vec<f64>>,
-}
-
-impl Pzz {
-    fn new(
-        n: usize,
-        lx: f64,
-        ly: f64,
-        mass: Vec<f64>,
-        start: f64,
-        interval: f64,
-        block_len: f64,
-    ) -> Self {
-        Pzz {
-            n,
-            lx,
-            ly,
-            mass,
-            next: start,
-            interval,
-            block_len,
-            block_start: start,
-            kin: vec![0.0; n],
-            samples: 0.0,
-            coll: vec![0.0; n],
-            blocks: vec![],
-        }
-    }
-    fn close_block(&mut self, t: f64) {
-        let dz = self.ly / self.n as f64;
-        let dt = t - self.block_start;
-        let p: Vec<f64> = (0..self.n)
-            .map(|k| self.kin[k] / (self.samples * self.lx * dz) + self.coll[k] / (self.lx * dt))
-            .collect();
-        self.blocks.push(p);
-        self.kin.iter_mut().for_each(|x| *x = 0.0);
-        self.coll.iter_mut().for_each(|x| *x = 0.0);
-        self.samples = 0.0;
-        self.block_start = t;
-    }
-}
-
-impl crate::core::engine::Observer for Pzz {
-    fn next_due(&self) -> f64 {
-        self.next
-    }
-    fn sample<F: Flight>(&mut self, p: &[crate::core::system::Particle], flight: &F, t: f64) {
-        if t - self.block_start >= self.block_len && self.samples > 0.0 {
-            self.close_block(t);
-        }
-        let dz = self.ly / self.n as f64;
-        for q in p {
-            let y = crate::core::system::wrap(position_at(flight, q, t)[1], self.ly);
-            let vz = velocity_at(flight, q, t)[1];
-            let k = ((y / dz) as usize).min(self.n - 1);
-            self.kin[k] += self.mass[q.species as usize] * vz * vz;
-        }
-        self.samples += 1.0;
-        self.next = t + self.interval;
-    }
-    fn on_physical(
-        &mut self,
-        e: crate::core::engine::Physical,
-        p: &[crate::core::system::Particle],
-    ) {
-        if let crate::core::engine::Physical::Collision { i, j, impulse, .. } = e {
-            let (ya, yb) = (p[i].x[1], p[j].x[1]);
-            let d = crate::core::kinematics::min_image(ya - yb, self.ly);
-            let (lo, hi) = if d >= 0.0 { (yb, yb + d) } else { (yb + d, yb) };
-            let dz = self.ly / self.n as f64;
-            // Planes z_k = (k + ½) dz with lo < z_k + m·ly < hi for some integer m.
-            let mut k = ((lo / dz - 0.5).floor() + 1.0) as i64;
-            while (k as f64 + 0.5) * dz < hi {
-                let kk = k.rem_euclid(self.n as i64) as usize;
-                self.coll[kk] += impulse[1].abs();
-                k += 1;
-            }
-        }
-    }
-    fn rebase(&mut self, offset: f64) {
-        self.next -= offset;
-        self.block_start -= offset;
-    }
-}
-
 /// The paper's mixture at r = 0.9 between a hot (T2/T1 = 3) and a cold line, with the
 /// given sign rule and seed: the scene of the bath checks, and its engine.
 fn paper_bath_engine(sign: &str, seed: u64) -> (Scene, Engine<Constant, Lines>) {
@@ -199,21 +97,15 @@ pub fn pzz_check(size: Size) -> Check {
     let (s, mut e) = paper_bath_engine("random", 51);
     run_to(&mut e, 2_000_000);
     let coll = (size.blocks as f64 * size.block_cpp * 648.0 * 4.0) as u64;
-    let t0 = e.now;
-    // Block length from a short probe of the collision rate: about 20 blocks.
-    let rate = {
-        let (c0, s0) = (e.sys.tally.collisions, e.time());
-        run_to(&mut e, c0 + 100_000);
-        100_000.0 / (e.time() - s0)
-    };
-    let mut obs = Pzz::new(
+    // The run's own P_zz(z) observer (profiles.csv), planes through the centres of 40
+    // slices, 16–32 blocks of sampling intervals.
+    let mut obs = crate::observe::Pressure::new(
+        [160.0, 160.0],
         40,
-        160.0,
-        160.0,
         e.sys.mass.clone(),
-        e.now.max(t0),
+        vec![1176, 120],
+        e.now,
         1.0,
-        coll as f64 / rate / 20.0,
     );
     let target = e.sys.tally.collisions + coll;
     e.run(
@@ -225,10 +117,8 @@ pub fn pzz_check(size: Size) -> Check {
         &mut Control::none(),
     )
     .unwrap();
-    let nb = obs.blocks.len();
-    let all: Vec<MeanSe> = (0..40)
-        .map(|k| mean_se(&obs.blocks.iter().map(|b| b[k]).collect::<Vec<_>>()))
-        .collect();
+    let nb = obs.summary(false).blocks;
+    let all: Vec<MeanSe> = obs.pzz_profile().iter().map(|p| p.0).collect();
     // Momentum balance makes P_zz constant only outside the bath layers, where crossing
     // and post-collision resets act as a body force on the particles. Planes whose kinetic
     // bin (±dz/2) overlaps |z − z_line| < reset distance are left out: at full length

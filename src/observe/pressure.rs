@@ -1,0 +1,329 @@
+//! The pressure tensor, the `P_zz(z)` profile by the method of planes, and collision
+//! frequencies by species pair, each time-averaged with block standard errors.
+//!
+//! Kinetic part (sampled at the sampling times, virtual positions and velocities):
+//! `P^kin_αβ = Σ_i m_i v_iα v_iβ / A`. Collisional part (from every collision between two
+//! samples): `P^coll_αβ = Σ_coll r_α J_β / (A Δt)` with `r = x_i − x_j` the separation at
+//! contact and `J` the momentum given to `i` (Allen & Tildesley, *Computer Simulation of
+//! Liquids*, 2nd ed., §2.4 and §3.7; PHYSICS.md §2.5). Its isotropic part
+//! `(P_xx + P_zz)/2` is the pressure the validation compares with Henderson's equation of
+//! state; `Z = P A/(N T)` with `T = Σ ½ m v²/N` (2D, PHYSICS.md §0).
+//!
+//! `P_zz(z_k)` at the planes `z_k = (k + ½) dz` through the slice centres (Todd, Evans &
+//! Daivis, Phys. Rev. E 52, 1627 (1995)): kinetic part `Σ_{slice k} m v_z² / (l_x dz)`,
+//! collisional part `Σ J_z^{upper} / (l_x Δt)` over the collisions whose centre line
+//! crosses the plane, `J_z^{upper}` the z-momentum given to the disk above it.
+//!
+//! One block value per sampling interval: the first sample opens the window, each later
+//! one closes an interval (kinetic at its end, collisions within it). Bath lines and
+//! resets inject momentum that is not part of the stress (a body force in the bath
+//! layers); walls would add their own flux and are not counted here.
+
+use crate::core::engine::{Observer, Physical};
+use crate::core::persist::{CheckpointError, Persist, Reader, Writer};
+use crate::core::seams::{Flight, position_at, velocity_at};
+use crate::core::system::{Particle, wrap};
+use crate::observe::stats::{BlockAccumulator, MeanSe, mean_se};
+use serde::Serialize;
+
+/// Pressure tensor, `P_zz(z)` and collision frequencies of a run (see the module docs).
+#[derive(Clone, Debug)]
+pub struct Pressure {
+    l: [f64; 2],
+    slices: usize,
+    mass: Vec<f64>,
+    counts: Vec<usize>,
+    next: f64,
+    interval: f64,
+    /// Time of the previous sample (NaN before the first).
+    last: f64,
+    /// Collisional `Σ r_α J_β` since the previous sample: xx, zz, xz, zx.
+    coll: [f64; 4],
+    /// Collisional `Σ J_z^{upper}` per plane since the previous sample.
+    planes: Vec<f64>,
+    /// Collisions since the previous sample, per ordered species pair `(a, b)`: how many
+    /// times an `a`-disk met a `b`-disk.
+    pairs: Vec<f64>,
+    acc: BlockAccumulator,
+    buf: Vec<f64>,
+}
+
+const KIN: usize = 0;
+const COLL: usize = 3;
+const SLICES: usize = 6;
+
+/// The pressure tensor `(xx, zz, xz)`, one component's mean and block SE each.
+#[derive(Clone, Copy, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct Tensor {
+    /// `P_xx`.
+    pub xx: MeanSe,
+    /// `P_zz`.
+    pub zz: MeanSe,
+    /// `P_xz` (the symmetric part `(P_xz + P_zx)/2`).
+    pub xz: MeanSe,
+}
+
+/// What `summary.json` reports of the pressure.
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct PressureSummary {
+    /// Total tensor, kinetic plus collisional.
+    pub total: Tensor,
+    /// Kinetic part `Σ m v_α v_β / A`.
+    pub kinetic: Tensor,
+    /// Collisional part `Σ r_α J_β / (A Δt)`.
+    pub collisional: Tensor,
+    /// Isotropic pressure `(P_xx + P_zz)/2`.
+    pub p: MeanSe,
+    /// `Z = P A/(N T)`, `T = Σ ½ m v²/N`, where one temperature applies to the whole box
+    /// (no bath lines); `None` otherwise.
+    pub z: Option<MeanSe>,
+    /// Block values behind the means (each one sampling interval or more long).
+    pub blocks: usize,
+}
+
+impl Pressure {
+    /// Pressure in a box `l`, `P_zz` at `slices` planes, sampled every `interval` from
+    /// time `start` on; `counts[k]` disks of mass `mass[k]` per species.
+    pub fn new(
+        l: [f64; 2],
+        slices: usize,
+        mass: Vec<f64>,
+        counts: Vec<usize>,
+        start: f64,
+        interval: f64,
+    ) -> Self {
+        let ns = mass.len();
+        let dim = SLICES + 2 * slices + ns * ns;
+        Pressure {
+            l,
+            slices,
+            mass,
+            counts,
+            next: start,
+            interval,
+            last: f64::NAN,
+            coll: [0.0; 4],
+            planes: vec![0.0; slices],
+            pairs: vec![0.0; ns * ns],
+            acc: BlockAccumulator::new(dim, 16),
+            buf: vec![0.0; dim],
+        }
+    }
+
+    /// Sampling intervals in complete blocks.
+    pub fn intervals(&self) -> usize {
+        self.acc.samples()
+    }
+
+    fn component(&self, idx: impl Fn(&[f64]) -> f64) -> MeanSe {
+        let bs = self.acc.block_size() as f64;
+        let v: Vec<f64> = self.acc.blocks().iter().map(|b| idx(b) / bs).collect();
+        mean_se(&v)
+    }
+
+    fn tensor(&self, base: usize, with: Option<usize>) -> Tensor {
+        let get = |k: usize| {
+            self.component(move |b: &[f64]| b[base + k] + with.map_or(0.0, |w| b[w + k]))
+        };
+        Tensor {
+            xx: get(0),
+            zz: get(1),
+            xz: get(2),
+        }
+    }
+
+    /// The tensor, its parts, the pressure and (if `homogeneous`) `Z`.
+    pub fn summary(&self, homogeneous: bool) -> PressureSummary {
+        let z = homogeneous.then(|| {
+            // Per block: P A/(N T) with T = (P^kin_xx + P^kin_zz) A/(2N), so
+            // Z = (P_xx + P_zz)/(P^kin_xx + P^kin_zz).
+            let v: Vec<f64> = self
+                .acc
+                .blocks()
+                .iter()
+                .map(|b| {
+                    let kin = b[KIN] + b[KIN + 1];
+                    (kin + b[COLL] + b[COLL + 1]) / kin
+                })
+                .collect();
+            mean_se(&v)
+        });
+        PressureSummary {
+            total: self.tensor(KIN, Some(COLL)),
+            kinetic: self.tensor(KIN, None),
+            collisional: self.tensor(COLL, None),
+            p: self.component(|b| 0.5 * (b[KIN] + b[KIN + 1] + b[COLL] + b[COLL + 1])),
+            z,
+            blocks: self.acc.blocks().len(),
+        }
+    }
+
+    /// `P_zz` at the plane through the centre of each slice, total and kinetic part.
+    pub fn pzz_profile(&self) -> Vec<(MeanSe, MeanSe)> {
+        let s = self.slices;
+        (0..s)
+            .map(|k| {
+                (
+                    self.component(|b| b[SLICES + k] + b[SLICES + s + k]),
+                    self.component(|b| b[SLICES + k]),
+                )
+            })
+            .collect()
+    }
+
+    /// Collision frequencies: `[a][b]` is how often one `a`-disk meets a `b`-disk, per
+    /// unit time (a collision of two `a`-disks counts for both).
+    pub fn frequencies(&self) -> Vec<Vec<MeanSe>> {
+        let ns = self.mass.len();
+        let base = SLICES + 2 * self.slices;
+        (0..ns)
+            .map(|a| {
+                (0..ns)
+                    .map(|b| self.component(|x| x[base + a * ns + b]))
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+impl Pressure {
+    /// How often one `a`-disk meets any disk, per unit time, with its block SE.
+    pub fn frequency_with_all(&self, a: usize) -> MeanSe {
+        let ns = self.mass.len();
+        let base = SLICES + 2 * self.slices + a * ns;
+        self.component(|x| x[base..base + ns].iter().sum())
+    }
+}
+
+impl Observer for Pressure {
+    #[inline(always)]
+    fn next_due(&self) -> f64 {
+        self.next
+    }
+
+    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
+        self.next = t + self.interval;
+        let dt = t - self.last;
+        if self.last.is_nan() || dt <= 0.0 {
+            // The first sample (or a repeated time): open the window.
+            self.last = t;
+            self.coll = [0.0; 4];
+            self.planes.iter_mut().for_each(|x| *x = 0.0);
+            self.pairs.iter_mut().for_each(|x| *x = 0.0);
+            return;
+        }
+        let s = self.slices;
+        let area = self.l[0] * self.l[1];
+        let dz = self.l[1] / s as f64;
+        self.buf.iter_mut().for_each(|x| *x = 0.0);
+        for q in p {
+            let m = self.mass[q.species as usize];
+            let v = velocity_at(flight, q, t);
+            self.buf[KIN] += m * v[0] * v[0];
+            self.buf[KIN + 1] += m * v[1] * v[1];
+            self.buf[KIN + 2] += m * v[0] * v[1];
+            let y = wrap(position_at(flight, q, t)[1], self.l[1]);
+            let k = ((y / dz) as usize).min(s - 1);
+            self.buf[SLICES + k] += m * v[1] * v[1];
+        }
+        for k in 0..3 {
+            self.buf[KIN + k] /= area;
+        }
+        for k in 0..s {
+            self.buf[SLICES + k] /= self.l[0] * dz;
+            self.buf[SLICES + s + k] = self.planes[k] / (self.l[0] * dt);
+        }
+        self.buf[COLL] = self.coll[0] / (area * dt);
+        self.buf[COLL + 1] = self.coll[1] / (area * dt);
+        self.buf[COLL + 2] = 0.5 * (self.coll[2] + self.coll[3]) / (area * dt);
+        let ns = self.mass.len();
+        let base = SLICES + 2 * s;
+        for a in 0..ns {
+            for b in 0..ns {
+                self.buf[base + a * ns + b] =
+                    self.pairs[a * ns + b] / (self.counts[a].max(1) as f64 * dt);
+            }
+        }
+        self.acc.push(&self.buf);
+        self.last = t;
+        self.coll = [0.0; 4];
+        self.planes.iter_mut().for_each(|x| *x = 0.0);
+        self.pairs.iter_mut().for_each(|x| *x = 0.0);
+    }
+
+    #[inline]
+    fn on_physical(&mut self, e: Physical, p: &[Particle]) {
+        if let Physical::Collision {
+            i,
+            j,
+            impulse: g,
+            separation: r,
+            ..
+        } = e
+        {
+            self.coll[0] += r[0] * g[0];
+            self.coll[1] += r[1] * g[1];
+            self.coll[2] += r[0] * g[1];
+            self.coll[3] += r[1] * g[0];
+            let ns = self.mass.len();
+            let (a, b) = (p[i].species as usize, p[j].species as usize);
+            self.pairs[a * ns + b] += 1.0;
+            self.pairs[b * ns + a] += 1.0;
+            // Planes z_k + m·l_z strictly between the two centres; the disk above gets
+            // `sign(r_z) J_z` (J is the momentum given to i).
+            let ly = self.l[1];
+            let dz = ly / self.slices as f64;
+            let yb = wrap(p[j].x[1], ly);
+            let (lo, hi) = if r[1] >= 0.0 {
+                (yb, yb + r[1])
+            } else {
+                (yb + r[1], yb)
+            };
+            let up = if r[1] >= 0.0 { g[1] } else { -g[1] };
+            let mut k = ((lo / dz - 0.5).floor() + 1.0) as i64;
+            while (k as f64 + 0.5) * dz < hi {
+                self.planes[k.rem_euclid(self.slices as i64) as usize] += up;
+                k += 1;
+            }
+        }
+    }
+
+    fn rebase(&mut self, offset: f64) {
+        self.next -= offset;
+        self.last -= offset;
+    }
+}
+
+impl Persist for Pressure {
+    fn save(&self, w: &mut Writer) {
+        w.tag(b"PRES");
+        w.u64(self.slices as u64);
+        w.u64(self.mass.len() as u64);
+        w.f64(self.next);
+        w.f64(self.interval);
+        w.f64(self.last);
+        w.f64s(&self.coll);
+        w.f64s(&self.planes);
+        w.f64s(&self.pairs);
+        self.acc.save(w);
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
+        r.tag(b"PRES")?;
+        let (s, ns) = (r.u64()? as usize, r.u64()? as usize);
+        if s != self.slices || ns != self.mass.len() {
+            return Err(CheckpointError::Mismatch(format!(
+                "pressure with {s} planes and {ns} species, the scene has {} and {}",
+                self.slices,
+                self.mass.len()
+            )));
+        }
+        self.next = r.f64()?;
+        self.interval = r.f64()?;
+        self.last = r.f64()?;
+        let c = r.f64s("collisional stress", Some(4))?;
+        self.coll.copy_from_slice(&c);
+        self.planes = r.f64s("plane fluxes", Some(s))?;
+        self.pairs = r.f64s("pair counts", Some(ns * ns))?;
+        self.acc.load(r)
+    }
+}
