@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args)]
 pub struct AccuracyArgs {
     /// Scenes to study (default: scenes/elastic-mono.toml and scenes/fig2-r0.95.toml, with
-    /// the TC study on scenes/fig2-r0.60.toml, and the REPORT.md section).
+    /// the TC study on scenes/fig2-r0.60.toml: the study of the report).
     pub scenes: Vec<PathBuf>,
     /// Production collisions of each statistical study.
     #[arg(long, default_value_t = 20_000_000)]
@@ -25,14 +25,15 @@ pub struct AccuracyArgs {
     /// Folder of the golden files (references for profiles and T_L/T_S).
     #[arg(long, default_value = "golden")]
     pub golden: PathBuf,
-    /// Folder for the JSON results.
-    #[arg(long, default_value = "validation")]
-    pub out: PathBuf,
-    /// Folder for the figures.
-    #[arg(long, default_value = "figures")]
-    pub figures: PathBuf,
-    /// Report to update (default: REPORT.md when no scene is given).
+    /// Folder for the JSON results (default out/accuracy; with --report, validation).
     #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Folder for the figures (default: the output folder; with --report, figures).
+    #[arg(long)]
+    pub figures: Option<PathBuf>,
+    /// Update the accuracy section of this report (REPORT.md if no file is given);
+    /// without it the section goes to report.md in the output folder.
+    #[arg(long, num_args = 0..=1, default_missing_value = "REPORT.md")]
     pub report: Option<PathBuf>,
     /// Shorter runs (a tenth), for a first look.
     #[arg(long)]
@@ -77,9 +78,18 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
     }
     let scale = if a.quick { 0.1 } else { 1.0 };
     let k = |c: f64| ((c * scale) as u64).max(20_000);
-    std::fs::create_dir_all(&a.out).map_err(|e| usage(format!("{}: {e}", a.out.display())))?;
-    std::fs::create_dir_all(&a.figures)
-        .map_err(|e| usage(format!("{}: {e}", a.figures.display())))?;
+    let committed = a.report.is_some();
+    let out = crate::out_dir(a.out.clone(), committed, "validation", "accuracy");
+    let figures = a.figures.clone().unwrap_or_else(|| {
+        if committed {
+            PathBuf::from("figures")
+        } else {
+            out.clone()
+        }
+    });
+    let report = crate::report_path(a.report.clone(), &out);
+    std::fs::create_dir_all(&out).map_err(|e| usage(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(&figures).map_err(|e| usage(format!("{}: {e}", figures.display())))?;
     let scenes: Vec<Scene> = paths
         .iter()
         .map(|p| crate::load_scene(p))
@@ -157,11 +167,16 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
         tc_haff: tc_h,
     };
     let secs = started.elapsed().as_secs_f64();
+    let flags = format!(
+        "{}{}",
+        if a.quick { " --quick" } else { "" },
+        if committed { " --report" } else { "" }
+    );
     let cmd = if report_mode {
-        format!("edmd accuracy{}", if a.quick { " --quick" } else { "" })
+        format!("edmd accuracy{flags}")
     } else {
         format!(
-            "edmd accuracy {}",
+            "edmd accuracy {}{flags}",
             paths
                 .iter()
                 .map(|p| p.display().to_string())
@@ -186,31 +201,34 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
         "commit": granular_edmd::run::COMMIT, "seconds": secs,
         "studies": studies, "systematics": sys,
     });
-    let jp = a.out.join(format!("{tag}.json"));
+    let jp = out.join(format!("{tag}.json"));
     granular_edmd::io::output::write_atomic(&jp, &serde_json::to_vec_pretty(&json).expect("json"))
         .map_err(|e| fail(e.to_string()))?;
-    let f_cpu = a.figures.join(format!("{tag}-cpu.svg"));
-    let f_col = a.figures.join(format!("{tag}-collisions.svg"));
-    let f_blk = a.figures.join(format!("{tag}-blocking.svg"));
+    let f_cpu = figures.join(format!("{tag}-cpu.svg"));
+    let f_col = figures.join(format!("{tag}-collisions.svg"));
+    let f_blk = figures.join(format!("{tag}-blocking.svg"));
     granular_edmd::plots::accuracy_plot(&studies, true, &f_cpu).map_err(fail)?;
     granular_edmd::plots::accuracy_plot(&studies, false, &f_col).map_err(fail)?;
     if let Some(b) = &sys.blocking {
         granular_edmd::plots::blocking_plot(b, &f_blk).map_err(fail)?;
     }
-    let md = render(&studies, &sys, &cmd, secs, &f_cpu, &f_col, &f_blk);
+    let rel = |f: &Path| PathBuf::from(crate::link(&report, f));
+    let md = render(
+        &studies,
+        &sys,
+        &cmd,
+        secs,
+        &rel(&f_cpu),
+        &rel(&f_col),
+        &rel(&f_blk),
+    );
     println!("{md}");
-    let report = a
-        .report
-        .clone()
-        .or_else(|| report_mode.then(|| PathBuf::from("REPORT.md")));
-    if let Some(r) = report {
-        crate::update_report(&r, "accuracy", &md).map_err(ExitError::Failure)?;
-        eprintln!(
-            "accuracy section of {} updated; raw numbers in {}",
-            r.display(),
-            jp.display()
-        );
-    }
+    crate::update_report(&report, "accuracy", &md).map_err(ExitError::Failure)?;
+    eprintln!(
+        "accuracy section of {} updated; raw numbers in {}",
+        report.display(),
+        jp.display()
+    );
     Ok(())
 }
 

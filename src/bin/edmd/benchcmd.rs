@@ -32,7 +32,8 @@ pub(crate) fn cmd_bench(
     max_n: usize,
     scale: f64,
     json: &Path,
-    report: Option<&Path>,
+    rep: &Path,
+    committed: bool,
 ) -> Result<(), ExitError> {
     use granular_edmd::studies::bench;
     if let Some(dir) = json.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -95,7 +96,7 @@ pub(crate) fn cmd_bench(
         all["standard"] =
             serde_json::to_value(&std_rows).map_err(|e| ExitError::Failure(e.into()))?;
         all["effects"] = serde_json::to_value(&eff).map_err(|e| ExitError::Failure(e.into()))?;
-        if let Some(rep) = report {
+        {
             let fig = json.with_file_name("scaling.svg");
             granular_edmd::plots::scaling_plot(&std_rows, &fig)
                 .map_err(|e| ExitError::Failure(anyhow::anyhow!("plot: {e}")))?;
@@ -192,8 +193,12 @@ pub(crate) fn cmd_bench(
                 );
             }
             let cmd = format!(
-                "edmd bench --scale {scale} --max-n {max_n} --report {}",
-                rep.display()
+                "edmd bench --scale {scale} --max-n {max_n}{}",
+                if committed {
+                    format!(" --report {}", rep.display())
+                } else {
+                    String::new()
+                }
             );
             let body = format!(
                 "## Performance\n\n{} One thread on this 2-core machine, timings of one run (the machine was otherwise idle); \
@@ -203,9 +208,10 @@ pub(crate) fn cmd_bench(
                  ### Against the performance targets\n\n{t4}",
                 provenance_line(&cmd),
                 json.display(),
-                fig.display()
+                link(rep, &fig)
             );
             update_report(rep, "performance", &body).map_err(ExitError::Failure)?;
+            eprintln!("performance section written to {}", rep.display());
         }
     }
     granular_edmd::io::output::write_atomic(

@@ -9,6 +9,7 @@ pub(crate) fn cmd_golden(
     jobs: usize,
     cases: Vec<String>,
     dir: &Path,
+    out: &Path,
 ) -> Result<(), ExitError> {
     use granular_edmd::studies::golden::{
         CASES, GOLDEN_SEED, GoldenFile, bonferroni_t, compare, run_case,
@@ -34,11 +35,14 @@ pub(crate) fn cmd_golden(
     };
     let scenes = Path::new("scenes");
     if regenerate {
+        let committed = out == dir;
+        let dir = out;
         std::fs::create_dir_all(dir)
             .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", dir.display())))?;
         let n = collisions.unwrap_or(120_000_000);
         let cmd = format!(
-            "edmd golden --regenerate --collisions {n} --cases {}",
+            "edmd golden --regenerate{} --collisions {n} --cases {}",
+            if committed { " --report" } else { "" },
             cases.join(",")
         );
         let res = parallel(&cases, jobs, |_, case| -> Result<(), String> {

@@ -80,9 +80,13 @@ enum Cmd {
     Accuracy(accuracycmd::AccuracyArgs),
     /// Golden profiles of the paper's nine cases: rebuild them, or check fresh runs against them.
     Golden {
-        /// Rebuild golden/*.json (long: tens of minutes).
+        /// Rebuild the golden files (long: tens of minutes), into out/golden (with
+        /// --report: into the folder of the golden files).
         #[arg(long, conflicts_with = "check")]
         regenerate: bool,
+        /// With --regenerate: replace the committed golden files (--dir).
+        #[arg(long, requires = "regenerate")]
+        report: bool,
         /// Compare fresh runs (other seeds) with golden/*.json.
         #[arg(long)]
         check: bool,
@@ -99,32 +103,39 @@ enum Cmd {
         #[arg(long, default_value = "golden")]
         dir: PathBuf,
     },
-    /// Run the validation suite; write validation/*.json and the validation section of REPORT.md.
+    /// Run the validation suite: raw results, plots and a report section into out/validate/
+    /// (with --report: validation/ and the validation section of REPORT.md).
     Validate {
         /// Shortened runs (as in `cargo test`).
         #[arg(long)]
         quick: bool,
-        /// Folder for the raw results.
-        #[arg(long, default_value = "validation")]
-        out: PathBuf,
-        /// Report to update (the part between the validation markers).
-        #[arg(long, default_value = "REPORT.md")]
-        report: PathBuf,
+        /// Folder for the raw results and plots (default out/validate; with --report, validation).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Update the validation section of this report (REPORT.md if no file is given);
+        /// without it the section goes to report.md in the output folder.
+        #[arg(long, num_args = 0..=1, default_missing_value = "REPORT.md")]
+        report: Option<PathBuf>,
     },
-    /// Figures 1–3, the segregation table and the paper's claims from golden/*.json, into REPORT.md.
+    /// Figures 1–3, the segregation table and the paper's claims from golden/*.json, into
+    /// out/report/ (with --report: figures/ and REPORT.md).
     Report {
         /// Folder of the golden files.
         #[arg(long, default_value = "golden")]
         golden: PathBuf,
-        /// Folder for the figures.
-        #[arg(long, default_value = "figures")]
-        figures: PathBuf,
-        /// Report to update (the part between the paper markers).
-        #[arg(long, default_value = "REPORT.md")]
-        report: PathBuf,
+        /// Folder for the figures (default out/report; with --report, figures).
+        #[arg(long)]
+        figures: Option<PathBuf>,
+        /// Update the paper and main-job sections of this report (REPORT.md if no file is
+        /// given); without it they go to report.md in the figures folder.
+        #[arg(long, num_args = 0..=1, default_missing_value = "REPORT.md")]
+        report: Option<PathBuf>,
         /// Warm-up collisions of the Fig. 1 snapshot runs.
         #[arg(long, default_value_t = 3_000_000)]
         snapshot_collisions: u64,
+        /// Production collisions of the main-job run (default: the scene's).
+        #[arg(long)]
+        run_collisions: Option<u64>,
     },
     /// Events per second: a scene, or the standard systems (the performance targets) and the cost of each effect.
     Bench {
@@ -142,11 +153,12 @@ enum Cmd {
         /// Scale of the timed collisions of the standard systems.
         #[arg(long, default_value_t = 1.0)]
         scale: f64,
-        /// JSON output.
-        #[arg(long, default_value = "validation/bench.json")]
-        json: PathBuf,
-        /// Update the performance section of this report (standard mode only).
+        /// JSON output (default out/bench/bench.json; with --report, validation/bench.json).
         #[arg(long)]
+        json: Option<PathBuf>,
+        /// Update the performance section of this report (REPORT.md if no file is given;
+        /// standard mode only); without it the section goes to report.md beside the JSON.
+        #[arg(long, num_args = 0..=1, default_missing_value = "REPORT.md")]
         report: Option<PathBuf>,
     },
     /// Validate a scene file and print what it compiles to (or a sweep file and its tasks).
@@ -240,13 +252,26 @@ fn main() {
         Cmd::Accuracy(a) => accuracycmd::cmd_accuracy(a),
         Cmd::Golden {
             regenerate,
+            report,
             check,
             collisions,
             jobs,
             cases,
             dir,
-        } => cmd_golden(regenerate, check, collisions, jobs, cases, &dir),
-        Cmd::Validate { quick, out, report } => cmd_validate(quick, &out, &report),
+        } => {
+            let out = if report {
+                dir.clone()
+            } else {
+                Path::new("out").join("golden")
+            };
+            cmd_golden(regenerate, check, collisions, jobs, cases, &dir, &out)
+        }
+        Cmd::Validate { quick, out, report } => {
+            let committed = report.is_some();
+            let out = out_dir(out, committed, "validation", "validate");
+            let report = report_path(report, &out);
+            cmd_validate(quick, &out, &report, committed)
+        }
         Cmd::Bench {
             scene,
             n,
@@ -255,21 +280,41 @@ fn main() {
             scale,
             json,
             report,
-        } => cmd_bench(
-            scene.as_deref(),
-            n,
-            collisions,
-            max_n,
-            scale,
-            &json,
-            report.as_deref(),
-        ),
+        } => {
+            let committed = report.is_some();
+            let json = json.unwrap_or_else(|| {
+                out_dir(None, committed, "validation", "bench").join("bench.json")
+            });
+            let report = report_path(report, json.parent().unwrap_or(Path::new("")));
+            cmd_bench(
+                scene.as_deref(),
+                n,
+                collisions,
+                max_n,
+                scale,
+                &json,
+                &report,
+                committed,
+            )
+        }
         Cmd::Report {
             golden,
             figures,
             report,
             snapshot_collisions,
-        } => cmd_report(&golden, &figures, &report, snapshot_collisions),
+            run_collisions,
+        } => {
+            let committed = report.is_some();
+            let figures = out_dir(figures, committed, "figures", "report");
+            let report = report_path(report, &figures);
+            cmd_report(
+                &golden,
+                &figures,
+                &report,
+                (snapshot_collisions, run_collisions),
+                committed,
+            )
+        }
         Cmd::Check { scene } => cmd_check(&scene),
     };
     match res {
@@ -326,6 +371,54 @@ fn update_report(report: &Path, name: &str, body: &str) -> Result<()> {
     };
     granular_edmd::io::output::write_atomic(report, new.as_bytes())?;
     Ok(())
+}
+
+/// Where a command writes its files: `--out` if given; with `--report` the committed
+/// folder the report cites (`committed`); otherwise `out/<command>`, so that a command
+/// run on a clone leaves every tracked file as it was.
+fn out_dir(out: Option<PathBuf>, report: bool, committed: &str, command: &str) -> PathBuf {
+    out.unwrap_or_else(|| {
+        if report {
+            PathBuf::from(committed)
+        } else {
+            Path::new("out").join(command)
+        }
+    })
+}
+
+/// The report a command writes its section into: the one `--report` names, otherwise
+/// `report.md` in the command's output folder.
+fn report_path(report: Option<PathBuf>, out: &Path) -> PathBuf {
+    report.unwrap_or_else(|| out.join("report.md"))
+}
+
+/// `target` as a link from a file in `report`'s folder (both relative to the same
+/// working folder, or `target` absolute).
+fn link(report: &Path, target: &Path) -> String {
+    use std::path::Component;
+    let base = report.parent().unwrap_or(Path::new(""));
+    if target.is_absolute() || base.is_absolute() {
+        return target.display().to_string();
+    }
+    let norm = |p: &Path| -> Vec<std::ffi::OsString> {
+        p.components()
+            .filter(|c| !matches!(c, Component::CurDir))
+            .map(|c| c.as_os_str().to_os_string())
+            .collect()
+    };
+    let (b, t) = (norm(base), norm(target));
+    if b.iter().any(|c| c == "..") {
+        return target.display().to_string();
+    }
+    let common = b.iter().zip(&t).take_while(|(x, y)| x == y).count();
+    let mut out = PathBuf::new();
+    for _ in common..b.len() {
+        out.push("..");
+    }
+    for c in &t[common..] {
+        out.push(c);
+    }
+    out.display().to_string()
 }
 
 fn provenance_line(cmd: &str) -> String {

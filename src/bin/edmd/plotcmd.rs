@@ -13,7 +13,7 @@ pub struct PlotArgs {
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// Output figure (.svg).
-    #[arg(long, default_value = "profiles.svg")]
+    #[arg(long, default_value = "out/plot/profiles.svg")]
     pub out: PathBuf,
     /// Title.
     #[arg(long, default_value = "density and temperature profiles")]
@@ -170,6 +170,10 @@ pub fn cmd_plot(a: PlotArgs) -> Result<(), ExitError> {
         return Err(usage(
             "no profiles to plot (did --scene match nothing?)".into(),
         ));
+    }
+    if let Some(d) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(d)
+            .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", d.display())))?;
     }
     granular_edmd::studies::paper::profiles_figure(&series, &a.title, &a.lines, &a.out)
         .map_err(|e| ExitError::Failure(anyhow::anyhow!("{}: {e}", a.out.display())))?;

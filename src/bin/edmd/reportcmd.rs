@@ -6,8 +6,14 @@ pub(crate) fn cmd_report(
     golden: &Path,
     figures: &Path,
     report: &Path,
-    snap: u64,
+    (snap, run_collisions): (u64, Option<u64>),
+    committed: bool,
 ) -> Result<(), ExitError> {
+    let cmd = if committed {
+        "edmd report --report"
+    } else {
+        "edmd report"
+    };
     use granular_edmd::studies::paper;
     let goldens = paper::load_all(golden).map_err(ExitError::Usage)?;
     std::fs::create_dir_all(figures)
@@ -31,7 +37,7 @@ pub(crate) fn cmd_report(
             granular_edmd::io::output::snapshot_svg(&scene, &out).as_bytes(),
         )
         .map_err(|e| ExitError::Failure(e.into()))?;
-        fig1 += &format!("![{case}]({}) ", f.display());
+        fig1 += &format!("![{case}]({}) ", link(report, &f));
     }
     let pick = |names: &[&str]| -> Vec<&granular_edmd::studies::golden::GoldenFile> {
         names
@@ -81,7 +87,7 @@ pub(crate) fn cmd_report(
     let mut body = format!(
         "## The paper's figures and claims\n\n{} Golden data: `edmd golden --regenerate` \
          (provenance in each `golden/*.json`: commit `{}`, {} collisions per case of which {} warm-up, seed {}).\n\n",
-        provenance_line("edmd report"),
+        provenance_line(cmd),
         g0.commit,
         g0.collisions,
         g0.warmup_collisions,
@@ -100,12 +106,12 @@ pub(crate) fn cmd_report(
          At r = 0.60 the cluster stays in one of the two equivalent slabs for the whole golden run (hence the lopsided curve): \
          slice averages there describe one macro-state, as the paper warns; the regression test compares profiles averaged over the \
          half-box symmetry for all T2/T1 = 1 cases.\n\n",
-        f2.display()
+        link(report, &f2)
     );
     body += &format!(
         "### Fig. 3\n\n![Fig. 3]({})\n\n*The same for r = 0.99 and T2/T1 = 1, 2, 3, 5, 9.* The paper: segregation grows with the temperature ratio and \
          the large disks gather near the colder reservoir. Ours agree: the maximum moves from the midpoint towards Z = 55 and grows.\n\n",
-        f3.display()
+        link(report, &f3)
     );
     body += "### Segregation and clustering\n\nS = √(A1² + A2²), the first two Fourier amplitudes of the composition profile q(Z) = ρ_L/ρ_S \
              relative to its mean (0 for a mixed system, whatever the overall density variation). SE by parametric resampling of the slice \
@@ -142,8 +148,12 @@ pub(crate) fn cmd_report(
     update_report(report, "paper", &body).map_err(ExitError::Failure)?;
     // The main job of the README, as a user runs it.
     let scene = load_scene(Path::new("scenes/fig2-r0.95.toml"))?;
-    let out = run_scene(&scene, RunOptions::default(), &mut Control::none())
-        .map_err(|e| ExitError::Failure(e.into()))?;
+    let opts = RunOptions {
+        collisions: run_collisions,
+        ..RunOptions::default()
+    };
+    let out =
+        run_scene(&scene, opts, &mut Control::none()).map_err(|e| ExitError::Failure(e.into()))?;
     let dir = figures.join("fig2-r0.95-run");
     std::fs::create_dir_all(&dir).map_err(|e| ExitError::Failure(e.into()))?;
     granular_edmd::io::output::write_outputs(&dir, &scene, &out)
@@ -151,7 +161,7 @@ pub(crate) fn cmd_report(
     let s = &out.summary;
     let c = s.event_counts;
     let mut run = format!(
-        "## The main job: `edmd run scenes/fig2-r0.95.toml`\n\n{} Outputs in `{}` (summary.json, profiles.csv, snapshot.svg).\n\n\
+        "## The main job: `edmd run scenes/fig2-r0.95.toml{}`\n\n{} Outputs in `{}` (summary.json, profiles.csv, snapshot.svg).\n\n\
          | quantity | value |\n|---|---|\n\
          | disks, area fraction | {} , {:.5} |\n| effects | {} |\n\
          | collisions (warm-up + production) | {} ({} + {}) |\n\
@@ -160,7 +170,8 @@ pub(crate) fn cmd_report(
          | wall time, collisions/s, events/s | {:.1} s, {:.3e}, {:.3e} |\n\
          | energy: initial, final, bath input, collision loss | {:.4}, {:.4}, {:.4}, {:.4} |\n\
          | energy budget residual (relative) | {:.2e} |\n",
-        provenance_line("edmd report"),
+        run_collisions.map_or(String::new(), |c| format!(" --collisions {c}")),
+        provenance_line(cmd),
         dir.display(),
         s.n,
         s.area_fraction,
@@ -192,11 +203,33 @@ pub(crate) fn cmd_report(
     for (k, n) in &s.pair_collisions {
         run += &format!("| collisions {k} | {n} |\n");
     }
+    for (k, f) in &s.collision_frequency {
+        run += &format!(
+            "| collision frequency {k} (per {} disk, per τ0) | {:.5} ± {:.5} |\n",
+            k.split('-').next().unwrap_or(""),
+            f.mean,
+            f.se
+        );
+    }
+    let p = &s.pressure;
     run += &format!(
-        "| clustering index | {:.4} ± {:.4} |\n\n![snapshot]({}/snapshot.svg)\n\n*The state at the end of the run.*\n",
+        "| pressure tensor P_xx, P_zz, P_xz | {:.6} ± {:.6}, {:.6} ± {:.6}, {:.1e} ± {:.1e} |\n\
+         | of which collisional | {:.6}, {:.6}, {:.1e} |\n",
+        p.total.xx.mean,
+        p.total.xx.se,
+        p.total.zz.mean,
+        p.total.zz.se,
+        p.total.xz.mean,
+        p.total.xz.se,
+        p.collisional.xx.mean,
+        p.collisional.zz.mean,
+        p.collisional.xz.mean,
+    );
+    run += &format!(
+        "| clustering index | {:.4} ± {:.4} |\n\n![snapshot]({})\n\n*The state at the end of the run.*\n",
         s.clustering.mean,
         s.clustering.se,
-        dir.display()
+        link(report, &dir.join("snapshot.svg"))
     );
     update_report(report, "run", &run).map_err(ExitError::Failure)?;
     let held = claims.iter().filter(|c| c.holds).count();

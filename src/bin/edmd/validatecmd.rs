@@ -2,7 +2,12 @@
 
 use super::*;
 
-pub(crate) fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(), ExitError> {
+pub(crate) fn cmd_validate(
+    quick: bool,
+    out: &Path,
+    report: &Path,
+    committed: bool,
+) -> Result<(), ExitError> {
     use granular_edmd::studies::validate::{Size, run_all, table};
     std::fs::create_dir_all(out)
         .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", out.display())))?;
@@ -10,11 +15,12 @@ pub(crate) fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(),
     let start = std::time::Instant::now();
     let (checks, raw) = run_all(size);
     let secs = start.elapsed().as_secs_f64();
-    let cmd = if quick {
-        "edmd validate --quick"
-    } else {
-        "edmd validate"
-    };
+    let cmd = format!(
+        "edmd validate{}{}",
+        if quick { " --quick" } else { "" },
+        if committed { " --report" } else { "" }
+    );
+    let cmd = cmd.as_str();
     let mut groups: std::collections::BTreeMap<
         String,
         Vec<&granular_edmd::studies::validate::Check>,
@@ -44,8 +50,9 @@ pub(crate) fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(),
     let mut body = format!(
         "## Validation\n\n{}\n{} of {} checks pass ({:.0} s of runs). Tolerance: |measured − theory| ≤ √((4.5·SE)² + δ_th²), \
          δ_th the theory's stated accuracy (PHYSICS.md §5.1); false-alarm rate 7e-6 per statistical check. \
-         Raw numbers: `validation/*.json`.\n\n",
+         Raw numbers: `{}/*.json`.\n\n",
         provenance_line(cmd),
+        out.display(),
         passed,
         checks.len(),
         secs
@@ -73,7 +80,10 @@ pub(crate) fn cmd_validate(quick: bool, out: &Path, report: &Path) -> Result<(),
     body += "\n";
     body += granular_edmd::studies::validate::COOLING_ESTIMATOR_NOTE;
     for (file, caption) in plots {
-        body += &format!("\n![{caption}]({}/{file})\n\n*{caption}*\n", out.display());
+        body += &format!(
+            "\n![{caption}]({})\n\n*{caption}*\n",
+            link(report, &out.join(&file))
+        );
     }
     update_report(report, "validation", &body).map_err(ExitError::Failure)?;
     println!(
