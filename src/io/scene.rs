@@ -235,6 +235,102 @@ impl Scene {
         Scene::validate(raw, default_name)
     }
 
+    /// A scene built in code: `species` in a periodic box `box_l`, every other setting at
+    /// its scene-file default (elastic, no baths, Maxwellian at T = 1, random placement,
+    /// seed 1, …); change fields, then [`Scene::check`] it.
+    ///
+    /// # Errors
+    /// [`SceneError::Field`] if the box or the species are impossible (overlap-free
+    /// placement is tried only when the scene is run).
+    pub fn new(name: &str, box_l: [f64; 2], species: Vec<Species>) -> Result<Scene, SceneError> {
+        let raw = RawScene {
+            version: SCENE_VERSION,
+            name: Some(name.to_string()),
+            description: None,
+            seed: None,
+            box_: RawBox {
+                lx: box_l[0],
+                ly: box_l[1],
+            },
+            species: species
+                .into_iter()
+                .map(|s| RawSpecies {
+                    name: s.name,
+                    radius: s.radius,
+                    mass: Some(s.mass),
+                    count: s.count as u64,
+                })
+                .collect(),
+            collisions: None,
+            baths: None,
+            init: None,
+            run: None,
+            profiles: None,
+        };
+        Scene::validate(raw, name)
+    }
+
+    /// Checks a scene built or changed in code by the rules a scene file obeys, and
+    /// returns it as a file would give it (lines sorted by `z`).
+    ///
+    /// # Errors
+    /// [`SceneError::Field`] naming the field and the reason, as for a file.
+    pub fn check(&self) -> Result<Scene, SceneError> {
+        let raw = RawScene {
+            version: SCENE_VERSION,
+            name: Some(self.name.clone()),
+            description: Some(self.description.clone()),
+            seed: Some(self.seed),
+            box_: RawBox {
+                lx: self.box_l[0],
+                ly: self.box_l[1],
+            },
+            species: self
+                .species
+                .iter()
+                .map(|s| RawSpecies {
+                    name: s.name.clone(),
+                    radius: s.radius,
+                    mass: Some(s.mass),
+                    count: s.count as u64,
+                })
+                .collect(),
+            collisions: Some(RawCollisions {
+                restitution: self.restitution,
+                tc: self.tc,
+            }),
+            baths: (!self.lines.is_empty()).then(|| RawBaths {
+                sign: None,
+                reset_distance: Some(self.reset_distance),
+                line: self
+                    .lines
+                    .iter()
+                    .map(|l| RawLine {
+                        z: l.z,
+                        temperature: l.temperature,
+                        sign: Some(l.sign),
+                    })
+                    .collect(),
+            }),
+            init: Some(RawInit {
+                temperature: Some(self.init_temperature),
+                placement: Some(self.placement),
+                zero_momentum: Some(self.zero_momentum),
+            }),
+            run: Some(RawRun {
+                warmup_collisions: Some(self.warmup_collisions),
+                collisions: Some(self.collisions),
+                sample_interval: Some(self.sample_interval),
+                checker: Some(self.checker),
+            }),
+            profiles: Some(RawProfiles {
+                slices: Some(self.slices),
+                z_unit: Some(self.z_unit),
+            }),
+        };
+        Scene::validate(raw, &self.name)
+    }
+
     fn validate(raw: RawScene, default_name: &str) -> Result<Scene, SceneError> {
         if raw.version != SCENE_VERSION {
             return Err(SceneError::field(

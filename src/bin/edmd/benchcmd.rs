@@ -25,6 +25,7 @@ fn print_bench(rows: &[granular_edmd::studies::bench::BenchResult]) -> String {
     t
 }
 
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn cmd_bench(
     scene: Option<&Path>,
     n: Option<usize>,

@@ -67,8 +67,9 @@ enum Cmd {
         /// Folder for the merged CSVs (default ROOT/merged).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Also write a table of the tasks into this report (the part between the sweep markers).
-        #[arg(long)]
+        /// Also write a table of the tasks into this report (REPORT.md if no file is given;
+        /// the part between the sweep markers).
+        #[arg(long, num_args = 0..=1, default_missing_value = "REPORT.md")]
         report: Option<PathBuf>,
         /// Figures (made by `edmd plot`) to show in the report section, as PATH=COMMAND.
         #[arg(long)]
