@@ -52,10 +52,10 @@ pub(crate) fn cmd_validate(
          δ_th the theory's stated accuracy (PHYSICS.md §5.1); false-alarm rate 7e-6 per statistical check. \
          Raw numbers: `{}/*.json`.\n\n",
         provenance_line(cmd),
-        out.display(),
         passed,
         checks.len(),
-        secs
+        secs,
+        out.display()
     );
     body += &table(&checks);
     let failed: Vec<_> = checks.iter().filter(|c| !c.pass).collect();
