@@ -31,6 +31,8 @@ use serde::Serialize;
 pub struct Pressure {
     l: [f64; 2],
     slices: usize,
+    /// `slices / l_z`.
+    inv_dz: f64,
     mass: Vec<f64>,
     counts: Vec<usize>,
     next: f64,
@@ -97,6 +99,7 @@ impl Pressure {
         Pressure {
             l,
             slices,
+            inv_dz: slices as f64 / l[1],
             mass,
             counts,
             next: start,
@@ -216,16 +219,24 @@ impl Observer for Pressure {
         let area = self.l[0] * self.l[1];
         let dz = self.l[1] / s as f64;
         self.buf.iter_mut().for_each(|x| *x = 0.0);
-        for q in p {
-            let m = self.mass[q.species as usize];
-            let v = velocity_at(flight, q, t);
-            self.buf[KIN] += m * v[0] * v[0];
-            self.buf[KIN + 1] += m * v[1] * v[1];
-            self.buf[KIN + 2] += m * v[0] * v[1];
-            let y = wrap(position_at(flight, q, t)[1], self.l[1]);
-            let k = ((y / dz) as usize).min(s - 1);
-            self.buf[SLICES + k] += m * v[1] * v[1];
+        let (mut kxx, mut kzz, mut kxz) = (0.0, 0.0, 0.0);
+        {
+            let slots = &mut self.buf[SLICES..SLICES + s];
+            for q in p {
+                let m = self.mass[q.species as usize];
+                let v = velocity_at(flight, q, t);
+                let (mx, mz) = (m * v[0], m * v[1]);
+                kxx += mx * v[0];
+                kzz += mz * v[1];
+                kxz += mx * v[1];
+                let y = wrap(position_at(flight, q, t)[1], self.l[1]);
+                let k = ((y * self.inv_dz) as usize).min(s - 1);
+                slots[k] += mz * v[1];
+            }
         }
+        self.buf[KIN] = kxx;
+        self.buf[KIN + 1] = kzz;
+        self.buf[KIN + 2] = kxz;
         for k in 0..3 {
             self.buf[KIN + k] /= area;
         }
@@ -270,19 +281,33 @@ impl Observer for Pressure {
             self.pairs[a * ns + b] += 1.0;
             self.pairs[b * ns + a] += 1.0;
             // Planes z_k + m·l_z strictly between the two centres; the disk above gets
-            // `sign(r_z) J_z` (J is the momentum given to i).
-            let ly = self.l[1];
-            let dz = ly / self.slices as f64;
-            let yb = wrap(p[j].x[1], ly);
-            let (lo, hi) = if r[1] >= 0.0 {
-                (yb, yb + r[1])
+            // `sign(r_z) J_z` (J is the momentum given to i). In units of dz shifted by ½
+            // the planes are the integers; the centres are at most one box from [0, l_z),
+            // so k needs at most one shift by the number of planes.
+            let inv = self.inv_dz;
+            let yb = wrap(p[j].x[1], self.l[1]) * inv - 0.5;
+            let ya = yb + r[1] * inv;
+            let (lo, hi, up) = if r[1] >= 0.0 {
+                (yb, ya, g[1])
             } else {
-                (yb + r[1], yb)
+                (ya, yb, -g[1])
             };
-            let up = if r[1] >= 0.0 { g[1] } else { -g[1] };
-            let mut k = ((lo / dz - 0.5).floor() + 1.0) as i64;
-            while (k as f64 + 0.5) * dz < hi {
-                self.planes[k.rem_euclid(self.slices as i64) as usize] += up;
+            let n = self.slices as i64;
+            // floor(lo) + 1 without a libm call (no SSE4.1 rounding on baseline x86-64).
+            let mut k = lo as i64;
+            if (k as f64) > lo {
+                k -= 1;
+            }
+            k += 1;
+            while (k as f64) < hi {
+                let m = if k < 0 {
+                    k + n
+                } else if k >= n {
+                    k - n
+                } else {
+                    k
+                };
+                self.planes[m.clamp(0, n - 1) as usize] += up;
                 k += 1;
             }
         }
