@@ -57,6 +57,7 @@ impl Boundary for HardWalls {
         BoundaryContact {
             energy: 0.0,
             impulse,
+            wall: if impulse[1] > 0.0 { 2 } else { 3 },
         }
     }
 }

@@ -75,6 +75,8 @@ pub enum Physical {
         t: f64,
         /// Momentum the boundary gave the particle.
         impulse: [f64; 2],
+        /// Which wall: `2·axis + side` (side 0 at coordinate 0, 1 at the box length).
+        wall: u8,
     },
 }
 
@@ -552,9 +554,14 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 Ok(Some(e))
             }
             KIND_BOUNDARY if W::CONTACTS => {
-                let impulse = self.sys.boundary_contact(i, t);
+                let hit = self.sys.boundary_contact(i, t);
                 self.predict_full(i);
-                let e = Physical::Boundary { i, t, impulse };
+                let e = Physical::Boundary {
+                    i,
+                    t,
+                    impulse: hit.impulse,
+                    wall: hit.wall,
+                };
                 self.after_physical(e, obs)?;
                 Ok(Some(e))
             }
@@ -642,6 +649,15 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         let c = self.cells.cell[i] as usize;
         // The particle's virtual position now must lie in its cell (up to round-off).
         let pos = self.sys.position_at(i, self.now);
+        if W::CONTACTS
+            && let Some(w) = self.sys.boundary.violation(
+                pos,
+                self.sys.p[i].radius,
+                1e-9 * self.sys.l[0].max(self.sys.l[1]),
+            )
+        {
+            return Err(self.state_error(format!("particle {i}: {w}")));
+        }
         let cxy = [c % self.cells.nc[0], c / self.cells.nc[0]];
         for axis in 0..2 {
             let (lo, hi) = self.cells.bounds(axis, cxy[axis]);

@@ -184,3 +184,34 @@ impl Persist for crate::core::sum::NeumaierSum {
         Ok(())
     }
 }
+
+/// Appends a ChaCha8 stream: seed, stream number and its 128-bit word position
+/// (rand_chacha's `get_word_pos`/`set_word_pos` restore it exactly).
+pub fn save_chacha(w: &mut Writer, rng: &rand_chacha::ChaCha8Rng) {
+    for c in rng.get_seed().chunks_exact(8) {
+        w.u64(u64::from_le_bytes(c.try_into().expect("8 bytes")));
+    }
+    w.u64(rng.get_stream());
+    let pos = rng.get_word_pos();
+    w.u64(pos as u64);
+    w.u64((pos >> 64) as u64);
+}
+
+/// Reads what [`save_chacha`] wrote.
+///
+/// # Errors
+/// If the data end early.
+pub fn load_chacha(r: &mut Reader) -> Result<rand_chacha::ChaCha8Rng, CheckpointError> {
+    use rand::SeedableRng;
+    let mut seed = [0u8; 32];
+    for c in seed.chunks_exact_mut(8) {
+        c.copy_from_slice(&r.u64()?.to_le_bytes());
+    }
+    let stream = r.u64()?;
+    let lo = r.u64()? as u128;
+    let hi = r.u64()? as u128;
+    let mut rng = rand_chacha::ChaCha8Rng::from_seed(seed);
+    rng.set_stream(stream);
+    rng.set_word_pos(lo | (hi << 64));
+    Ok(rng)
+}

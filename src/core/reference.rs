@@ -123,8 +123,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
         self.events += 1;
         let e = if let Some((i, wall)) = one {
             if wall {
-                let impulse = self.sys.boundary_contact(i, t);
-                Physical::Boundary { i, t, impulse }
+                let hit = self.sys.boundary_contact(i, t);
+                Physical::Boundary {
+                    i,
+                    t,
+                    impulse: hit.impulse,
+                    wall: hit.wall,
+                }
             } else {
                 self.sys.line_cross(i, t);
                 Physical::Line { i, t }

@@ -237,6 +237,8 @@ pub struct BoundaryContact {
     pub energy: f64,
     /// Momentum given to the particle.
     pub impulse: [f64; 2],
+    /// Which wall: `2·axis + side` (side 0 at coordinate 0, 1 at the box length).
+    pub wall: u8,
 }
 
 /// The box's edges, per axis: periodic (minimum images, wrapping) or walls, which are
@@ -267,6 +269,12 @@ pub trait Boundary: Clone + std::fmt::Debug {
     #[inline(always)]
     fn contact(&mut self, _i: usize, _mass: f64, _q: &mut Particle) -> BoundaryContact {
         BoundaryContact::default()
+    }
+    /// Whether a disk centre at `x` (radius `radius`) lies beyond the boundary by more
+    /// than `tol` (a missed contact), for the state checker; `None` if not.
+    #[inline(always)]
+    fn violation(&self, _x: [f64; 2], _radius: f64, _tol: f64) -> Option<String> {
+        None
     }
     /// Shift stored times by `-offset` (time rebasing; a moving wall keeps its phase).
     fn rebase(&mut self, _offset: f64) {}

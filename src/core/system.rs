@@ -357,19 +357,23 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         self.tally.add_bath(de);
     }
 
-    /// Processes the boundary contact of `i` at time `t`; returns the momentum the
-    /// boundary gave the particle.
-    pub fn boundary_contact(&mut self, i: usize, t: f64) -> [f64; 2] {
+    /// Processes the boundary contact of `i` at time `t`; returns what the boundary did.
+    pub fn boundary_contact(&mut self, i: usize, t: f64) -> crate::core::seams::BoundaryContact {
         self.advance(i, t);
         let m = self.mass[self.p[i].species as usize];
         let mut q = self.p[i];
         let hit = self.boundary.contact(i, m, &mut q);
+        // The contact puts the disk exactly at contact distance: the bath lines follow.
+        let dy = q.x[1] - self.p[i].x[1];
+        if dy != 0.0 {
+            self.baths.on_move(i, dy);
+        }
         q.count = q.count.wrapping_add(1);
         self.p[i] = q;
         self.tally.boundary_contacts += 1;
         self.tally.boundary_input.add(hit.energy);
         self.tally.gross_flux.add(hit.energy.abs());
-        hit.impulse
+        hit
     }
 
     /// Separation `d` along `axis` in the image the boundary prescribes.

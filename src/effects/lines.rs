@@ -215,15 +215,7 @@ impl Baths for Lines {
         w.u32s(&self.slab);
         w.f64s(&self.zeta);
         w.u64(self.resets);
-        // The stream is identified by seed and stream number; its position is a 128-bit
-        // word offset (rand_chacha's get/set_word_pos restore it exactly).
-        for c in self.rng.get_seed().chunks_exact(8) {
-            w.u64(u64::from_le_bytes(c.try_into().expect("8 bytes")));
-        }
-        w.u64(self.rng.get_stream());
-        let pos = self.rng.get_word_pos();
-        w.u64(pos as u64);
-        w.u64((pos >> 64) as u64);
+        crate::core::persist::save_chacha(w, &self.rng);
     }
 
     fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
@@ -232,17 +224,7 @@ impl Baths for Lines {
         self.slab = r.u32s("bath slab indices", Some(n))?;
         self.zeta = r.f64s("bath heights", Some(n))?;
         self.resets = r.u64()?;
-        let mut seed = [0u8; 32];
-        for c in seed.chunks_exact_mut(8) {
-            c.copy_from_slice(&r.u64()?.to_le_bytes());
-        }
-        let stream = r.u64()?;
-        let lo = r.u64()? as u128;
-        let hi = r.u64()? as u128;
-        let mut rng = ChaCha8Rng::from_seed(seed);
-        rng.set_stream(stream);
-        rng.set_word_pos(lo | (hi << 64));
-        self.rng = rng;
+        self.rng = crate::core::persist::load_chacha(r)?;
         Ok(())
     }
 }

@@ -1,6 +1,6 @@
 //! The effects a scene can name, each a type that implements one of the core's seams
 //! ([`crate::core::seams`]): pair rules ([`restitution`]) and one-particle events
-//! ([`lines`]). The engine is generic over them, so a scene compiles to exactly the
+//! ([`lines`]), and boundaries ([`walls`]). The engine is generic over them, so a scene compiles to exactly the
 //! effects it names and an absent effect is a zero-sized no-op that the compiler removes
 //! from the hot loop (static dispatch, no run-time flags).
 //!
@@ -9,9 +9,11 @@
 
 pub mod lines;
 pub mod restitution;
+pub mod walls;
 
 pub use crate::core::seams::{
     Ballistic, Baths, Boundary, BoundaryContact, EnergyChange, Flight, NoBaths, PairRule, Periodic,
 };
 pub use lines::{BathLine, Lines, SignMode, dynamics_rng};
 pub use restitution::{Constant, Elastic, Ghost, Tc};
+pub use walls::{Wall, WallPair, Walls, walls_rng};

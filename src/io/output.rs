@@ -11,7 +11,8 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
 
-/// Energy budget of a run: `ΔE_kin = bath input − collision loss` (PHYSICS.md §1.1).
+/// Energy budget of a run: `ΔE_kin = bath input + wall input − collision loss`
+/// (PHYSICS.md §1.1, §6).
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct EnergyBudget {
     /// Kinetic energy at the start.
@@ -24,9 +25,11 @@ pub struct EnergyBudget {
     pub bath_injected: f64,
     /// Total loss of the bath events that lowered it.
     pub bath_removed: f64,
+    /// Energy given by the walls, net (zero in a periodic box).
+    pub wall_input: f64,
     /// Energy lost in collisions.
     pub collision_loss: f64,
-    /// `final − initial − (bath_input − collision_loss)`.
+    /// `final − initial − (bath_input + wall_input − collision_loss)`.
     pub residual: f64,
     /// `|residual| / max(initial, final, Σ|ΔE|)`.
     pub relative_residual: f64,

@@ -6,6 +6,7 @@
 
 pub use crate::core::engine::Checker;
 pub use crate::effects::lines::{BathLine, SignMode};
+pub use crate::effects::walls::{Wall, WallPair};
 use crate::error::SceneError;
 use serde::Deserialize;
 use std::path::Path;
@@ -28,6 +29,97 @@ struct RawScene {
     init: Option<RawInit>,
     run: Option<RawRun>,
     profiles: Option<RawProfiles>,
+    walls: Option<RawWalls>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWalls {
+    x: Option<RawWallPair>,
+    z: Option<RawWallPair>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWallPair {
+    low: RawWall,
+    high: RawWall,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWall {
+    kind: String,
+    restitution: Option<f64>,
+    temperature: Option<f64>,
+}
+
+impl RawWall {
+    fn from_wall(w: &Wall) -> RawWall {
+        match *w {
+            Wall::Hard { restitution } => RawWall {
+                kind: "hard".into(),
+                restitution: Some(restitution),
+                temperature: None,
+            },
+            Wall::Thermal { temperature } => RawWall {
+                kind: "thermal".into(),
+                restitution: None,
+                temperature: Some(temperature),
+            },
+        }
+    }
+
+    fn validate(&self, field: &str) -> Result<Wall, SceneError> {
+        match self.kind.as_str() {
+            "hard" => {
+                if self.temperature.is_some() {
+                    return Err(SceneError::field(
+                        format!("{field}.temperature"),
+                        "a hard wall has no temperature (use kind = \"thermal\")",
+                    ));
+                }
+                let r = self.restitution.unwrap_or(1.0);
+                if !(0.0..=1.0).contains(&r) {
+                    return Err(SceneError::field(
+                        format!("{field}.restitution"),
+                        format!("must lie in [0, 1], got {r}"),
+                    ));
+                }
+                Ok(Wall::Hard { restitution: r })
+            }
+            "thermal" => {
+                if self.restitution.is_some() {
+                    return Err(SceneError::field(
+                        format!("{field}.restitution"),
+                        "a thermal wall re-emits at its temperature and has no restitution",
+                    ));
+                }
+                let t = self.temperature.ok_or_else(|| {
+                    SceneError::field(
+                        format!("{field}.temperature"),
+                        "a thermal wall needs its temperature",
+                    )
+                })?;
+                Ok(Wall::Thermal {
+                    temperature: finite_positive(&format!("{field}.temperature"), t)?,
+                })
+            }
+            other => Err(SceneError::field(
+                format!("{field}.kind"),
+                format!("unknown wall kind `{other}` (known: hard, thermal)"),
+            )),
+        }
+    }
+}
+
+impl RawWallPair {
+    fn validate(&self, axis: &str) -> Result<WallPair, SceneError> {
+        Ok(WallPair {
+            low: self.low.validate(&format!("walls.{axis}.low"))?,
+            high: self.high.validate(&format!("walls.{axis}.high"))?,
+        })
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -125,8 +217,10 @@ pub struct Scene {
     pub description: String,
     /// Base seed of the run.
     pub seed: u64,
-    /// Box sides `[lx, ly]`; periodic in both directions.
+    /// Box sides `[lx, ly]`.
     pub box_l: [f64; 2],
+    /// Walls along x and z (`None`: periodic along that axis), at `0` and the box length.
+    pub walls: [Option<WallPair>; 2],
     /// The species.
     pub species: Vec<Species>,
     /// Normal restitution coefficient `r` in `[0, 1]`.
@@ -266,6 +360,7 @@ impl Scene {
             init: None,
             run: None,
             profiles: None,
+            walls: None,
         };
         Scene::validate(raw, name)
     }
@@ -326,6 +421,18 @@ impl Scene {
             profiles: Some(RawProfiles {
                 slices: Some(self.slices),
                 z_unit: Some(self.z_unit),
+            }),
+            walls: (self.walls.iter().any(Option::is_some)).then(|| {
+                let pair = |p: &Option<WallPair>| {
+                    p.as_ref().map(|p| RawWallPair {
+                        low: RawWall::from_wall(&p.low),
+                        high: RawWall::from_wall(&p.high),
+                    })
+                };
+                RawWalls {
+                    x: pair(&self.walls[0]),
+                    z: pair(&self.walls[1]),
+                }
             }),
         };
         Scene::validate(raw, &self.name)
@@ -482,6 +589,62 @@ impl Scene {
                 ));
             }
         }
+        let walls = match &raw.walls {
+            None => [None, None],
+            Some(w) => {
+                if w.x.is_none() && w.z.is_none() {
+                    return Err(SceneError::field(
+                        "walls",
+                        "a [walls] table needs [walls.x] or [walls.z] (an axis without walls is periodic)",
+                    ));
+                }
+                let mut out = [None, None];
+                for (axis, name, pair) in [(0, "x", &w.x), (1, "z", &w.z)] {
+                    if let Some(p) = pair {
+                        let l = [lx, ly][axis];
+                        if l <= 2.0 * rmax {
+                            return Err(SceneError::field(
+                                format!("walls.{name}"),
+                                format!(
+                                    "the walls are {l} apart, not more than the largest diameter {}",
+                                    2.0 * rmax
+                                ),
+                            ));
+                        }
+                        out[axis] = Some(p.validate(name)?);
+                    }
+                }
+                out
+            }
+        };
+        if walls[1].is_some() {
+            // Between z walls disk centres stay in [a, ly − a]; the slab the lines wrap
+            // around (below the first line and above the last) ends at the walls, so a
+            // reset across the wrap would act at a distance no disk can bridge.
+            for (k, l) in lines.iter().enumerate() {
+                if l.z <= rmin || l.z >= ly - rmin {
+                    return Err(SceneError::field(
+                        "baths.line",
+                        format!(
+                            "line {k} at z = {} lies where no disk centre reaches between the z walls (centres stay in [{rmin}, {}])",
+                            l.z,
+                            ly - rmin
+                        ),
+                    ));
+                }
+            }
+            if let (Some(first), Some(last)) = (lines.first(), lines.last())
+                && (first.z + rmin <= reset_distance || ly - last.z + rmin <= reset_distance)
+            {
+                return Err(SceneError::field(
+                    "baths.reset_distance",
+                    format!(
+                        "{reset_distance} reaches from the first or last line through a z wall (lines at {} and {}, walls at 0 and {ly})",
+                        first.z, last.z
+                    ),
+                ));
+            }
+        }
         let init = raw.init.unwrap_or(RawInit {
             temperature: None,
             placement: None,
@@ -518,6 +681,7 @@ impl Scene {
             description: raw.description.unwrap_or_default(),
             seed: raw.seed.unwrap_or(1),
             box_l: [lx, ly],
+            walls,
             species,
             restitution,
             tc,

@@ -5,7 +5,7 @@ pub mod flow;
 pub mod pressure;
 pub mod stats;
 
-pub use pressure::{Pressure, PressureSummary};
+pub use pressure::{Pressure, PressureSummary, WallPressure};
 
 use crate::core::engine::{Observer, Physical};
 use crate::core::seams::{Flight, position_at, velocity_at};

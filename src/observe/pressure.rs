@@ -46,6 +46,10 @@ pub struct Pressure {
     /// Collisions since the previous sample, per ordered species pair `(a, b)`: how many
     /// times an `a`-disk met a `b`-disk.
     pairs: Vec<f64>,
+    /// `Σ |J_n|` the walls gave since the previous sample, per wall `2·axis + side`.
+    walls: [f64; 4],
+    /// Axes with walls (their pressures are reported).
+    walled: [bool; 2],
     acc: BlockAccumulator,
     buf: Vec<f64>,
 }
@@ -81,6 +85,18 @@ pub struct PressureSummary {
     pub z: Option<MeanSe>,
     /// Block values behind the means (each one sampling interval or more long).
     pub blocks: usize,
+    /// The mechanical pressure on each wall: the normal momentum it gives per unit time
+    /// and unit wall length (empty in a periodic box).
+    pub walls: Vec<WallPressure>,
+}
+
+/// The time-averaged normal force per unit length on one wall.
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct WallPressure {
+    /// `x low`, `x high`, `z low` or `z high` (low: at coordinate 0).
+    pub wall: String,
+    /// `Σ |J_n| / (l Δt)`, `l` the wall's length.
+    pub pressure: MeanSe,
 }
 
 impl Pressure {
@@ -95,7 +111,7 @@ impl Pressure {
         interval: f64,
     ) -> Self {
         let ns = mass.len();
-        let dim = SLICES + 2 * slices + ns * ns;
+        let dim = SLICES + 2 * slices + ns * ns + 4;
         Pressure {
             l,
             slices,
@@ -108,9 +124,21 @@ impl Pressure {
             coll: [0.0; 4],
             planes: vec![0.0; slices],
             pairs: vec![0.0; ns * ns],
+            walls: [0.0; 4],
+            walled: [false; 2],
             acc: BlockAccumulator::new(dim, 16),
             buf: vec![0.0; dim],
         }
+    }
+
+    /// Reports the pressure on the walls of the axes marked `true`.
+    pub fn with_walls(mut self, walled: [bool; 2]) -> Self {
+        self.walled = walled;
+        self
+    }
+
+    fn walls_base(&self) -> usize {
+        SLICES + 2 * self.slices + self.mass.len() * self.mass.len()
     }
 
     /// Sampling intervals in complete blocks.
@@ -158,6 +186,17 @@ impl Pressure {
             p: self.component(|b| 0.5 * (b[KIN] + b[KIN + 1] + b[COLL] + b[COLL + 1])),
             z,
             blocks: self.acc.blocks().len(),
+            walls: (0..4)
+                .filter(|w| self.walled[w / 2])
+                .map(|w| WallPressure {
+                    wall: format!(
+                        "{} {}",
+                        ["x", "z"][w / 2],
+                        if w % 2 == 0 { "low" } else { "high" }
+                    ),
+                    pressure: self.component(|b| b[self.walls_base() + w]),
+                })
+                .collect(),
         }
     }
 
@@ -213,6 +252,7 @@ impl Observer for Pressure {
             self.coll = [0.0; 4];
             self.planes.iter_mut().for_each(|x| *x = 0.0);
             self.pairs.iter_mut().for_each(|x| *x = 0.0);
+            self.walls = [0.0; 4];
             return;
         }
         let s = self.slices;
@@ -255,6 +295,11 @@ impl Observer for Pressure {
                     self.pairs[a * ns + b] / (self.counts[a].max(1) as f64 * dt);
             }
         }
+        let wb = self.walls_base();
+        for w in 0..4 {
+            self.buf[wb + w] = self.walls[w] / (self.l[1 - w / 2] * dt);
+        }
+        self.walls = [0.0; 4];
         self.acc.push(&self.buf);
         self.last = t;
         self.coll = [0.0; 4];
@@ -264,6 +309,11 @@ impl Observer for Pressure {
 
     #[inline]
     fn on_physical(&mut self, e: Physical, p: &[Particle]) {
+        if let Physical::Boundary { impulse, wall, .. } = e {
+            let w = (wall as usize).min(3);
+            self.walls[w] += impulse[w / 2].abs();
+            return;
+        }
         if let Physical::Collision {
             i,
             j,
@@ -330,6 +380,7 @@ impl Persist for Pressure {
         w.f64s(&self.coll);
         w.f64s(&self.planes);
         w.f64s(&self.pairs);
+        w.f64s(&self.walls);
         self.acc.save(w);
     }
     fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
@@ -349,6 +400,8 @@ impl Persist for Pressure {
         self.coll.copy_from_slice(&c);
         self.planes = r.f64s("plane fluxes", Some(s))?;
         self.pairs = r.f64s("pair counts", Some(ns * ns))?;
+        let w = r.f64s("wall impulses", Some(4))?;
+        self.walls.copy_from_slice(&w);
         self.acc.load(r)
     }
 }

@@ -150,7 +150,15 @@ fn random_placement(
         let r = scene.species[s].radius;
         let mut ok = false;
         for _ in 0..ATTEMPTS {
-            let x = [uniform(rng) * lx, uniform(rng) * ly];
+            // Along an axis with walls the centre keeps its radius from both.
+            let along = |u: f64, axis: usize, l: f64| {
+                if scene.walls[axis].is_some() {
+                    r + u * (l - 2.0 * r)
+                } else {
+                    u * l
+                }
+            };
+            let x = [along(uniform(rng), 0, lx), along(uniform(rng), 1, ly)];
             let cx = ((x[0] / wx) as usize).min(ncx - 1);
             let cy = ((x[1] / wy) as usize).min(ncy - 1);
             let mut free = true;
@@ -195,7 +203,18 @@ fn lattice_placement(
     scene: &Scene,
     rng: &mut ChaCha8Rng,
 ) -> Result<Vec<([f64; 2], usize)>, RunError> {
-    let [lx, ly] = scene.box_l;
+    // Between walls the lattice fills the band the largest centres can reach, [a_max,
+    // l − a_max], as if that band were periodic (conservative: the seam is a real gap).
+    let rmax = scene.max_radius();
+    let band = |axis: usize| {
+        let l = scene.box_l[axis];
+        if scene.walls[axis].is_some() {
+            (rmax, l - 2.0 * rmax)
+        } else {
+            (0.0, l)
+        }
+    };
+    let ((ox, lx), (oy, ly)) = (band(0), band(1));
     let n = scene.n();
     // Triangular lattice with an even number of rows (periodic), choosing the row count
     // that gives the largest nearest-neighbour distance.
@@ -241,6 +260,6 @@ fn lattice_placement(
     Ok(sites
         .into_iter()
         .zip(placement_order(scene))
-        .map(|(x, s)| ([x[0].rem_euclid(lx), x[1].rem_euclid(ly)], s))
+        .map(|(x, s)| ([ox + x[0].rem_euclid(lx), oy + x[1].rem_euclid(ly)], s))
         .collect())
 }

@@ -5,7 +5,10 @@ pub mod init;
 
 use crate::core::engine::{Control, Engine, NoObserver, Stop, StopReason};
 use crate::core::system::System;
-use crate::effects::{Baths, Constant, Elastic, Lines, NoBaths, PairRule, Tc, dynamics_rng};
+use crate::effects::{
+    Ballistic, Baths, Boundary, Constant, Elastic, Flight, Lines, NoBaths, PairRule, Periodic, Tc,
+    Walls, dynamics_rng, walls_rng,
+};
 use crate::error::RunError;
 use crate::io::checkpoint::CheckpointHeader;
 use crate::io::scene::Scene;
@@ -44,7 +47,9 @@ pub fn run_scene(
     run_scene_checkpointed(scene, opts, ctl, &Checkpointing::default())
 }
 
-/// Builds the system of a scene with the given effects.
+/// Builds the system of a periodic scene with the given pair rule and baths (free
+/// flight, no walls: the scene's own walls, if any, are not used; see
+/// [`build_system_with`]).
 ///
 /// # Errors
 /// [`RunError::Init`] if the packing cannot be placed.
@@ -56,6 +61,40 @@ pub fn build_system<P: PairRule, B: Baths>(
     let p = initial_particles(scene)?;
     let mass = scene.species.iter().map(|s| s.mass).collect();
     Ok(System::new(p, scene.box_l, mass, rule, baths))
+}
+
+/// A scene's effects as static types, one per seam (see [`dispatch`]).
+#[derive(Clone, Debug)]
+pub struct Effects<P, B, F, W> {
+    /// Pair rule.
+    pub rule: P,
+    /// One-particle events at lines.
+    pub baths: B,
+    /// Free flight.
+    pub flight: F,
+    /// Boundary: periodic or walls.
+    pub boundary: W,
+}
+
+/// Builds the system of a scene with every seam named.
+///
+/// # Errors
+/// [`RunError::Init`] if the packing cannot be placed.
+pub fn build_system_with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+    scene: &Scene,
+    fx: Effects<P, B, F, W>,
+) -> Result<System<P, B, F, W>, RunError> {
+    let p = initial_particles(scene)?;
+    let mass = scene.species.iter().map(|s| s.mass).collect();
+    Ok(System::with_flight(
+        p,
+        scene.box_l,
+        mass,
+        fx.rule,
+        fx.baths,
+        fx.flight,
+        fx.boundary,
+    ))
 }
 
 /// Names of the effects of a scene, as compiled.
@@ -75,6 +114,21 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
             scene.lines.len(),
             scene.reset_distance
         ));
+    }
+    for (axis, w) in ["x", "z"].iter().zip(&scene.walls) {
+        if let Some(p) = w {
+            let one = |w: &crate::effects::Wall| match *w {
+                crate::effects::Wall::Hard { restitution } => format!("hard r_w = {restitution}"),
+                crate::effects::Wall::Thermal { temperature } => {
+                    format!("thermal T_w = {temperature}")
+                }
+            };
+            e.push(format!(
+                "{axis} walls: {} (low), {} (high)",
+                one(&p.low),
+                one(&p.high)
+            ));
+        }
     }
     e.push(format!("profiles ({} slices)", scene.slices));
     if scene.checker != crate::io::scene::Checker::Off {
@@ -137,8 +191,12 @@ pub fn run_scene_full(
     }
     impl WithEffects for Go<'_, '_, '_> {
         type Output = Result<RunOutput, RunError>;
-        fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output {
-            go(scene, rule, baths, self.ctl, self.ck, self.xyz)
+        fn with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+            self,
+            scene: &Scene,
+            fx: Effects<P, B, F, W>,
+        ) -> Self::Output {
+            go(scene, fx, self.ctl, self.ck, self.xyz)
         }
     }
     dispatch(&scene, Go { ctl, ck, xyz })
@@ -148,21 +206,49 @@ pub fn run_scene_full(
 pub trait WithEffects {
     /// What the work returns.
     type Output;
-    /// Does the work with pair rule `P` and baths `B`.
-    fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output;
+    /// Does the work with pair rule `P`, baths `B`, flight `F` and boundary `W`.
+    fn with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+        self,
+        scene: &Scene,
+        fx: Effects<P, B, F, W>,
+    ) -> Self::Output;
 }
 
-/// The one place where a scene's effects become types: elastic, constant `r` or the TC
-/// model, with or without bath lines. Each arm is its own monomorphised engine, so an
-/// effect the scene does not name is not in the compiled loop.
+/// The one place where a scene's effects become types: periodic or walled, elastic,
+/// constant `r` or the TC model, with or without bath lines. Each combination is its own
+/// monomorphised engine, so an effect the scene does not name is not in the compiled
+/// loop.
 pub fn dispatch<V: WithEffects>(scene: &Scene, v: V) -> V::Output {
+    if scene.walls.iter().all(Option::is_none) {
+        with_boundary(scene, v, Ballistic, Periodic)
+    } else {
+        let walls = Walls::new(scene.walls, scene.box_l, walls_rng(scene.seed));
+        with_boundary(scene, v, Ballistic, walls)
+    }
+}
+
+fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
+    scene: &Scene,
+    v: V,
+    flight: F,
+    boundary: W,
+) -> V::Output {
     let n = scene.n();
     let r = scene.restitution;
+    let (f, w) = (&flight, &boundary);
+    fn fx<P, B, F: Clone, W: Clone>(rule: P, baths: B, f: &F, w: &W) -> Effects<P, B, F, W> {
+        Effects {
+            rule,
+            baths,
+            flight: f.clone(),
+            boundary: w.clone(),
+        }
+    }
     if scene.lines.is_empty() {
         match (r < 1.0, scene.tc) {
-            (false, _) => v.with(scene, Elastic, NoBaths),
-            (true, None) => v.with(scene, Constant(r), NoBaths),
-            (true, Some(tc)) => v.with(scene, Tc::new(r, tc, n), NoBaths),
+            (false, _) => v.with(scene, fx(Elastic, NoBaths, f, w)),
+            (true, None) => v.with(scene, fx(Constant(r), NoBaths, f, w)),
+            (true, Some(tc)) => v.with(scene, fx(Tc::new(r, tc, n), NoBaths, f, w)),
         }
     } else {
         let lines = Lines::new(
@@ -172,9 +258,9 @@ pub fn dispatch<V: WithEffects>(scene: &Scene, v: V) -> V::Output {
             dynamics_rng(scene.seed),
         );
         match (r < 1.0, scene.tc) {
-            (false, _) => v.with(scene, Elastic, lines),
-            (true, None) => v.with(scene, Constant(r), lines),
-            (true, Some(tc)) => v.with(scene, Tc::new(r, tc, n), lines),
+            (false, _) => v.with(scene, fx(Elastic, lines, f, w)),
+            (true, None) => v.with(scene, fx(Constant(r), lines, f, w)),
+            (true, Some(tc)) => v.with(scene, fx(Tc::new(r, tc, n), lines, f, w)),
         }
     }
 }
@@ -221,6 +307,7 @@ fn new_pressure(scene: &Scene, start: f64) -> Pressure {
         start,
         scene.sample_interval,
     )
+    .with_walls([scene.walls[0].is_some(), scene.walls[1].is_some()])
 }
 
 /// The production observers of a run: profiles and pressure.
@@ -253,11 +340,11 @@ impl crate::core::persist::Persist for Measures {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn write_checkpoint<P: PairRule, B: Baths>(
+fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     path: &std::path::Path,
     scene: &Scene,
     text: &str,
-    eng: &Engine<P, B>,
+    eng: &Engine<P, B, F, W>,
     prof: &Measures,
     xyz: Option<&mut XyzFrames>,
     phase: u64,
@@ -306,15 +393,14 @@ fn write_checkpoint<P: PairRule, B: Baths>(
         .map_err(|e| RunError::Checkpoint(format!("cannot write {}: {e}", path.display())))
 }
 
-fn go<P: PairRule, B: Baths>(
+fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     scene: &Scene,
-    rule: P,
-    baths: B,
+    fx: Effects<P, B, F, W>,
     ctl: &mut Control,
     ck: &Checkpointing,
     xyz_opt: Option<&(std::path::PathBuf, f64)>,
 ) -> Result<RunOutput, RunError> {
-    let sys = build_system(scene, rule, baths)?;
+    let sys = build_system_with(scene, fx)?;
     let mut e0 = sys.kinetic_energy();
     let mut eng = Engine::new(sys, scene.checker);
     let mut phase = PHASE_WARMUP;
@@ -378,7 +464,7 @@ fn go<P: PairRule, B: Baths>(
     let start = Instant::now();
     let mut last_ck = Instant::now();
     // Writes a checkpoint if the run keeps them (no-op otherwise).
-    let save = |eng: &Engine<P, B>,
+    let save = |eng: &Engine<P, B, F, W>,
                 prof: &Measures,
                 xyz: Option<&mut XyzFrames>,
                 phase: u64,
@@ -470,7 +556,8 @@ fn go<P: PairRule, B: Baths>(
     let t = &sys.tally;
     let bath = t.bath_input.value();
     let loss = t.collision_loss.value();
-    let residual = (e1 - e0) - (bath - loss);
+    let wall_in = t.boundary_input.value();
+    let residual = (e1 - e0) - (bath + wall_in - loss);
     let scale = e0.max(e1).max(t.gross_flux.value()).max(f64::MIN_POSITIVE);
     let ns = scene.species.len();
     let mut pair = std::collections::BTreeMap::new();
@@ -535,6 +622,7 @@ fn go<P: PairRule, B: Baths>(
             bath_input: bath,
             bath_injected: t.bath_injected.value(),
             bath_removed: t.bath_removed.value(),
+            wall_input: wall_in,
             collision_loss: loss,
             residual,
             relative_residual: residual.abs() / scale,

@@ -55,13 +55,19 @@ pub fn same_event(e: &Physical, r: &Physical) -> bool {
             i == a && t.to_bits() == tb.to_bits()
         }
         (
-            Physical::Boundary { i, t, impulse },
+            Physical::Boundary {
+                i,
+                t,
+                impulse,
+                wall,
+            },
             Physical::Boundary {
                 i: a,
                 t: tb,
                 impulse: ib,
+                wall: wb,
             },
-        ) => i == a && t.to_bits() == tb.to_bits() && bits(*impulse, *ib),
+        ) => i == a && t.to_bits() == tb.to_bits() && bits(*impulse, *ib) && wall == wb,
         _ => false,
     }
 }

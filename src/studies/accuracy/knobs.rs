@@ -29,8 +29,12 @@ pub fn blocking_study(scene: &Scene, samples: usize, dt: f64) -> Result<Blocking
     }
     impl WithEffects for Go {
         type Output = Result<Vec<f64>, String>;
-        fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output {
-            let (mut e, _) = warmed_up(scene, rule, baths)?;
+        fn with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+            self,
+            scene: &Scene,
+            fx: Effects<P, B, F, W>,
+        ) -> Self::Output {
+            let (mut e, _) = warmed_up(scene, fx)?;
             let mut out = Vec::with_capacity(self.samples);
             for _ in 0..self.samples {
                 let t = e.time() + self.dt;
@@ -273,8 +277,12 @@ pub fn slice_study(
     }
     impl WithEffects for Go<'_> {
         type Output = Result<Vec<crate::observe::Profiles>, String>;
-        fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output {
-            let (mut e, _) = warmed_up(scene, rule, baths)?;
+        fn with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+            self,
+            scene: &Scene,
+            fx: Effects<P, B, F, W>,
+        ) -> Self::Output {
+            let (mut e, _) = warmed_up(scene, fx)?;
             let stop = |c| Stop {
                 collisions: c,
                 time: None,

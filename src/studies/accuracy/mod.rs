@@ -14,10 +14,10 @@
 use crate::core::engine::{Control, Engine, NoObserver, Observer, Stop, StopReason};
 use crate::core::seams::{Flight, position_at, velocity_at};
 use crate::core::system::{Particle, wrap};
-use crate::effects::{Baths, PairRule};
+use crate::effects::{Baths, Boundary, PairRule};
 use crate::io::scene::{Checker, Scene};
 use crate::observe::stats::{blocked_se, blocking, mean_se};
-use crate::run::{WithEffects, build_system, dispatch};
+use crate::run::{Effects, WithEffects, build_system_with, dispatch};
 use crate::studies::golden::GoldenFile;
 use crate::studies::theory;
 use serde::Serialize;
@@ -101,12 +101,11 @@ pub struct Study {
 }
 
 /// The scene's engine after its warm-up, and the initial kinetic energy.
-fn warmed_up<P: PairRule, B: Baths>(
+fn warmed_up<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     scene: &Scene,
-    rule: P,
-    baths: B,
-) -> Result<(Engine<P, B>, f64), String> {
-    let sys = build_system(scene, rule, baths).map_err(|e| e.to_string())?;
+    fx: Effects<P, B, F, W>,
+) -> Result<(Engine<P, B, F, W>, f64), String> {
+    let sys = build_system_with(scene, fx).map_err(|e| e.to_string())?;
     let e0 = sys.kinetic_energy();
     let mut e = Engine::new(sys, Checker::Off);
     let r = e
@@ -194,8 +193,12 @@ struct Measure {
 
 impl WithEffects for Measure {
     type Output = Result<(Blocks, u64), String>;
-    fn with<P: PairRule, B: Baths>(self, scene: &Scene, rule: P, baths: B) -> Self::Output {
-        let (mut e, e0) = warmed_up(scene, rule, baths)?;
+    fn with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+            self,
+            scene: &Scene,
+            fx: Effects<P, B, F, W>,
+        ) -> Self::Output {
+        let (mut e, e0) = warmed_up(scene, fx)?;
         let n = e.sys.n();
         let stop = |c| Stop {
             collisions: c,
