@@ -555,6 +555,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             }
             KIND_BOUNDARY if W::CONTACTS => {
                 let hit = self.sys.boundary_contact(i, t);
+                self.watchdog
+                    .wall_contact(i, self.sys.time_offset + t, self.counts.events)?;
                 self.predict_full(i);
                 let e = Physical::Boundary {
                     i,
@@ -643,21 +645,21 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
 
     /// Checks particle `i` against its neighbours and its cell.
     pub fn check_local(&self, i: usize) -> Result<(), RunError> {
-        if let Some(w) = self.sys.check_particle(i) {
-            return Err(self.state_error(w));
-        }
-        let c = self.cells.cell[i] as usize;
-        // The particle's virtual position now must lie in its cell (up to round-off).
-        let pos = self.sys.position_at(i, self.now);
         if W::CONTACTS
             && let Some(w) = self.sys.boundary.violation(
-                pos,
+                self.sys.position_at(i, self.now),
                 self.sys.p[i].radius,
                 1e-9 * self.sys.l[0].max(self.sys.l[1]),
             )
         {
             return Err(self.state_error(format!("particle {i}: {w}")));
         }
+        if let Some(w) = self.sys.check_particle(i) {
+            return Err(self.state_error(w));
+        }
+        let c = self.cells.cell[i] as usize;
+        // The particle's virtual position now must lie in its cell (up to round-off).
+        let pos = self.sys.position_at(i, self.now);
         let cxy = [c % self.cells.nc[0], c / self.cells.nc[0]];
         for axis in 0..2 {
             let (lo, hi) = self.cells.bounds(axis, cxy[axis]);

@@ -5,7 +5,10 @@
 //! - a window of `W = max(1000, 10 N)` collisions spans less than `1e-7` of the time the
 //!   same number of collisions took on average so far in the run (the collision rate
 //!   jumped by seven orders of magnitude: a collapsing cluster, not a gas);
-//! - more than `100 000` consecutive collisions without time advancing at all.
+//! - more than `100 000` consecutive collisions without time advancing at all;
+//! - more than `10 000` consecutive wall contacts of one disk without time advancing (a
+//!   wall rule that leaves a disk moving into the wall, or an inelastic disk coming to
+//!   rest on a floor under gravity without the TC model).
 //!
 //! Does not guarantee: a collapse that develops slowly (the rate growing by less than
 //! `10⁷` within one window) is caught only once it accelerates; the run stays correct
@@ -27,7 +30,14 @@ pub struct Watchdog {
     last_t: f64,
     ring: Vec<(u32, u32)>,
     ring_pos: usize,
+    /// The last wall contact (particle, time) and how many in a row repeated it. Not
+    /// checkpointed: a restart only starts the count afresh.
+    wall_last: (u32, f64),
+    wall_run: u32,
 }
+
+/// Consecutive wall contacts of one disk at one instant that end the run.
+const WALL_RUN: u32 = 10_000;
 
 impl Watchdog {
     /// A watchdog for `n` particles.
@@ -42,7 +52,34 @@ impl Watchdog {
             last_t: f64::NEG_INFINITY,
             ring: vec![(u32::MAX, u32::MAX); RING],
             ring_pos: 0,
+            wall_last: (u32::MAX, f64::NEG_INFINITY),
+            wall_run: 0,
         }
+    }
+
+    /// Records a wall contact of `i` at absolute time `t` (event index `event`).
+    ///
+    /// # Errors
+    /// [`RunError::Collapse`] naming the disk after more than 10 000 contacts of it in a
+    /// row at one instant.
+    #[inline]
+    pub fn wall_contact(&mut self, i: usize, t: f64, event: u64) -> Result<(), RunError> {
+        if self.wall_last == (i as u32, t) {
+            self.wall_run += 1;
+            if self.wall_run > WALL_RUN {
+                return Err(RunError::Collapse {
+                    event,
+                    time: t,
+                    what: format!(
+                        "disk {i} met a wall {WALL_RUN} times in a row without time advancing                          (it keeps moving into the wall: an inelastic disk at rest on a wall needs the TC model)"
+                    ),
+                });
+            }
+        } else {
+            self.wall_last = (i as u32, t);
+            self.wall_run = 0;
+        }
+        Ok(())
     }
 
     /// Records a collision of `i` and `j` at absolute time `t` (event index `event`).

@@ -161,7 +161,7 @@ impl Boundary for Walls {
         };
         let before = q.v;
         match wall {
-            Wall::Hard { restitution } => q.v[axis] = -restitution * q.v[axis],
+            Wall::Hard { restitution } => q.v[axis] *= -restitution,
             Wall::Thermal { temperature } => {
                 let s = (temperature / mass).sqrt();
                 let vn = s * (-2.0 * self.uniform_open0().ln()).sqrt();
@@ -179,13 +179,12 @@ impl Boundary for Walls {
     }
 
     fn violation(&self, x: [f64; 2], radius: f64, tol: f64) -> Option<String> {
-        for axis in 0..2 {
+        for (axis, &xa) in x.iter().enumerate() {
             if self.axes[axis].is_some() {
                 let (lo, hi) = (radius, self.l[axis] - radius);
-                if x[axis] < lo - tol || x[axis] > hi + tol {
+                if xa < lo - tol || xa > hi + tol {
                     return Some(format!(
-                        "centre at {:.17e} along axis {axis} is beyond a wall (contact range [{lo}, {hi}]): a wall contact was missed",
-                        x[axis]
+                        "centre at {xa:.17e} along axis {axis} is beyond a wall (contact range [{lo}, {hi}]): a wall contact was missed"
                     ));
                 }
             }

@@ -101,6 +101,7 @@ pub struct Study {
 }
 
 /// The scene's engine after its warm-up, and the initial kinetic energy.
+#[allow(clippy::type_complexity)]
 fn warmed_up<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     scene: &Scene,
     fx: Effects<P, B, F, W>,
@@ -194,10 +195,10 @@ struct Measure {
 impl WithEffects for Measure {
     type Output = Result<(Blocks, u64), String>;
     fn with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
-            self,
-            scene: &Scene,
-            fx: Effects<P, B, F, W>,
-        ) -> Self::Output {
+        self,
+        scene: &Scene,
+        fx: Effects<P, B, F, W>,
+    ) -> Self::Output {
         let (mut e, e0) = warmed_up(scene, fx)?;
         let n = e.sys.n();
         let stop = |c| Stop {

@@ -1,4 +1,4 @@
-//! The statistical validation suite (PHYSICS.md §1–§5). Each check reports
+//! The statistical validation suite (PHYSICS.md §1–§6). Each check reports
 //! its measured value, standard error, theory value with source, tolerance, z-score
 //! and verdict. `quick` runs shortened versions for `cargo test`.
 //!
@@ -18,6 +18,7 @@ mod baths;
 mod cooling;
 mod equilibrium;
 mod long_runs;
+mod walls;
 
 use baths::bath_checks;
 pub use baths::pzz_check;
@@ -29,6 +30,10 @@ pub use cooling::{
 use equilibrium::equilibrium_checks;
 pub use equilibrium::{KS_CRIT_1E4, ks_exp};
 use long_runs::long_run_checks;
+pub use walls::{
+    KNUDSEN_SEED, hard_wall_checks, ideal_energy, knudsen_check, knudsen_scene, scene_walls,
+    thermal_equipartition_checks,
+};
 
 /// Number of standard errors a statistical check may be off (see the module docs).
 pub const K_SIGMA: f64 = 4.5;
@@ -120,6 +125,10 @@ pub struct Size {
     pub ideal_time: f64,
     /// Collisions of the long elastic run.
     pub long_collisions: u64,
+    /// Collisions of the hard-wall run (half of them for the thermal-wall mixture).
+    pub wall_collisions: u64,
+    /// Run time of the Knudsen gas.
+    pub knudsen_time: f64,
 }
 
 impl Size {
@@ -131,6 +140,8 @@ impl Size {
             replicas: 400,
             ideal_time: 60_000.0,
             long_collisions: 100_000_000,
+            wall_collisions: 20_000_000,
+            knudsen_time: 40_000.0,
         }
     }
     /// Shortened runs for `cargo test`.
@@ -141,6 +152,8 @@ impl Size {
             replicas: 48,
             ideal_time: 12_000.0,
             long_collisions: 1_000_000,
+            wall_collisions: 3_000_000,
+            knudsen_time: 4_000.0,
         }
     }
 }
@@ -194,6 +207,7 @@ pub fn run_all(size: Size) -> (Vec<Check>, Raw) {
     all.extend(cooling_checks(size, &mut raw));
     all.extend(bath_checks(size));
     all.extend(long_run_checks(size));
+    all.extend(walls::wall_checks(size));
     (all, raw)
 }
 

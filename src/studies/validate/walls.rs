@@ -1,0 +1,301 @@
+//! Wall checks (PHYSICS.md §6.1): the mechanical route and the equation of state
+//! between hard walls, the Knudsen gas between thermal walls, and equipartition between
+//! thermal walls at one temperature.
+
+use super::*;
+use crate::core::seams::{Ballistic, Boundary};
+use crate::effects::{Walls, walls_rng};
+use crate::io::scene::{Wall, WallPair};
+use crate::run::{Effects, RunOptions, build_system_with, run_scene};
+
+const G: &str = "walls";
+
+/// Seed of the suite's Knudsen-gas runs.
+pub const KNUDSEN_SEED: u64 = 5;
+
+/// Elastic gas between hard walls: 1296 disks at ν = 0.2 (the equilibrium scene with
+/// walls along z), `collisions` collisions after 2·10⁵. Three checks: the two walls feel
+/// the same pressure; `P_zz(z)` by the method of planes equals it at every plane more
+/// than 3σ from a wall (mechanical route, exact in any state; Bonferroni at 1e-4); and it
+/// equals Henderson's equation of state at the bulk density of the middle half of the
+/// box (the walls adsorb a layer, so the mean density is not the bulk one).
+pub fn hard_wall_checks(collisions: u64) -> Vec<Check> {
+    let l = box_for(&[(1.0, 1.0, 1296)], 0.2);
+    let text = scene_text(
+        &[(1.0, 1.0, 1296)],
+        l,
+        61,
+        "[walls.z]\nlow = { kind = \"hard\" }\nhigh = { kind = \"hard\" }\n[run]\nwarmup_collisions = 200000\n[profiles]\nslices = 40\n",
+    );
+    let s = Scene::from_toml(&text, "hard-walls").expect("valid");
+    let out = run_scene(
+        &s,
+        RunOptions {
+            collisions: Some(collisions),
+            ..Default::default()
+        },
+        &mut Control::none(),
+    )
+    .expect("validation runs do not fail");
+    let p = &out.summary.pressure;
+    let (lo, hi) = (p.walls[0].pressure, p.walls[1].pressure);
+    let note = format!(
+        "1296 elastic disks, ν = 0.2, hard walls along z (l = {l:.2}), periodic along x, {collisions} collisions, {} blocks",
+        p.blocks
+    );
+    let mut out_checks = vec![check(
+        G,
+        "floor minus ceiling pressure (hard walls, equilibrium)",
+        MeanSe {
+            mean: lo.mean - hi.mean,
+            se: lo.se.hypot(hi.se),
+        },
+        0.0,
+        0.0,
+        "momentum balance (PHYSICS.md §6.1)",
+        format!("{note}; floor {:.6}, ceiling {:.6}", lo.mean, hi.mean),
+    )];
+    let w = MeanSe {
+        mean: 0.5 * (lo.mean + hi.mean),
+        se: 0.5 * lo.se.hypot(hi.se),
+    };
+    let ly = s.box_l[1];
+    let dz = ly / s.slices as f64;
+    let inner: Vec<_> = out
+        .profiles
+        .iter()
+        .filter(|r| {
+            let z = r.z_paper * s.z_unit;
+            z > 6.0 && z < ly - 6.0
+        })
+        .collect();
+    let thr = crate::studies::golden::bonferroni_t(1e-4, inner.len(), (p.blocks - 1) as f64);
+    let worst = inner
+        .iter()
+        .map(|r| ((r.p_zz - w.mean) / r.p_zz_se.hypot(w.se)).abs())
+        .fold(0.0, f64::max);
+    out_checks.push(Check {
+        diagnosis: String::new(),
+        group: G.into(),
+        name: "P_zz(z) (method of planes) against the wall pressure: largest |z| of a plane".into(),
+        measured: worst,
+        se: 0.0,
+        theory: 0.0,
+        source: "mechanical route, PHYSICS.md §6.1".into(),
+        tolerance: thr,
+        z: 0.0,
+        pass: worst <= thr,
+        note: format!(
+            "{note}; {} planes more than 3σ from the walls; wall pressure {:.6} ± {:.1e}; threshold Bonferroni at 1e-4, Student t",
+            inner.len(),
+            w.mean,
+            w.se
+        ),
+    });
+    let mid: Vec<_> = out
+        .profiles
+        .iter()
+        .filter(|r| {
+            let z = r.z_paper * s.z_unit;
+            z > ly / 4.0 && z < 3.0 * ly / 4.0
+        })
+        .collect();
+    let per = s.n() as f64 / (s.box_l[0] * dz * mid.len() as f64);
+    let n_b = mid.iter().map(|r| r.density).sum::<f64>() * per;
+    // The slices' density errors are positively correlated (a fixed N): summed.
+    let n_se = mid.iter().map(|r| r.density_se).sum::<f64>() * per;
+    let nu_b = n_b * std::f64::consts::PI;
+    let t = out.summary.energy.r#final / s.n() as f64;
+    let zh = theory::henderson_z(nu_b);
+    // dP/dn = T d(nZ)/dn: numerically, from Henderson.
+    let h = 1e-6;
+    let dpdn = t
+        * ((n_b + h) * theory::henderson_z((n_b + h) * std::f64::consts::PI)
+            - (n_b - h) * theory::henderson_z((n_b - h) * std::f64::consts::PI))
+        / (2.0 * h);
+    let ratio = MeanSe {
+        mean: w.mean / (n_b * t * zh),
+        se: (w.se / w.mean).hypot(dpdn * n_se / (n_b * t * zh)) * w.mean / (n_b * t * zh),
+    };
+    let dth = (zh - theory::virial_z(nu_b)).abs().max(1e-4) / zh;
+    out_checks.push(check(
+        G,
+        "wall pressure over Henderson's P at the bulk density",
+        ratio,
+        1.0,
+        dth,
+        "Henderson (PHYSICS.md §2.2) at the density of the middle half",
+        format!("{note}; bulk ν = {nu_b:.5}, T = {t:.6}"),
+    ));
+    out_checks
+}
+
+/// Renewal-reward estimate of the long-run time average of a disk's kinetic energy in
+/// the Knudsen gas: every flight starts at a wall and, without collisions, its duration
+/// `τ = (l_z − 2a)/|v_z|` and energy `E` are known at the moment it starts, so
+/// `Σ E τ / Σ τ` over the flights that start in the window is exact in expectation: no
+/// flight is cut off at the end, and the initial state (whose slowest disks would keep
+/// their start energy for the whole run) never enters. Disks are independent, so the
+/// SE comes from 16 groups of disks (`i mod 16`).
+struct FlightEnergy {
+    start: f64,
+    ly: f64,
+    mass: f64,
+    sums: Vec<(f64, f64)>,
+}
+
+impl crate::core::engine::Observer for FlightEnergy {
+    fn on_physical(
+        &mut self,
+        e: crate::core::engine::Physical,
+        p: &[crate::core::system::Particle],
+    ) {
+        if let crate::core::engine::Physical::Boundary { i, t, .. } = e
+            && t >= self.start
+        {
+            let q = &p[i];
+            let vn = q.v[1].abs();
+            if vn > 0.0 {
+                let tau = (self.ly - 2.0 * q.radius) / vn;
+                let en = 0.5 * self.mass * (q.v[0] * q.v[0] + q.v[1] * q.v[1]);
+                let g = &mut self.sums[i % 16];
+                g.0 += en * tau;
+                g.1 += tau;
+            }
+        }
+    }
+}
+
+/// Time-average kinetic energy per disk (2D: the temperature) of disks without
+/// collisions between the walls `walls`, from the flights that start within `time`
+/// after `warm` (see [`FlightEnergy`]), with its SE over 16 groups of disks.
+pub fn ideal_energy<W: Boundary>(s: &Scene, walls: W, warm: f64, time: f64) -> MeanSe {
+    let fx = Effects {
+        rule: Ghost,
+        baths: NoBaths,
+        flight: Ballistic,
+        boundary: walls,
+    };
+    let mut e = Engine::new(build_system_with(s, fx).expect("placement"), Checker::Off);
+    let stop = |t| Stop {
+        collisions: u64::MAX,
+        time: Some(t),
+    };
+    e.run(stop(warm), &mut NoObserver, &mut Control::none())
+        .expect("ideal gas runs do not fail");
+    let mut obs = FlightEnergy {
+        start: e.now,
+        ly: s.box_l[1],
+        mass: s.species[0].mass,
+        sums: vec![(0.0, 0.0); 16],
+    };
+    e.run(stop(warm + time), &mut obs, &mut Control::none())
+        .expect("ideal gas runs do not fail");
+    let ratios: Vec<f64> = obs.sums.iter().map(|g| g.0 / g.1).collect();
+    mean_se(&ratios)
+}
+
+/// The Knudsen-gas scene: 400 disks without collisions in a 100 × 40 box between thermal
+/// walls at `t1` (floor) and `t2` (ceiling); the suite's seed is 5.
+pub fn knudsen_scene(t1: f64, t2: f64, seed: u64) -> Scene {
+    let text = format!(
+        "version = 1\nseed = {seed}\n[box]\nlx = 100.0\nly = 40.0\n[[species]]\nname = \"disk\"\nradius = 1.0\ncount = 400\n\
+         [walls.z]\nlow = {{ kind = \"thermal\", temperature = {t1} }}\nhigh = {{ kind = \"thermal\", temperature = {t2} }}\n[profiles]\nslices = 10\n"
+    );
+    Scene::from_toml(&text, "knudsen").expect("valid")
+}
+
+/// The Knudsen check with the given walls (the scene's own, or a deliberately broken
+/// kind): `⟨E⟩ = √(T1 T2)` per disk, from the flights that start within `time` after
+/// `time/10` (renewal-reward, [`FlightEnergy`]).
+pub fn knudsen_check<W: Boundary>(t1: f64, t2: f64, walls: W, time: f64, seed: u64) -> Check {
+    let s = knudsen_scene(t1, t2, seed);
+    let m = ideal_energy(&s, walls, time / 10.0, time);
+    check(
+        G,
+        &format!(
+            "Knudsen gas between thermal walls, T2/T1 = {}: ⟨E⟩/√(T1 T2)",
+            t2 / t1
+        ),
+        MeanSe {
+            mean: m.mean / (t1 * t2).sqrt(),
+            se: m.se / (t1 * t2).sqrt(),
+        },
+        1.0,
+        0.0,
+        "exact for flux-weighted re-emission (PHYSICS.md §6.1)",
+        format!(
+            "400 disks, collisions off, 100 × 40, flights starting within {time} τ after {} τ (renewal-reward, SE over 16 groups of disks), T1 = {t1}, T2 = {t2}",
+            time / 10.0
+        ),
+    )
+}
+
+/// The walls of a scene as its run uses them.
+pub fn scene_walls(s: &Scene) -> Walls {
+    Walls::new(s.walls, s.box_l, walls_rng(s.seed))
+}
+
+/// Thermal walls at one temperature with elastic collisions (300 + 30 disks, mass ratio
+/// 8): each species at the wall temperature.
+pub fn thermal_equipartition_checks(collisions: u64) -> Vec<Check> {
+    let tw = 1.5;
+    let wall = Wall::Thermal { temperature: tw };
+    let text = scene_text(
+        &[(1.0, 1.0, 300), (2.0, 8.0, 30)],
+        80.0,
+        8,
+        "[run]\nwarmup_collisions = 200000\n[profiles]\nslices = 20\n",
+    );
+    let mut s = Scene::from_toml(&text, "thermal-walls").expect("valid");
+    s.walls[1] = Some(WallPair {
+        low: wall,
+        high: wall,
+    });
+    let s = s.check().expect("valid");
+    let out = run_scene(
+        &s,
+        RunOptions {
+            collisions: Some(collisions),
+            ..Default::default()
+        },
+        &mut Control::none(),
+    )
+    .expect("validation runs do not fail");
+    out.summary
+        .temperature_by_species
+        .iter()
+        .map(|(name, t)| {
+            check(
+                G,
+                &format!("species {name} between thermal walls at T_w: T/T_w"),
+                MeanSe {
+                    mean: t.mean / tw,
+                    se: t.se / tw,
+                },
+                1.0,
+                0.0,
+                "canonical equilibrium at the wall temperature (PHYSICS.md §6.1)",
+                format!(
+                    "300 + 30 elastic disks (radii 1, 2; masses 1, 8), 80 × 80, thermal walls along z at {tw}, {collisions} collisions"
+                ),
+            )
+        })
+        .collect()
+}
+
+pub(super) fn wall_checks(size: Size) -> Vec<Check> {
+    let mut out = hard_wall_checks(size.wall_collisions);
+    for (t1, t2) in [(1.0, 4.0), (1.0, 9.0)] {
+        let s = knudsen_scene(t1, t2, KNUDSEN_SEED);
+        out.push(knudsen_check(
+            t1,
+            t2,
+            scene_walls(&s),
+            size.knudsen_time,
+            KNUDSEN_SEED,
+        ));
+    }
+    out.extend(thermal_equipartition_checks(size.wall_collisions / 2));
+    out
+}

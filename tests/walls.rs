@@ -1,0 +1,333 @@
+//! Walls (PHYSICS.md §6.1): the fast engine against the reference engine with every wall
+//! kind, the energy budget and a restart between walls, the Knudsen check failing for the
+//! half-normal mistake, and the state checker and watchdog on broken walls. The walls'
+//! statistical checks (mechanical route, equation of state, Knudsen gas, equipartition)
+//! are part of the validation suite and run, shortened, in `tests/validation.rs`.
+//!
+//! The Knudsen check passes within 4.5 SE (two-sided false-alarm rate 7e-6). Seeds fixed.
+
+mod common;
+
+use common::same_event;
+use granular_edmd::core::engine::{Control, Engine, NoObserver, Physical, Stop};
+use granular_edmd::core::persist::{CheckpointError, Reader, Writer};
+use granular_edmd::core::reference::Reference;
+use granular_edmd::core::seams::{Ballistic, Boundary, BoundaryContact, Flight};
+use granular_edmd::core::system::Particle;
+use granular_edmd::effects::{
+    Constant, Elastic, Lines, NoBaths, PairRule, Walls, dynamics_rng, walls_rng,
+};
+use granular_edmd::io::scene::{Checker, Scene};
+use granular_edmd::observe::{Both, EventLog, Pressure};
+use granular_edmd::run::{Effects, RunOptions, build_system_with, run_scene};
+use granular_edmd::studies::validate::{
+    KNUDSEN_SEED, Size, knudsen_check, knudsen_scene, scene_walls,
+};
+
+fn scene(text: &str) -> Scene {
+    Scene::from_toml(text, "walls").unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn walls_of(s: &Scene) -> Walls {
+    Walls::new(s.walls, s.box_l, walls_rng(s.seed))
+}
+
+fn compare<P: PairRule + Clone, W: Boundary>(s: &Scene, rule: P, walls: W, events: usize) {
+    let lines = Lines::new(
+        s.lines.clone(),
+        s.box_l[1],
+        s.reset_distance,
+        dynamics_rng(s.seed),
+    );
+    let fx = Effects {
+        rule,
+        baths: lines,
+        flight: Ballistic,
+        boundary: walls,
+    };
+    let sys = build_system_with(s, fx).unwrap();
+    let mut reference = Reference::new(sys.clone());
+    let mut fast = Engine::new(sys, Checker::Full);
+    fast.rebase_every = 997;
+    reference.rebase_every = 997;
+    let mut log = EventLog::default();
+    while log.events.len() < events {
+        fast.step(&mut log).unwrap();
+    }
+    let contacts = log
+        .events
+        .iter()
+        .filter(|e| matches!(e, Physical::Boundary { .. }))
+        .count();
+    assert!(
+        contacts > events / 20,
+        "only {contacts} wall contacts in {events} events"
+    );
+    for (n, e) in log.events.iter().enumerate() {
+        let r = reference.step(&mut NoObserver).unwrap().expect("an event");
+        assert!(same_event(e, &r), "event {n}: fast {e:?}, reference {r:?}");
+    }
+    assert_eq!(fast.sys.p, reference.sys.p);
+    let t = &fast.sys.tally;
+    assert_eq!(
+        t.boundary_input.value().to_bits(),
+        reference.sys.tally.boundary_input.value().to_bits()
+    );
+}
+
+const MIXTURE: &str = r#"
+version = 1
+seed = 23
+[box]
+lx = 40.0
+ly = 36.0
+[[species]]
+name = "small"
+radius = 1.0
+count = 60
+[[species]]
+name = "large"
+radius = 2.0
+count = 8
+[collisions]
+restitution = 0.9
+"#;
+
+/// Hard (r_w = 0.8) floor, thermal ceiling, two bath lines between them (one reflecting),
+/// periodic along x: 2·10⁴ events, bit for bit, full state check after each.
+#[test]
+fn walls_with_lines_match_the_reference() {
+    let s = scene(&format!(
+        "{MIXTURE}[walls.z]\nlow = {{ kind = \"hard\", restitution = 0.8 }}\nhigh = {{ kind = \"thermal\", temperature = 2.0 }}\n\
+         [baths]\n[[baths.line]]\nz = 12.0\ntemperature = 3.0\n[[baths.line]]\nz = 24.0\ntemperature = 1.0\nsign = \"minus\"\n"
+    ));
+    compare(&s, Constant(0.9), walls_of(&s), 20_000);
+}
+
+/// Walls on both axes (corners): elastic hard walls along x, thermal along z.
+#[test]
+fn walls_on_both_axes_match_the_reference() {
+    let s = scene(&format!(
+        "{MIXTURE}[walls.x]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n\
+         [walls.z]\nlow = {{ kind = \"thermal\", temperature = 1.0 }}\nhigh = {{ kind = \"thermal\", temperature = 0.5 }}\n"
+    ));
+    compare(&s, Constant(0.9), walls_of(&s), 20_000);
+}
+
+/// A run between walls: its energy budget closes to round-off (bath, wall and collision
+/// terms), and a restart from a checkpoint is bit-identical (the walls' random stream
+/// is part of the state).
+#[test]
+fn a_walled_run_closes_its_energy_budget_and_restarts_bit_identically() {
+    let s = scene(&format!(
+        "{MIXTURE}[walls.z]\nlow = {{ kind = \"thermal\", temperature = 3.0 }}\nhigh = {{ kind = \"hard\", restitution = 0.7 }}\n\
+         [baths]\n[[baths.line]]\nz = 18.0\ntemperature = 2.0\n[run]\nwarmup_collisions = 10000\ncollisions = 60000\n"
+    ));
+    let out = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    let e = &out.summary.energy;
+    assert!(e.wall_input != 0.0 && e.bath_input != 0.0);
+    assert!(e.relative_residual < 1e-12, "{e:?}");
+    assert_eq!(out.summary.pressure.walls.len(), 2);
+    // Stop half-way, checkpoint, resume: the same end state as the straight run.
+    let dir = std::env::temp_dir().join(format!("edmd-walls-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ck = dir.join("ck.edmd");
+    let half = RunOptions {
+        collisions: Some(30_000),
+        ..Default::default()
+    };
+    let c = granular_edmd::run::Checkpointing {
+        write: Some(ck.clone()),
+        every_seconds: 0.0,
+        scene_text: String::new(),
+        resume: None,
+    };
+    granular_edmd::run::run_scene_checkpointed(&s, half, &mut Control::none(), &c).unwrap();
+    let resume = granular_edmd::io::checkpoint::read_file(&ck).unwrap();
+    let c2 = granular_edmd::run::Checkpointing {
+        write: None,
+        every_seconds: 0.0,
+        scene_text: String::new(),
+        resume: Some(resume),
+    };
+    let rest = granular_edmd::run::run_scene_checkpointed(
+        &s,
+        RunOptions::default(),
+        &mut Control::none(),
+        &c2,
+    )
+    .unwrap();
+    assert_eq!(out.final_particles, rest.final_particles);
+    assert_eq!(
+        out.summary.energy.wall_input.to_bits(),
+        rest.summary.energy.wall_input.to_bits()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A thermal wall that draws the normal speed from a half-normal instead of the
+/// flux-weighted density: the classic mistake.
+#[derive(Clone, Debug)]
+struct HalfNormal {
+    inner: Walls,
+    ly: f64,
+    t: [f64; 2],
+    rng: rand_chacha::ChaCha8Rng,
+}
+
+impl Boundary for HalfNormal {
+    const CONTACTS: bool = true;
+    fn periodic(&self, axis: usize) -> bool {
+        self.inner.periodic(axis)
+    }
+    fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
+        self.inner.image_shift(axis, d, l)
+    }
+    fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
+        self.inner.wrap(axis, x, l)
+    }
+    fn contact_time<F: Flight>(&self, i: usize, q: &Particle, flight: &F) -> f64 {
+        self.inner.contact_time(i, q, flight)
+    }
+    fn contact(&mut self, _i: usize, mass: f64, q: &mut Particle) -> BoundaryContact {
+        use rand::Rng;
+        let mut u = || 1.0 - (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        let g = |a: f64, b: f64| (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos();
+        let low = q.v[1] < 0.0;
+        let s = (self.t[usize::from(!low)] / mass).sqrt();
+        let (a, b, c, d) = (u(), u(), u(), u());
+        let before = q.v;
+        q.x[1] = if low { q.radius } else { self.ly - q.radius };
+        let vn = s * g(a, b).abs();
+        q.v = [s * g(c, d), if low { vn } else { -vn }];
+        let e = |v: [f64; 2]| 0.5 * mass * (v[0] * v[0] + v[1] * v[1]);
+        BoundaryContact {
+            energy: e(q.v) - e(before),
+            impulse: [mass * (q.v[0] - before[0]), mass * (q.v[1] - before[1])],
+            wall: if low { 2 } else { 3 },
+        }
+    }
+    fn save(&self, _w: &mut Writer) {}
+    fn load(&mut self, _r: &mut Reader) -> Result<(), CheckpointError> {
+        Ok(())
+    }
+}
+
+/// The Knudsen check of the validation suite (`edmd validate`, and shortened in the
+/// quick suite of `tests/validation.rs`, where the correct walls pass it) fails for a
+/// thermal wall that draws the normal speed from a half-normal, at the quick length.
+#[test]
+fn the_knudsen_check_catches_the_half_normal_mistake() {
+    use rand::SeedableRng;
+    let s = knudsen_scene(1.0, 4.0, KNUDSEN_SEED);
+    let bad = HalfNormal {
+        inner: scene_walls(&s),
+        ly: s.box_l[1],
+        t: [1.0, 4.0],
+        rng: rand_chacha::ChaCha8Rng::seed_from_u64(9),
+    };
+    let c = knudsen_check(1.0, 4.0, bad, Size::quick().knudsen_time, KNUDSEN_SEED);
+    assert!(!c.pass, "the half-normal wall must fail: {c:?}");
+    let good = knudsen_check(
+        1.0,
+        4.0,
+        scene_walls(&s),
+        Size::quick().knudsen_time,
+        KNUDSEN_SEED,
+    );
+    assert!(good.pass, "{good:?}");
+    // It leaves the gas below √(T1 T2).
+    assert!(c.measured < good.measured);
+}
+
+/// A wall that lets disks through: the state checker names the disk beyond the wall.
+#[derive(Clone, Debug)]
+struct Leaky(Walls);
+
+impl Boundary for Leaky {
+    const CONTACTS: bool = true;
+    fn periodic(&self, axis: usize) -> bool {
+        self.0.periodic(axis)
+    }
+    fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
+        self.0.image_shift(axis, d, l)
+    }
+    fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
+        self.0.wrap(axis, x, l)
+    }
+    fn violation(&self, x: [f64; 2], radius: f64, tol: f64) -> Option<String> {
+        self.0.violation(x, radius, tol)
+    }
+}
+
+#[test]
+fn the_checker_catches_a_missed_wall_contact_and_the_watchdog_a_sticking_disk() {
+    let s = scene(&format!(
+        "{MIXTURE}[walls.z]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n"
+    ));
+    let fx = Effects {
+        rule: Elastic,
+        baths: NoBaths,
+        flight: Ballistic,
+        boundary: Leaky(walls_of(&s)),
+    };
+    let mut e = Engine::new(build_system_with(&s, fx).unwrap(), Checker::Local);
+    let err = e
+        .run(
+            Stop {
+                collisions: 100_000,
+                time: None,
+            },
+            &mut NoObserver,
+            &mut Control::none(),
+        )
+        .expect_err("a disk must cross the leaky wall and be caught");
+    assert!(err.to_string().contains("beyond a wall"), "{err}");
+    // A wall rule that leaves the disk moving into the wall: zero-time contacts, ended
+    // by the watchdog with the disk's name, not a hang.
+    #[derive(Clone, Debug)]
+    struct Sticky(Walls);
+    impl Boundary for Sticky {
+        const CONTACTS: bool = true;
+        fn periodic(&self, axis: usize) -> bool {
+            self.0.periodic(axis)
+        }
+        fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
+            self.0.image_shift(axis, d, l)
+        }
+        fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
+            self.0.wrap(axis, x, l)
+        }
+        fn contact_time<F: Flight>(&self, i: usize, q: &Particle, flight: &F) -> f64 {
+            self.0.contact_time(i, q, flight)
+        }
+        fn contact(&mut self, _i: usize, _m: f64, _q: &mut Particle) -> BoundaryContact {
+            BoundaryContact::default()
+        }
+    }
+    let fx = Effects {
+        rule: Elastic,
+        baths: NoBaths,
+        flight: Ballistic,
+        boundary: Sticky(walls_of(&s)),
+    };
+    let mut e = Engine::new(build_system_with(&s, fx).unwrap(), Checker::Off);
+    let err = e
+        .run(
+            Stop {
+                collisions: 100_000,
+                time: None,
+            },
+            &mut Both(
+                &mut NoObserver,
+                &mut Pressure::new(s.box_l, 4, vec![1.0, 8.0], vec![60, 8], 0.0, 1.0),
+            ),
+            &mut Control::none(),
+        )
+        .expect_err("the sticking disk must end the run");
+    assert!(
+        err.to_string()
+            .contains("times in a row without time advancing"),
+        "{err}"
+    );
+}
