@@ -3,7 +3,7 @@
 
 use crate::core::engine::{Control, Engine, EventCounts, NoObserver, Observer, Stop};
 use crate::effects::{
-    Baths, Constant, Elastic, Flight, Lines, NoBaths, PairRule, Tc, dynamics_rng,
+    Baths, Boundary, Constant, Elastic, Flight, Lines, NoBaths, PairRule, Tc, dynamics_rng,
 };
 use crate::io::scene::{Checker, Scene};
 use crate::observe::Profiles;
@@ -61,9 +61,9 @@ pub fn paper_scene(r: f64, baths: bool, tc: Option<f64>) -> String {
 }
 
 /// Warms an engine up for `warm` collisions, then times `timed` more with observer `obs`.
-pub fn time_engine<P: PairRule, B: Baths, O: Observer>(
+pub fn time_engine<P: PairRule, B: Baths, F: Flight, W: Boundary, O: Observer>(
     name: &str,
-    e: &mut Engine<P, B>,
+    e: &mut Engine<P, B, F, W>,
     warm: u64,
     timed: u64,
     obs: &mut O,
@@ -213,6 +213,26 @@ fn effects_once(scale: f64) -> Vec<BenchResult> {
     out.push(time_engine(
         "+ r = 0.999999 TC model, t_c = 1e-5",
         &mut engine(&t, Tc::new(0.999999, 1e-5, 1296), NoBaths),
+        warm,
+        k,
+        &mut NoObserver,
+    ));
+    let tw = paper_scene(1.0, false, None)
+        + "[walls.z]\nlow = { kind = \"hard\" }\nhigh = { kind = \"hard\" }\n";
+    let sw = Scene::from_toml(&tw, "bench").expect("valid");
+    let walls = crate::effects::Walls::new(sw.walls, sw.box_l, crate::effects::walls_rng(1));
+    let fx = crate::run::Effects {
+        rule: Elastic,
+        baths: NoBaths,
+        flight: crate::effects::Ballistic,
+        boundary: walls,
+    };
+    out.push(time_engine(
+        "+ elastic hard walls along z (wall contacts instead of periodic images)",
+        &mut Engine::new(
+            crate::run::build_system_with(&sw, fx).expect("placement"),
+            Checker::Off,
+        ),
         warm,
         k,
         &mut NoObserver,

@@ -168,7 +168,7 @@ impl crate::core::engine::Observer for FlightEnergy {
 
 /// Time-average kinetic energy per disk (2D: the temperature) of disks without
 /// collisions between the walls `walls`, from the flights that start within `time`
-/// after `warm` (see [`FlightEnergy`]), with its SE over 16 groups of disks.
+/// after `warm` (see `FlightEnergy`), with its SE over 16 groups of disks.
 pub fn ideal_energy<W: Boundary>(s: &Scene, walls: W, warm: f64, time: f64) -> MeanSe {
     let fx = Effects {
         rule: Ghost,
@@ -207,7 +207,7 @@ pub fn knudsen_scene(t1: f64, t2: f64, seed: u64) -> Scene {
 
 /// The Knudsen check with the given walls (the scene's own, or a deliberately broken
 /// kind): `⟨E⟩ = √(T1 T2)` per disk, from the flights that start within `time` after
-/// `time/10` (renewal-reward, [`FlightEnergy`]).
+/// `time/10` (renewal-reward, `FlightEnergy`).
 pub fn knudsen_check<W: Boundary>(t1: f64, t2: f64, walls: W, time: f64, seed: u64) -> Check {
     let s = knudsen_scene(t1, t2, seed);
     let m = ideal_energy(&s, walls, time / 10.0, time);
