@@ -197,3 +197,85 @@ fn bath_speed_draw_has_the_rayleigh_moments() {
         / n as f64;
     assert!((mean_v2 - 2.0 * t / m).abs() < 1e-5, "{mean_v2}");
 }
+
+/// Exit time of `s(t) = v t + a t²/2` from `[−below, above]` by brute force: march in
+/// steps of `h` until the coordinate is outside, then bisect to round-off.
+fn exit_brute(a: f64, v: f64, below: f64, above: f64, tmax: f64) -> (f64, i8) {
+    let s = |t: f64| v * t + 0.5 * a * t * t;
+    let out = |t: f64| s(t) > above || s(t) < -below;
+    let h = 1e-3;
+    let mut t = 0.0;
+    while t < tmax {
+        let t1 = t + h;
+        if out(t1) {
+            let (mut lo, mut hi) = (t, t1);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if out(mid) { hi = mid } else { lo = mid }
+            }
+            return (hi, if s(hi) > above { 1 } else { -1 });
+        }
+        t = t1;
+    }
+    (f64::INFINITY, 0)
+}
+
+/// The quadratic exit time under gravity (cell, line and wall crossings) against brute
+/// force, on a grid of accelerations (including exactly zero, and along and against the
+/// velocity), velocities (including zero) and positions in the interval (including on
+/// either edge): same side, same time to 1e-9 (relative) or 1e-9 absolute.
+#[test]
+fn gravity_exit_times_match_brute_force() {
+    use granular_edmd::core::seams::{Flight, Gravity};
+    let mut n = 0;
+    for &a in &[-3.0, -0.02, 0.0, 0.02, 3.0] {
+        for &v in &[-2.0, -0.3, 0.0, 0.3, 2.0] {
+            for &(below, above) in &[(0.5, 0.5), (0.0, 1.0), (1.0, 0.0), (0.1, 3.0), (2.0, 0.01)] {
+                let f = Gravity { g: [0.0, a] };
+                let (t, side) = f.exit_time(1, v, below, above);
+                // On an edge, leaving at once (no time to march): compare directly.
+                let (tb, sb) = if (above == 0.0 && (v > 0.0 || (v == 0.0 && a > 0.0)))
+                    || (below == 0.0 && (v < 0.0 || (v == 0.0 && a < 0.0)))
+                {
+                    (
+                        0.0,
+                        if above == 0.0 && (v > 0.0 || (v == 0.0 && a > 0.0)) {
+                            1
+                        } else {
+                            -1
+                        },
+                    )
+                } else {
+                    exit_brute(a, v, below, above, 400.0)
+                };
+                assert_eq!(
+                    side, sb,
+                    "a {a} v {v} below {below} above {above}: {t} vs {tb}"
+                );
+                if tb.is_finite() {
+                    assert!(
+                        (t - tb).abs() <= 1e-9 * tb.max(1.0),
+                        "a {a} v {v} below {below} above {above}: {t} vs brute {tb}"
+                    );
+                } else {
+                    assert!(t.is_infinite(), "a {a} v {v}: {t}, brute never leaves");
+                }
+                n += 1;
+            }
+        }
+    }
+    assert_eq!(n, 125);
+}
+
+/// Exit times under gravity by the stable form stay exact where the textbook form
+/// cancels: a tiny distance against a large speed.
+#[test]
+fn gravity_exit_time_is_exact_for_a_tiny_gap() {
+    use granular_edmd::core::seams::{Flight, Gravity};
+    let f = Gravity { g: [0.0, -1.0] };
+    // s(t) = 1e8 t − t²/2 reaches 1e-8 at t ≈ 1e-16 (the textbook (−v + √(v² + 2 a d))/a
+    // loses every digit).
+    let (t, side) = f.exit_time(1, 1e8, 1.0, 1e-8);
+    assert_eq!(side, 1);
+    assert!((t - 1e-16).abs() <= 1e-28, "{t:e}");
+}

@@ -1,5 +1,5 @@
-//! Walls (PHYSICS.md §6.1): the fast engine against the reference engine with every wall
-//! kind, the energy budget and a restart between walls, the Knudsen check failing for the
+//! Walls and gravity (PHYSICS.md §6.1, §6.3): the fast engine against the reference
+//! engine with every wall kind and under gravity, the energy budget and a restart between walls, the Knudsen check failing for the
 //! half-normal mistake, and the state checker and watchdog on broken walls. The walls'
 //! statistical checks (mechanical route, equation of state, Knudsen gas, equipartition)
 //! are part of the validation suite and run, shortened, in `tests/validation.rs`.
@@ -12,7 +12,7 @@ use common::same_event;
 use granular_edmd::core::engine::{Control, Engine, NoObserver, Physical, Stop};
 use granular_edmd::core::persist::{CheckpointError, Reader, Writer};
 use granular_edmd::core::reference::Reference;
-use granular_edmd::core::seams::{Ballistic, Boundary, BoundaryContact, Flight};
+use granular_edmd::core::seams::{Ballistic, Boundary, BoundaryContact, Flight, Gravity};
 use granular_edmd::core::system::Particle;
 use granular_edmd::effects::{
     Constant, Elastic, Lines, NoBaths, PairRule, Walls, dynamics_rng, walls_rng,
@@ -33,6 +33,16 @@ fn walls_of(s: &Scene) -> Walls {
 }
 
 fn compare<P: PairRule + Clone, W: Boundary>(s: &Scene, rule: P, walls: W, events: usize) {
+    compare_in(s, rule, Ballistic, walls, events);
+}
+
+fn compare_in<P: PairRule + Clone, F: Flight, W: Boundary>(
+    s: &Scene,
+    rule: P,
+    flight: F,
+    walls: W,
+    events: usize,
+) {
     let lines = Lines::new(
         s.lines.clone(),
         s.box_l[1],
@@ -42,7 +52,7 @@ fn compare<P: PairRule + Clone, W: Boundary>(s: &Scene, rule: P, walls: W, event
     let fx = Effects {
         rule,
         baths: lines,
-        flight: Ballistic,
+        flight,
         boundary: walls,
     };
     let sys = build_system_with(s, fx).unwrap();
@@ -102,6 +112,103 @@ fn walls_with_lines_match_the_reference() {
          [baths]\n[[baths.line]]\nz = 12.0\ntemperature = 3.0\n[[baths.line]]\nz = 24.0\ntemperature = 1.0\nsign = \"minus\"\n"
     ));
     compare(&s, Constant(0.9), walls_of(&s), 20_000);
+}
+
+/// Gravity (PHYSICS.md §6.3) on an elastic floor with a thermal ceiling and two bath
+/// lines between them: parabolic flights, quadratic cell, line and wall crossings, pair
+/// predictions from a common time; and an inclined chute (gravity with a component
+/// along the periodic x axis). 2·10⁴ events each, bit for bit.
+#[test]
+fn gravity_matches_the_reference() {
+    let s = scene(&format!(
+        "{MIXTURE}[walls.z]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"thermal\", temperature = 2.0 }}\n\
+         [gravity]\ng = [0.0, -0.3]\n[baths]\n[[baths.line]]\nz = 12.0\ntemperature = 3.0\n[[baths.line]]\nz = 24.0\ntemperature = 1.0\n"
+    ));
+    let g = Gravity {
+        g: s.gravity.unwrap(),
+    };
+    compare_in(&s, Constant(0.9), g, walls_of(&s), 20_000);
+    let chute = scene(&format!(
+        "{MIXTURE}[walls.z]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n[gravity]\ng = [0.2, -0.3]\n"
+    ));
+    let g = Gravity {
+        g: chute.gravity.unwrap(),
+    };
+    compare_in(&chute, Constant(0.9), g, walls_of(&chute), 20_000);
+}
+
+/// Inelastic disks on an inelastic floor under gravity come to rest after infinitely
+/// many bounces in a finite time: without a TC model for walls the watchdog ends the run
+/// with an error that names the disk, never a hang.
+#[test]
+fn an_inelastic_floor_under_gravity_ends_with_the_disk_named() {
+    let s = scene(&format!(
+        "{MIXTURE}[walls.z]\nlow = {{ kind = \"hard\", restitution = 0.9 }}\nhigh = {{ kind = \"hard\" }}\n[gravity]\ng = [0.0, -0.3]\n\
+         [run]\ncollisions = 10000000\n"
+    ));
+    let err = run_scene(&s, RunOptions::default(), &mut Control::none())
+        .expect_err("the bouncing disks must come to rest and end the run");
+    let m = err.to_string();
+    assert!(m.contains("disk ") && m.contains("met a wall"), "{m}");
+}
+
+/// Under gravity between elastic walls the energy budget (kinetic energy, the work of
+/// gravity booked at every move) closes to round-off, the floor carries the weight of
+/// the gas (floor minus ceiling pressure = N m g / l_x, in any state), and a restart is
+/// bit-identical (the work is part of the state).
+#[test]
+fn gravity_books_its_work_and_the_floor_carries_the_weight() {
+    let s = scene(
+        "version = 1\nseed = 4\n[box]\nlx = 60.0\nly = 60.0\n[[species]]\nname = \"disk\"\nradius = 1.0\ncount = 200\n\
+         [walls.z]\nlow = { kind = \"hard\" }\nhigh = { kind = \"hard\" }\n[gravity]\ng = [0.0, -0.05]\n\
+         [run]\nwarmup_collisions = 50000\ncollisions = 400000\n[profiles]\nslices = 10\n",
+    );
+    let out = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    let e = &out.summary.energy;
+    assert!(e.field_work > 1.0, "{e:?}");
+    assert!(e.relative_residual < 1e-12, "{e:?}");
+    let w = &out.summary.pressure.walls;
+    let d = granular_edmd::observe::stats::MeanSe {
+        mean: w[0].pressure.mean - w[1].pressure.mean,
+        se: w[0].pressure.se.hypot(w[1].pressure.se),
+    };
+    let weight = 200.0 * 0.05 / 60.0;
+    // 4.5 SE: two-sided false-alarm rate 7e-6.
+    assert!(
+        (d.mean - weight).abs() <= 4.5 * d.se,
+        "floor − ceiling {d:?}, weight per length {weight}"
+    );
+    let dir = std::env::temp_dir().join(format!("edmd-gravity-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ck = dir.join("ck.edmd");
+    let c = granular_edmd::run::Checkpointing {
+        write: Some(ck.clone()),
+        every_seconds: 0.0,
+        scene_text: String::new(),
+        resume: None,
+    };
+    let half = RunOptions {
+        collisions: Some(200_000),
+        ..Default::default()
+    };
+    granular_edmd::run::run_scene_checkpointed(&s, half, &mut Control::none(), &c).unwrap();
+    let c2 = granular_edmd::run::Checkpointing {
+        resume: Some(granular_edmd::io::checkpoint::read_file(&ck).unwrap()),
+        ..Default::default()
+    };
+    let rest = granular_edmd::run::run_scene_checkpointed(
+        &s,
+        RunOptions::default(),
+        &mut Control::none(),
+        &c2,
+    )
+    .unwrap();
+    assert_eq!(out.final_particles, rest.final_particles);
+    assert_eq!(
+        e.field_work.to_bits(),
+        rest.summary.energy.field_work.to_bits()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Walls on both axes (corners): elastic hard walls along x, thermal along z.

@@ -42,6 +42,9 @@ pub struct Tally {
     pub boundary_input: NeumaierSum,
     /// Collisional virial `Σ σ_ij J`, `J = (1+r) μ |v_n|` (PHYSICS.md §2.5).
     pub virial: NeumaierSum,
+    /// Work done by the field (gravity) on the particles over their flights (zero
+    /// without a field).
+    pub field_work: NeumaierSum,
 }
 
 impl Tally {
@@ -146,6 +149,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         let dt = t - q.t;
         if dt != 0.0 {
             let d = self.flight.displacement(q.v, dt);
+            if F::ACTIVE {
+                let m = self.mass[q.species as usize];
+                self.tally.field_work.add(self.flight.work(m, d));
+            }
             let x = self.boundary.wrap(0, q.x[0] + d[0], self.l[0]);
             let y = self.boundary.wrap(1, q.x[1] + d[1], self.l[1]);
             q.x = [x, y];
@@ -614,6 +621,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Persist for System<P, B, F, 
             t.boundary_input.save(w);
             self.boundary.save(w);
         }
+        if F::ACTIVE {
+            w.tag(b"FELD");
+            t.field_work.save(w);
+        }
     }
 
     fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
@@ -673,6 +684,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Persist for System<P, B, F, 
             self.tally.boundary_contacts = r.u64()?;
             self.tally.boundary_input.load(r)?;
             self.boundary.load(r)?;
+        }
+        if F::ACTIVE {
+            r.tag(b"FELD")?;
+            self.tally.field_work.load(r)?;
         }
         Ok(())
     }

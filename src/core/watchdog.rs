@@ -71,7 +71,8 @@ impl Watchdog {
                     event,
                     time: t,
                     what: format!(
-                        "disk {i} met a wall {WALL_RUN} times in a row without time advancing                          (it keeps moving into the wall: an inelastic disk at rest on a wall needs the TC model)"
+                        "disk {i} met a wall {WALL_RUN} times in a row without time advancing \
+                         (it keeps moving into the wall: an inelastic disk at rest on a wall needs the TC model)"
                     ),
                 });
             }

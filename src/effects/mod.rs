@@ -12,7 +12,8 @@ pub mod restitution;
 pub mod walls;
 
 pub use crate::core::seams::{
-    Ballistic, Baths, Boundary, BoundaryContact, EnergyChange, Flight, NoBaths, PairRule, Periodic,
+    Ballistic, Baths, Boundary, BoundaryContact, EnergyChange, Flight, Gravity, NoBaths, PairRule,
+    Periodic,
 };
 pub use lines::{BathLine, Lines, SignMode, dynamics_rng};
 pub use restitution::{Constant, Elastic, Ghost, Tc};

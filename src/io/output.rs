@@ -11,7 +11,7 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::Path;
 
-/// Energy budget of a run: `ΔE_kin = bath input + wall input − collision loss`
+/// Energy budget of a run: `ΔE_kin = bath input + wall input + work of gravity − collision loss`
 /// (PHYSICS.md §1.1, §6).
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct EnergyBudget {
@@ -27,9 +27,12 @@ pub struct EnergyBudget {
     pub bath_removed: f64,
     /// Energy given by the walls, net (zero in a periodic box).
     pub wall_input: f64,
+    /// Work done by gravity over all flights (zero without it): the kinetic energy it
+    /// gave, minus the potential energy's change.
+    pub field_work: f64,
     /// Energy lost in collisions.
     pub collision_loss: f64,
-    /// `final − initial − (bath_input + wall_input − collision_loss)`.
+    /// `final − initial − (bath_input + wall_input + field_work − collision_loss)`.
     pub residual: f64,
     /// `|residual| / max(initial, final, Σ|ΔE|)`.
     pub relative_residual: f64,

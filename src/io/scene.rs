@@ -30,6 +30,13 @@ struct RawScene {
     run: Option<RawRun>,
     profiles: Option<RawProfiles>,
     walls: Option<RawWalls>,
+    gravity: Option<RawGravity>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGravity {
+    g: [f64; 2],
 }
 
 #[derive(Debug, Deserialize)]
@@ -221,6 +228,8 @@ pub struct Scene {
     pub box_l: [f64; 2],
     /// Walls along x and z (`None`: periodic along that axis), at `0` and the box length.
     pub walls: [Option<WallPair>; 2],
+    /// Uniform acceleration `[g_x, g_z]` (`None`: free flight).
+    pub gravity: Option<[f64; 2]>,
     /// The species.
     pub species: Vec<Species>,
     /// Normal restitution coefficient `r` in `[0, 1]`.
@@ -361,6 +370,7 @@ impl Scene {
             run: None,
             profiles: None,
             walls: None,
+            gravity: None,
         };
         Scene::validate(raw, name)
     }
@@ -422,6 +432,7 @@ impl Scene {
                 slices: Some(self.slices),
                 z_unit: Some(self.z_unit),
             }),
+            gravity: self.gravity.map(|g| RawGravity { g }),
             walls: (self.walls.iter().any(Option::is_some)).then(|| {
                 let pair = |p: &Option<WallPair>| {
                     p.as_ref().map(|p| RawWallPair {
@@ -645,6 +656,20 @@ impl Scene {
                 ));
             }
         }
+        let gravity = match &raw.gravity {
+            None => None,
+            Some(g) => {
+                for (k, x) in g.g.iter().enumerate() {
+                    if !x.is_finite() {
+                        return Err(SceneError::field(
+                            format!("gravity.g[{k}]"),
+                            format!("must be a finite number, got {x}"),
+                        ));
+                    }
+                }
+                Some(g.g)
+            }
+        };
         let init = raw.init.unwrap_or(RawInit {
             temperature: None,
             placement: None,
@@ -682,6 +707,7 @@ impl Scene {
             seed: raw.seed.unwrap_or(1),
             box_l: [lx, ly],
             walls,
+            gravity,
             species,
             restitution,
             tc,

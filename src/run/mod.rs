@@ -6,8 +6,8 @@ pub mod init;
 use crate::core::engine::{Control, Engine, NoObserver, Stop, StopReason};
 use crate::core::system::System;
 use crate::effects::{
-    Ballistic, Baths, Boundary, Constant, Elastic, Flight, Lines, NoBaths, PairRule, Periodic, Tc,
-    Walls, dynamics_rng, walls_rng,
+    Ballistic, Baths, Boundary, Constant, Elastic, Flight, Gravity, Lines, NoBaths, PairRule,
+    Periodic, Tc, Walls, dynamics_rng, walls_rng,
 };
 use crate::error::RunError;
 use crate::io::checkpoint::CheckpointHeader;
@@ -130,6 +130,9 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
             ));
         }
     }
+    if let Some(g) = scene.gravity {
+        e.push(format!("gravity g = ({}, {})", g[0], g[1]));
+    }
     e.push(format!("profiles ({} slices)", scene.slices));
     if scene.checker != crate::io::scene::Checker::Off {
         e.push(format!("checker {:?}", scene.checker).to_lowercase());
@@ -219,11 +222,18 @@ pub trait WithEffects {
 /// monomorphised engine, so an effect the scene does not name is not in the compiled
 /// loop.
 pub fn dispatch<V: WithEffects>(scene: &Scene, v: V) -> V::Output {
+    match scene.gravity {
+        None => with_flight(scene, v, Ballistic),
+        Some(g) => with_flight(scene, v, Gravity { g }),
+    }
+}
+
+fn with_flight<V: WithEffects, F: Flight>(scene: &Scene, v: V, flight: F) -> V::Output {
     if scene.walls.iter().all(Option::is_none) {
-        with_boundary(scene, v, Ballistic, Periodic)
+        with_boundary(scene, v, flight, Periodic)
     } else {
         let walls = Walls::new(scene.walls, scene.box_l, walls_rng(scene.seed));
-        with_boundary(scene, v, Ballistic, walls)
+        with_boundary(scene, v, flight, walls)
     }
 }
 
@@ -557,7 +567,8 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     let bath = t.bath_input.value();
     let loss = t.collision_loss.value();
     let wall_in = t.boundary_input.value();
-    let residual = (e1 - e0) - (bath + wall_in - loss);
+    let field = t.field_work.value();
+    let residual = (e1 - e0) - (bath + wall_in + field - loss);
     let scale = e0.max(e1).max(t.gross_flux.value()).max(f64::MIN_POSITIVE);
     let ns = scene.species.len();
     let mut pair = std::collections::BTreeMap::new();
@@ -623,6 +634,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             bath_injected: t.bath_injected.value(),
             bath_removed: t.bath_removed.value(),
             wall_input: wall_in,
+            field_work: field,
             collision_loss: loss,
             residual,
             relative_residual: residual.abs() / scale,
