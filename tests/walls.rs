@@ -438,3 +438,30 @@ fn the_checker_catches_a_missed_wall_contact_and_the_watchdog_a_sticking_disk() 
         "{err}"
     );
 }
+
+/// The barometric fractions the gravity check compares with: they sum to one over the
+/// slices, vanish outside the centres' range, and become uniform as g → 0.
+#[test]
+fn barometric_fractions_are_normalised() {
+    use granular_edmd::studies::validate::barometric_fraction;
+    let sum: f64 = (0..20)
+        .map(|k| {
+            barometric_fraction(
+                5.0 * k as f64,
+                5.0 * (k + 1) as f64,
+                1.0,
+                100.0,
+                1.0,
+                0.05,
+                1.0,
+            )
+        })
+        .sum();
+    assert!((sum - 1.0).abs() < 1e-12, "{sum}");
+    assert_eq!(
+        barometric_fraction(0.0, 0.9, 1.0, 100.0, 1.0, 0.05, 1.0),
+        0.0
+    );
+    let f = barometric_fraction(10.0, 20.0, 1.0, 100.0, 1.0, 1e-12, 1.0);
+    assert!((f - 10.0 / 98.0).abs() < 1e-9, "{f}");
+}

@@ -1,6 +1,7 @@
-//! Wall checks (PHYSICS.md §6.1): the mechanical route and the equation of state
-//! between hard walls, the Knudsen gas between thermal walls, and equipartition between
-//! thermal walls at one temperature.
+//! Wall and gravity checks (PHYSICS.md §6.1, §6.3): the mechanical route and the
+//! equation of state between hard walls, the Knudsen gas between thermal walls,
+//! equipartition between thermal walls at one temperature, the barometric law above a
+//! thermal floor, and the floor carrying the weight of a gas.
 
 use super::*;
 use crate::core::seams::{Ballistic, Boundary};
@@ -297,5 +298,136 @@ pub(super) fn wall_checks(size: Size) -> Vec<Check> {
         ));
     }
     out.extend(thermal_equipartition_checks(size.wall_collisions / 2));
+    out.extend(gravity_checks(size.knudsen_time, size.wall_collisions / 4));
+    out
+}
+
+/// Fraction of disks of mass `m` at temperature `t` under gravity `g > 0` (downwards)
+/// whose centres lie in `[z0, z1]`, the centres confined to `[a, l − a]`: the barometric
+/// law `n(z) ∝ exp(−m g z/T)` (PHYSICS.md §6.3) integrated exactly.
+pub fn barometric_fraction(z0: f64, z1: f64, a: f64, l: f64, m: f64, g: f64, t: f64) -> f64 {
+    let k = m * g / t;
+    let (lo, hi) = (z0.max(a), z1.min(l - a));
+    if hi <= lo {
+        return 0.0;
+    }
+    // ∫ e^{−k z} over [lo, hi] relative to [a, l − a], written without cancellation.
+    let part = (-k * (lo - a)).exp() * (-(-k * (hi - lo)).exp_m1());
+    let whole = -(-k * (l - 2.0 * a)).exp_m1();
+    part / whole
+}
+
+/// Barometric law: 500 disks without collisions above a thermal floor at `T = 1` under
+/// `g = 0.05` (gravity length 20), a hard elastic ceiling 100 up: every slice's share of
+/// the disks against the exact integral, and every slice's temperature against the
+/// floor's (the Maxwell–Boltzmann state is isothermal), Bonferroni at 1e-4 over the
+/// slices (temperatures where a slice holds at least 5 disks on average); and, with
+/// elastic collisions between hard walls, the floor carrying the weight:
+/// floor − ceiling pressure = N m g / l_x (mechanical route, in any state).
+pub fn gravity_checks(time: f64, collisions: u64) -> Vec<Check> {
+    let (g, tw, ly) = (0.05, 1.0, 100.0);
+    let text = format!(
+        "version = 1\nseed = 12\n[box]\nlx = 100.0\nly = {ly}\n[[species]]\nname = \"disk\"\nradius = 1.0\ncount = 500\n\
+         [walls.z]\nlow = {{ kind = \"thermal\", temperature = {tw} }}\nhigh = {{ kind = \"hard\" }}\n[gravity]\ng = [0.0, -{g}]\n[profiles]\nslices = 20\n"
+    );
+    let s = Scene::from_toml(&text, "barometric").expect("valid");
+    let fx = Effects {
+        rule: Ghost,
+        baths: NoBaths,
+        flight: crate::core::seams::Gravity { g: [0.0, -g] },
+        boundary: scene_walls(&s),
+    };
+    let mut e = Engine::new(build_system_with(&s, fx).expect("placement"), Checker::Off);
+    let stop = |t| Stop {
+        collisions: u64::MAX,
+        time: Some(t),
+    };
+    let warm = time / 10.0;
+    e.run(stop(warm), &mut NoObserver, &mut Control::none())
+        .expect("ideal gas runs do not fail");
+    let mut prof = crate::observe::Profiles::new(20, ly, vec![1.0], vec![500], e.now, 1.0);
+    e.run(stop(warm + time), &mut prof, &mut Control::none())
+        .expect("ideal gas runs do not fail");
+    let rows = prof.table(&["disk".to_string()], 1.0);
+    let dz = ly / 20.0;
+    // Profiles keep 16 to 32 blocks: 15 degrees of freedom is the conservative choice.
+    let thr = crate::studies::golden::bonferroni_t(1e-4, 20, 15.0);
+    let mut worst_d: f64 = 0.0;
+    let mut worst_t: f64 = 0.0;
+    let mut nt = 0;
+    for (k, r) in rows.iter().enumerate() {
+        let want = barometric_fraction(k as f64 * dz, (k + 1) as f64 * dz, 1.0, ly, 1.0, g, tw);
+        if r.density_se > 0.0 {
+            worst_d = worst_d.max(((r.density - want) / r.density_se).abs());
+        }
+        if r.mean_count >= 5.0 && r.temperature_se > 0.0 {
+            worst_t = worst_t.max(((r.temperature - tw) / r.temperature_se).abs());
+            nt += 1;
+        }
+    }
+    let note = format!(
+        "500 disks, collisions off, 100 × {ly}, thermal floor T = {tw}, hard ceiling, g = {g} (gravity length {}), {time} τ after {warm} τ, 20 slices",
+        tw / g
+    );
+    let mut out = vec![
+        Check {
+            diagnosis: String::new(),
+            group: G.into(),
+            name: "barometric law n(z) ∝ exp(−m g z/T): largest |z| of a slice".into(),
+            measured: worst_d,
+            se: 0.0,
+            theory: 0.0,
+            source: "Maxwell–Boltzmann in a uniform field, PHYSICS.md §6.3".into(),
+            tolerance: thr,
+            z: 0.0,
+            pass: worst_d <= thr,
+            note: format!("{note}; threshold Bonferroni at 1e-4 over 20 slices"),
+        },
+        Check {
+            diagnosis: String::new(),
+            group: G.into(),
+            name: "isothermal under gravity, T(z) = T_floor: largest |z| of a slice".into(),
+            measured: worst_t,
+            se: 0.0,
+            theory: 0.0,
+            source: "Maxwell–Boltzmann in a uniform field, PHYSICS.md §6.3".into(),
+            tolerance: thr,
+            z: 0.0,
+            pass: worst_t <= thr && nt >= 8,
+            note: format!("{note}; {nt} slices with ≥ 5 disks on average"),
+        },
+    ];
+    // The weight on the floor, with collisions.
+    let text = format!(
+        "version = 1\nseed = 13\n[box]\nlx = 60.0\nly = 60.0\n[[species]]\nname = \"disk\"\nradius = 1.0\ncount = 200\n\
+         [walls.z]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n[gravity]\ng = [0.0, -{g}]\n\
+         [run]\nwarmup_collisions = 50000\n[profiles]\nslices = 10\n"
+    );
+    let s = Scene::from_toml(&text, "weight").expect("valid");
+    let run = run_scene(
+        &s,
+        RunOptions {
+            collisions: Some(collisions),
+            ..Default::default()
+        },
+        &mut Control::none(),
+    )
+    .expect("validation runs do not fail");
+    let w = &run.summary.pressure.walls;
+    out.push(check(
+        G,
+        "floor minus ceiling pressure over the weight N m g / l_x (elastic gas under gravity)",
+        MeanSe {
+            mean: (w[0].pressure.mean - w[1].pressure.mean) / (200.0 * g / 60.0),
+            se: w[0].pressure.se.hypot(w[1].pressure.se) / (200.0 * g / 60.0),
+        },
+        1.0,
+        0.0,
+        "momentum balance (PHYSICS.md §6.1)",
+        format!(
+            "200 elastic disks, 60 × 60, hard walls, g = {g}, {collisions} collisions; energy budget residual {:.1e}",
+            run.summary.energy.relative_residual
+        ),
+    ));
     out
 }
