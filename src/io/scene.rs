@@ -30,7 +30,7 @@ struct RawScene {
     run: Option<RawRun>,
     profiles: Option<RawProfiles>,
     walls: Option<RawWalls>,
-    gravity: Option<RawGravity>,
+    gravity: Option<toml::Value>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -432,7 +432,14 @@ impl Scene {
                 slices: Some(self.slices),
                 z_unit: Some(self.z_unit),
             }),
-            gravity: self.gravity.map(|g| RawGravity { g }),
+            gravity: self.gravity.map(|g| {
+                let mut t = toml::Table::new();
+                t.insert(
+                    "g".into(),
+                    toml::Value::Array(vec![g[0].into(), g[1].into()]),
+                );
+                toml::Value::Table(t)
+            }),
             walls: (self.walls.iter().any(Option::is_some)).then(|| {
                 let pair = |p: &Option<WallPair>| {
                     p.as_ref().map(|p| RawWallPair {
@@ -658,7 +665,32 @@ impl Scene {
         }
         let gravity = match &raw.gravity {
             None => None,
-            Some(g) => {
+            Some(v) => {
+                let shape = || {
+                    SceneError::field(
+                        "gravity",
+                        "must be a table with one key, g = [g_x, g_z] (numbers), e.g. [gravity] g = [0.0, -1.0]",
+                    )
+                };
+                let t = v.as_table().ok_or_else(shape)?;
+                if let Some(k) = t.keys().find(|k| k.as_str() != "g") {
+                    return Err(SceneError::field(
+                        format!("gravity.{k}"),
+                        "unknown key (the only key is g = [g_x, g_z])",
+                    ));
+                }
+                let arr = t.get("g").and_then(|g| g.as_array()).ok_or_else(shape)?;
+                let num =
+                    |x: &toml::Value| x.as_float().or_else(|| x.as_integer().map(|i| i as f64));
+                let g: Vec<f64> = arr
+                    .iter()
+                    .map(num)
+                    .collect::<Option<_>>()
+                    .ok_or_else(shape)?;
+                if g.len() != 2 {
+                    return Err(shape());
+                }
+                let g = RawGravity { g: [g[0], g[1]] };
                 for (k, x) in g.g.iter().enumerate() {
                     if !x.is_finite() {
                         return Err(SceneError::field(

@@ -237,6 +237,22 @@ fn effects_once(scale: f64) -> Vec<BenchResult> {
         k,
         &mut NoObserver,
     ));
+    let fx = crate::run::Effects {
+        rule: Elastic,
+        baths: NoBaths,
+        flight: crate::effects::Gravity { g: [0.0, -0.02] },
+        boundary: crate::effects::Walls::new(sw.walls, sw.box_l, crate::effects::walls_rng(1)),
+    };
+    out.push(time_engine(
+        "+ gravity g = 0.02 on the hard walls above (parabolic flights, quadratic crossings)",
+        &mut Engine::new(
+            crate::run::build_system_with(&sw, fx).expect("placement"),
+            Checker::Off,
+        ),
+        warm,
+        k,
+        &mut NoObserver,
+    ));
     let tb = paper_scene(1.0, true, None);
     out.push(time_engine(
         "+ two bath lines",
