@@ -80,8 +80,8 @@ pub struct PressureSummary {
     pub collisional: Tensor,
     /// Isotropic pressure `(P_xx + P_zz)/2`.
     pub p: MeanSe,
-    /// `Z = P A/(N T)`, `T = Σ ½ m v²/N`, where one temperature applies to the whole box
-    /// (no bath lines); `None` otherwise.
+    /// `Z = P A/(N T)`, `T = Σ ½ m v²/N`, where one temperature and one density apply to
+    /// the whole box (no bath lines, no walls); `None` otherwise.
     pub z: Option<MeanSe>,
     /// Block values behind the means (each one sampling interval or more long).
     pub blocks: usize,

@@ -622,7 +622,9 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         tc_elastic: sys.rule.elastic_overrides(),
         pair_collisions: pair,
         collision_frequency,
-        pressure: prof.press.summary(scene.lines.is_empty()),
+        pressure: prof
+            .press
+            .summary(scene.lines.is_empty() && scene.walls.iter().all(Option::is_none)),
         sim_time: eng.time(),
         wall_seconds: wall,
         collisions_per_second: t.collisions as f64 / wall,
