@@ -10,7 +10,6 @@ mod common;
 
 use common::same_event;
 use granular_edmd::core::engine::{Control, Engine, NoObserver, Physical, Stop};
-use granular_edmd::core::persist::{CheckpointError, Reader, Writer};
 use granular_edmd::core::reference::Reference;
 use granular_edmd::core::seams::{Ballistic, Boundary, BoundaryContact, Flight, Gravity};
 use granular_edmd::core::system::Particle;
@@ -83,6 +82,33 @@ fn compare_in<P: PairRule + Clone, F: Flight, W: Boundary>(
         t.boundary_input.value().to_bits(),
         reference.sys.tally.boundary_input.value().to_bits()
     );
+}
+
+/// Runs `s` for `half` production collisions with a checkpoint at the end, then resumes
+/// it to the scene's full length; the resumed run's output.
+fn stop_and_resume(s: &Scene, half: u64, tag: &str) -> granular_edmd::run::RunOutput {
+    use granular_edmd::run::{Checkpointing, run_scene_checkpointed};
+    let dir = std::env::temp_dir().join(format!("edmd-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ck = dir.join("ck.edmd");
+    let first = Checkpointing {
+        write: Some(ck.clone()),
+        every_seconds: 0.0,
+        ..Default::default()
+    };
+    let opts = RunOptions {
+        collisions: Some(half),
+        ..Default::default()
+    };
+    run_scene_checkpointed(s, opts, &mut Control::none(), &first).unwrap();
+    let again = Checkpointing {
+        resume: Some(granular_edmd::io::checkpoint::read_file(&ck).unwrap()),
+        ..Default::default()
+    };
+    let out =
+        run_scene_checkpointed(s, RunOptions::default(), &mut Control::none(), &again).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    out
 }
 
 const MIXTURE: &str = r#"
@@ -178,37 +204,12 @@ fn gravity_books_its_work_and_the_floor_carries_the_weight() {
         (d.mean - weight).abs() <= 4.5 * d.se,
         "floor − ceiling {d:?}, weight per length {weight}"
     );
-    let dir = std::env::temp_dir().join(format!("edmd-gravity-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let ck = dir.join("ck.edmd");
-    let c = granular_edmd::run::Checkpointing {
-        write: Some(ck.clone()),
-        every_seconds: 0.0,
-        scene_text: String::new(),
-        resume: None,
-    };
-    let half = RunOptions {
-        collisions: Some(200_000),
-        ..Default::default()
-    };
-    granular_edmd::run::run_scene_checkpointed(&s, half, &mut Control::none(), &c).unwrap();
-    let c2 = granular_edmd::run::Checkpointing {
-        resume: Some(granular_edmd::io::checkpoint::read_file(&ck).unwrap()),
-        ..Default::default()
-    };
-    let rest = granular_edmd::run::run_scene_checkpointed(
-        &s,
-        RunOptions::default(),
-        &mut Control::none(),
-        &c2,
-    )
-    .unwrap();
+    let rest = stop_and_resume(&s, 200_000, "gravity");
     assert_eq!(out.final_particles, rest.final_particles);
     assert_eq!(
         e.field_work.to_bits(),
         rest.summary.energy.field_work.to_bits()
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Walls on both axes (corners): elastic hard walls along x, thermal along z.
@@ -236,88 +237,12 @@ fn a_walled_run_closes_its_energy_budget_and_restarts_bit_identically() {
     assert!(e.relative_residual < 1e-12, "{e:?}");
     assert_eq!(out.summary.pressure.walls.len(), 2);
     // Stop half-way, checkpoint, resume: the same end state as the straight run.
-    let dir = std::env::temp_dir().join(format!("edmd-walls-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let ck = dir.join("ck.edmd");
-    let half = RunOptions {
-        collisions: Some(30_000),
-        ..Default::default()
-    };
-    let c = granular_edmd::run::Checkpointing {
-        write: Some(ck.clone()),
-        every_seconds: 0.0,
-        scene_text: String::new(),
-        resume: None,
-    };
-    granular_edmd::run::run_scene_checkpointed(&s, half, &mut Control::none(), &c).unwrap();
-    let resume = granular_edmd::io::checkpoint::read_file(&ck).unwrap();
-    let c2 = granular_edmd::run::Checkpointing {
-        write: None,
-        every_seconds: 0.0,
-        scene_text: String::new(),
-        resume: Some(resume),
-    };
-    let rest = granular_edmd::run::run_scene_checkpointed(
-        &s,
-        RunOptions::default(),
-        &mut Control::none(),
-        &c2,
-    )
-    .unwrap();
+    let rest = stop_and_resume(&s, 30_000, "walls");
     assert_eq!(out.final_particles, rest.final_particles);
     assert_eq!(
         out.summary.energy.wall_input.to_bits(),
         rest.summary.energy.wall_input.to_bits()
     );
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
-/// A thermal wall that draws the normal speed from a half-normal instead of the
-/// flux-weighted density: the classic mistake.
-#[derive(Clone, Debug)]
-struct HalfNormal {
-    inner: Walls,
-    ly: f64,
-    t: [f64; 2],
-    rng: rand_chacha::ChaCha8Rng,
-}
-
-impl Boundary for HalfNormal {
-    const CONTACTS: bool = true;
-    fn periodic(&self, axis: usize) -> bool {
-        self.inner.periodic(axis)
-    }
-    fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
-        self.inner.image_shift(axis, d, l)
-    }
-    fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
-        self.inner.wrap(axis, x, l)
-    }
-    fn contact_time<F: Flight>(&self, i: usize, q: &Particle, flight: &F) -> f64 {
-        self.inner.contact_time(i, q, flight)
-    }
-    fn contact(&mut self, _i: usize, mass: f64, q: &mut Particle) -> BoundaryContact {
-        use rand::Rng;
-        let mut u = || 1.0 - (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-        let g = |a: f64, b: f64| (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos();
-        let low = q.v[1] < 0.0;
-        let s = (self.t[usize::from(!low)] / mass).sqrt();
-        let (a, b, c, d) = (u(), u(), u(), u());
-        let before = q.v;
-        q.x[1] = if low { q.radius } else { self.ly - q.radius };
-        let vn = s * g(a, b).abs();
-        q.v = [s * g(c, d), if low { vn } else { -vn }];
-        let e = |v: [f64; 2]| 0.5 * mass * (v[0] * v[0] + v[1] * v[1]);
-        BoundaryContact {
-            energy: e(q.v) - e(before),
-            impulse: [mass * (q.v[0] - before[0]), mass * (q.v[1] - before[1])],
-            wall: if low { 2 } else { 3 },
-        }
-    }
-    fn save(&self, _w: &mut Writer) {}
-    fn load(&mut self, _r: &mut Reader) -> Result<(), CheckpointError> {
-        Ok(())
-    }
 }
 
 /// The Knudsen check of the validation suite (`edmd validate`, and shortened in the
@@ -325,14 +250,8 @@ impl Boundary for HalfNormal {
 /// thermal wall that draws the normal speed from a half-normal, at the quick length.
 #[test]
 fn the_knudsen_check_catches_the_half_normal_mistake() {
-    use rand::SeedableRng;
     let s = knudsen_scene(1.0, 4.0, KNUDSEN_SEED);
-    let bad = HalfNormal {
-        inner: scene_walls(&s),
-        ly: s.box_l[1],
-        t: [1.0, 4.0],
-        rng: rand_chacha::ChaCha8Rng::seed_from_u64(9),
-    };
+    let bad = Tampered::new(scene_walls(&s), Broken::HalfNormal, s.box_l[1], [1.0, 4.0]);
     let c = knudsen_check(1.0, 4.0, bad, Size::quick().knudsen_time, KNUDSEN_SEED);
     assert!(!c.pass, "the half-normal wall must fail: {c:?}");
     let good = knudsen_check(
@@ -347,28 +266,96 @@ fn the_knudsen_check_catches_the_half_normal_mistake() {
     assert!(c.measured < good.measured);
 }
 
-/// A wall that lets disks through: the state checker names the disk beyond the wall.
-#[derive(Clone, Debug)]
-struct Leaky(Walls);
+/// How a [`Tampered`] wall is broken.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Broken {
+    /// Never predicts a contact: disks pass through.
+    Leaky,
+    /// Predicts contacts but leaves the velocity as it was: zero-time contacts.
+    Sticky,
+    /// Thermal walls with a half-normal normal speed.
+    HalfNormal,
+}
 
-impl Boundary for Leaky {
-    const CONTACTS: bool = true;
-    fn periodic(&self, axis: usize) -> bool {
-        self.0.periodic(axis)
+/// Walls broken on purpose, around the crate's own.
+#[derive(Clone, Debug)]
+struct Tampered {
+    inner: Walls,
+    broken: Broken,
+    ly: f64,
+    t: [f64; 2],
+    rng: rand_chacha::ChaCha8Rng,
+}
+
+impl Tampered {
+    fn new(inner: Walls, broken: Broken, ly: f64, t: [f64; 2]) -> Self {
+        use rand::SeedableRng;
+        Tampered {
+            inner,
+            broken,
+            ly,
+            t,
+            rng: rand_chacha::ChaCha8Rng::seed_from_u64(9),
+        }
     }
-    fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
-        self.0.image_shift(axis, d, l)
-    }
-    fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
-        self.0.wrap(axis, x, l)
-    }
-    fn violation(&self, x: [f64; 2], radius: f64, tol: f64) -> Option<String> {
-        self.0.violation(x, radius, tol)
+
+    /// A thermal wall that draws the normal speed from a half-normal instead of the
+    /// flux-weighted density (the classic mistake), at `t[0]` (floor) and `t[1]`.
+    fn half_normal(&mut self, mass: f64, q: &mut Particle) -> BoundaryContact {
+        use rand::Rng;
+        let ly = self.ly;
+        let t = self.t;
+        let rng = &mut self.rng;
+        let mut u = || 1.0 - (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+        let g = |a: f64, b: f64| (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos();
+        let low = q.v[1] < 0.0;
+        let s = (t[usize::from(!low)] / mass).sqrt();
+        let (a, b, c, d) = (u(), u(), u(), u());
+        let before = q.v;
+        q.x[1] = if low { q.radius } else { ly - q.radius };
+        let vn = s * g(a, b).abs();
+        q.v = [s * g(c, d), if low { vn } else { -vn }];
+        let e = |v: [f64; 2]| 0.5 * mass * (v[0] * v[0] + v[1] * v[1]);
+        BoundaryContact {
+            energy: e(q.v) - e(before),
+            impulse: [mass * (q.v[0] - before[0]), mass * (q.v[1] - before[1])],
+            wall: if low { 2 } else { 3 },
+        }
     }
 }
 
-#[test]
-fn the_checker_catches_a_missed_wall_contact_and_the_watchdog_a_sticking_disk() {
+impl Boundary for Tampered {
+    const CONTACTS: bool = true;
+    fn periodic(&self, axis: usize) -> bool {
+        self.inner.periodic(axis)
+    }
+    fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
+        self.inner.image_shift(axis, d, l)
+    }
+    fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
+        self.inner.wrap(axis, x, l)
+    }
+    fn contact_time<F: Flight>(&self, i: usize, q: &Particle, flight: &F) -> f64 {
+        if self.broken == Broken::Leaky {
+            f64::INFINITY
+        } else {
+            self.inner.contact_time(i, q, flight)
+        }
+    }
+    fn contact(&mut self, _i: usize, mass: f64, q: &mut Particle) -> BoundaryContact {
+        match self.broken {
+            Broken::HalfNormal => self.half_normal(mass, q),
+            _ => BoundaryContact::default(),
+        }
+    }
+    fn violation(&self, x: [f64; 2], radius: f64, tol: f64) -> Option<String> {
+        self.inner.violation(x, radius, tol)
+    }
+}
+
+/// Runs the mixture between tampered hard walls with `checker` until it fails; the
+/// error message.
+fn tampered_run(broken: Broken, checker: Checker) -> String {
     let s = scene(&format!(
         "{MIXTURE}[walls.z]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n"
     ));
@@ -376,65 +363,32 @@ fn the_checker_catches_a_missed_wall_contact_and_the_watchdog_a_sticking_disk() 
         rule: Elastic,
         baths: NoBaths,
         flight: Ballistic,
-        boundary: Leaky(walls_of(&s)),
+        boundary: Tampered::new(walls_of(&s), broken, s.box_l[1], [1.0, 1.0]),
     };
-    let mut e = Engine::new(build_system_with(&s, fx).unwrap(), Checker::Local);
-    let err = e
-        .run(
-            Stop {
-                collisions: 100_000,
-                time: None,
-            },
-            &mut NoObserver,
-            &mut Control::none(),
-        )
-        .expect_err("a disk must cross the leaky wall and be caught");
-    assert!(err.to_string().contains("beyond a wall"), "{err}");
+    let mut e = Engine::new(build_system_with(&s, fx).unwrap(), checker);
+    // The pressure observer beside it sees every wall event, as in a run.
+    let mut p = Pressure::new(s.box_l, 4, vec![1.0, 8.0], vec![60, 8], 0.0, 1.0);
+    e.run(
+        Stop {
+            collisions: 100_000,
+            time: None,
+        },
+        &mut Both(&mut NoObserver, &mut p),
+        &mut Control::none(),
+    )
+    .expect_err("a tampered wall must end the run")
+    .to_string()
+}
+
+#[test]
+fn the_checker_catches_a_missed_wall_contact_and_the_watchdog_a_sticking_disk() {
+    let err = tampered_run(Broken::Leaky, Checker::Local);
+    assert!(err.contains("beyond a wall"), "{err}");
     // A wall rule that leaves the disk moving into the wall: zero-time contacts, ended
-    // by the watchdog with the disk's name, not a hang.
-    #[derive(Clone, Debug)]
-    struct Sticky(Walls);
-    impl Boundary for Sticky {
-        const CONTACTS: bool = true;
-        fn periodic(&self, axis: usize) -> bool {
-            self.0.periodic(axis)
-        }
-        fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
-            self.0.image_shift(axis, d, l)
-        }
-        fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
-            self.0.wrap(axis, x, l)
-        }
-        fn contact_time<F: Flight>(&self, i: usize, q: &Particle, flight: &F) -> f64 {
-            self.0.contact_time(i, q, flight)
-        }
-        fn contact(&mut self, _i: usize, _m: f64, _q: &mut Particle) -> BoundaryContact {
-            BoundaryContact::default()
-        }
-    }
-    let fx = Effects {
-        rule: Elastic,
-        baths: NoBaths,
-        flight: Ballistic,
-        boundary: Sticky(walls_of(&s)),
-    };
-    let mut e = Engine::new(build_system_with(&s, fx).unwrap(), Checker::Off);
-    let err = e
-        .run(
-            Stop {
-                collisions: 100_000,
-                time: None,
-            },
-            &mut Both(
-                &mut NoObserver,
-                &mut Pressure::new(s.box_l, 4, vec![1.0, 8.0], vec![60, 8], 0.0, 1.0),
-            ),
-            &mut Control::none(),
-        )
-        .expect_err("the sticking disk must end the run");
+    // by the watchdog (checker off) with the disk's name, not a hang.
+    let err = tampered_run(Broken::Sticky, Checker::Off);
     assert!(
-        err.to_string()
-            .contains("times in a row without time advancing"),
+        err.contains("times in a row without time advancing"),
         "{err}"
     );
 }

@@ -14,6 +14,19 @@ const G: &str = "walls";
 /// Seed of the suite's Knudsen-gas runs.
 pub const KNUDSEN_SEED: u64 = 5;
 
+/// A validation run of `s` with `collisions` production collisions.
+fn run_for(s: &Scene, collisions: u64) -> crate::run::RunOutput {
+    run_scene(
+        s,
+        RunOptions {
+            collisions: Some(collisions),
+            ..Default::default()
+        },
+        &mut Control::none(),
+    )
+    .expect("validation runs do not fail")
+}
+
 /// Elastic gas between hard walls: 1296 disks at ν = 0.2 (the equilibrium scene with
 /// walls along z), `collisions` collisions after 2·10⁵. Three checks: the two walls feel
 /// the same pressure; `P_zz(z)` by the method of planes equals it at every plane more
@@ -29,15 +42,7 @@ pub fn hard_wall_checks(collisions: u64) -> Vec<Check> {
         "[walls.z]\nlow = { kind = \"hard\" }\nhigh = { kind = \"hard\" }\n[run]\nwarmup_collisions = 200000\n[profiles]\nslices = 40\n",
     );
     let s = Scene::from_toml(&text, "hard-walls").expect("valid");
-    let out = run_scene(
-        &s,
-        RunOptions {
-            collisions: Some(collisions),
-            ..Default::default()
-        },
-        &mut Control::none(),
-    )
-    .expect("validation runs do not fail");
+    let out = run_for(&s, collisions);
     let p = &out.summary.pressure;
     let (lo, hi) = (p.walls[0].pressure, p.walls[1].pressure);
     let note = format!(
@@ -254,15 +259,7 @@ pub fn thermal_equipartition_checks(collisions: u64) -> Vec<Check> {
         high: wall,
     });
     let s = s.check().expect("valid");
-    let out = run_scene(
-        &s,
-        RunOptions {
-            collisions: Some(collisions),
-            ..Default::default()
-        },
-        &mut Control::none(),
-    )
-    .expect("validation runs do not fail");
+    let out = run_for(&s, collisions);
     out.summary
         .temperature_by_species
         .iter()
@@ -404,15 +401,7 @@ pub fn gravity_checks(time: f64, collisions: u64) -> Vec<Check> {
          [run]\nwarmup_collisions = 50000\n[profiles]\nslices = 10\n"
     );
     let s = Scene::from_toml(&text, "weight").expect("valid");
-    let run = run_scene(
-        &s,
-        RunOptions {
-            collisions: Some(collisions),
-            ..Default::default()
-        },
-        &mut Control::none(),
-    )
-    .expect("validation runs do not fail");
+    let run = run_for(&s, collisions);
     let w = &run.summary.pressure.walls;
     out.push(check(
         G,
