@@ -419,3 +419,19 @@ fn barometric_fractions_are_normalised() {
     let f = barometric_fraction(10.0, 20.0, 1.0, 100.0, 1.0, 1e-12, 1.0);
     assert!((f - 10.0 / 98.0).abs() < 1e-9, "{f}");
 }
+
+/// The barometric check fails for gravity applied twice (the flight's acceleration
+/// doubled against the theory's), at the quick length; the right flight passes it.
+#[test]
+fn the_barometric_check_catches_gravity_applied_twice() {
+    use granular_edmd::studies::validate::barometric_checks;
+    let t = Size::quick().knudsen_time;
+    let good = barometric_checks(Gravity { g: [0.0, -0.05] }, t);
+    assert!(good[0].pass, "{:?}", good[0]);
+    let bad = barometric_checks(Gravity { g: [0.0, -0.1] }, t);
+    assert!(
+        !bad[0].pass,
+        "gravity applied twice must fail: {:?}",
+        bad[0]
+    );
+}

@@ -75,3 +75,95 @@ pub(super) fn long_run_checks(size: Size) -> Vec<Check> {
         },
     ]
 }
+
+/// Total energy `Σ (m v²/2 − m g·x)` of a system, every particle taken at time `now`.
+fn total_energy<P: PairRule, B: Baths, W: crate::core::seams::Boundary>(
+    e: &Engine<P, B, crate::core::seams::Gravity, W>,
+) -> f64 {
+    use crate::core::seams::Flight;
+    let mut s = crate::core::sum::NeumaierSum::default();
+    for i in 0..e.sys.n() {
+        let m = e.sys.mass[e.sys.p[i].species as usize];
+        let v = e.sys.velocity_at(i, e.now);
+        s.add(0.5 * m * (v[0] * v[0] + v[1] * v[1]));
+        s.add(e.sys.flight.potential(m, e.sys.position_at(i, e.now)));
+    }
+    s.value()
+}
+
+/// A long elastic run under gravity between hard walls (the hydrostatic scene's gas:
+/// 1296 disks, g = 0.02, 160 × 254.5): kinetic plus potential energy, recomputed from
+/// the positions and velocities at one time, stays at round-off, and the booked work of
+/// gravity matches the kinetic energy's change; time rebasing all along.
+///
+/// Bound: as for the elastic run, plus the work booked at each move (a few ulps of
+/// `m g·d` per move, random sign); we allow 1e-10 of the total energy, which one ulp per
+/// collision of systematic error would exceed.
+pub(super) fn gravity_long_run_checks(collisions: u64) -> Vec<Check> {
+    let g = "long-run";
+    let s = Scene::from_toml(
+        include_str!("../../../scenes/gravity-floor.toml"),
+        "gravity-floor",
+    )
+    .expect("the shipped scene is valid");
+    let fx = crate::run::Effects {
+        rule: Elastic,
+        baths: NoBaths,
+        flight: crate::core::seams::Gravity {
+            g: s.gravity.expect("the scene has gravity"),
+        },
+        boundary: crate::effects::Walls::new(s.walls, s.box_l, crate::effects::walls_rng(s.seed)),
+    };
+    let mut e = Engine::new(
+        crate::run::build_system_with(&s, fx).expect("placement"),
+        Checker::Off,
+    );
+    let e0 = total_energy(&e);
+    let k0 = e.sys.kinetic_energy();
+    let start = std::time::Instant::now();
+    let why = e
+        .run(
+            Stop {
+                collisions,
+                time: None,
+            },
+            &mut NoObserver,
+            &mut Control::none(),
+        )
+        .expect("validation runs do not fail");
+    assert_eq!(why, crate::core::engine::StopReason::Collisions);
+    let secs = start.elapsed().as_secs_f64();
+    let e1 = total_energy(&e);
+    let de = (e1 - e0).abs() / e0.abs().max(e1.abs());
+    let work = e.sys.tally.field_work.value();
+    let dk = ((e.sys.kinetic_energy() - k0) - work).abs() / e0.abs().max(e1.abs());
+    let note = format!(
+        "scenes/gravity-floor.toml: N = 1296, g = 0.02, hard walls, {} collisions, {} rebasings, {} wall contacts, work of gravity {work:.4}, {secs:.0} s; errors {de:.1e} (total energy), {dk:.1e} (work)",
+        e.sys.tally.collisions, e.counts.rebases, e.sys.tally.boundary_contacts
+    );
+    let exact = |name: &str, m: f64| {
+        Check {
+        diagnosis: String::new(),
+        group: g.into(),
+        name: name.into(),
+        measured: m,
+        se: 0.0,
+        theory: 0.0,
+        source: "energy conservation under gravity (PHYSICS.md §6.3); round-off bound in the module docs".into(),
+        tolerance: 1e-10,
+        z: 0.0,
+        pass: m <= 1e-10,
+        note: note.clone(),
+    }
+    };
+    vec![
+        exact(
+            "under gravity: relative error of kinetic + potential energy",
+            de,
+        ),
+        exact(
+            "under gravity: kinetic energy change minus the booked work, relative",
+            dk,
+        ),
+    ]
+}

@@ -31,8 +31,8 @@ use equilibrium::equilibrium_checks;
 pub use equilibrium::{KS_CRIT_1E4, ks_exp};
 use long_runs::long_run_checks;
 pub use walls::{
-    KNUDSEN_SEED, barometric_fraction, gravity_checks, hard_wall_checks, ideal_energy,
-    knudsen_check, knudsen_scene, scene_walls, thermal_equipartition_checks,
+    KNUDSEN_SEED, barometric_checks, barometric_fraction, gravity_checks, hard_wall_checks,
+    ideal_energy, knudsen_check, knudsen_scene, scene_walls, thermal_equipartition_checks,
 };
 
 /// Number of standard errors a statistical check may be off (see the module docs).
@@ -207,6 +207,7 @@ pub fn run_all(size: Size) -> (Vec<Check>, Raw) {
     all.extend(cooling_checks(size, &mut raw));
     all.extend(bath_checks(size));
     all.extend(long_run_checks(size));
+    all.extend(long_runs::gravity_long_run_checks(size.long_collisions / 3));
     all.extend(walls::wall_checks(size));
     (all, raw)
 }

@@ -322,6 +322,15 @@ pub fn barometric_fraction(z0: f64, z1: f64, a: f64, l: f64, m: f64, g: f64, t: 
 /// elastic collisions between hard walls, the floor carrying the weight:
 /// floor − ceiling pressure = N m g / l_x (mechanical route, in any state).
 pub fn gravity_checks(time: f64, collisions: u64) -> Vec<Check> {
+    let g = 0.05;
+    let mut out = barometric_checks(crate::core::seams::Gravity { g: [0.0, -g] }, time);
+    out.push(weight_check(g, collisions));
+    out
+}
+
+/// The barometric checks of [`gravity_checks`] with the given flight (the scene's
+/// gravity, or a deliberately wrong one): theory at g = 0.05.
+pub fn barometric_checks<F: crate::core::seams::Flight>(flight: F, time: f64) -> Vec<Check> {
     let (g, tw, ly) = (0.05, 1.0, 100.0);
     let text = format!(
         "version = 1\nseed = 12\n[box]\nlx = 100.0\nly = {ly}\n[[species]]\nname = \"disk\"\nradius = 1.0\ncount = 500\n\
@@ -331,7 +340,7 @@ pub fn gravity_checks(time: f64, collisions: u64) -> Vec<Check> {
     let fx = Effects {
         rule: Ghost,
         baths: NoBaths,
-        flight: crate::core::seams::Gravity { g: [0.0, -g] },
+        flight,
         boundary: scene_walls(&s),
     };
     let mut e = Engine::new(build_system_with(&s, fx).expect("placement"), Checker::Off);
@@ -366,7 +375,7 @@ pub fn gravity_checks(time: f64, collisions: u64) -> Vec<Check> {
         "500 disks, collisions off, 100 × {ly}, thermal floor T = {tw}, hard ceiling, g = {g} (gravity length {}), {time} τ after {warm} τ, 20 slices",
         tw / g
     );
-    let mut out = vec![
+    vec![
         Check {
             diagnosis: String::new(),
             group: G.into(),
@@ -393,8 +402,12 @@ pub fn gravity_checks(time: f64, collisions: u64) -> Vec<Check> {
             pass: worst_t <= thr && nt >= 8,
             note: format!("{note}; {nt} slices with ≥ 5 disks on average"),
         },
-    ];
-    // The weight on the floor, with collisions.
+    ]
+}
+
+/// The weight on the floor: with elastic collisions between hard walls under `g`, the
+/// floor's minus the ceiling's pressure is `N m g / l_x`.
+fn weight_check(g: f64, collisions: u64) -> Check {
     let text = format!(
         "version = 1\nseed = 13\n[box]\nlx = 60.0\nly = 60.0\n[[species]]\nname = \"disk\"\nradius = 1.0\ncount = 200\n\
          [walls.z]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n[gravity]\ng = [0.0, -{g}]\n\
@@ -403,7 +416,7 @@ pub fn gravity_checks(time: f64, collisions: u64) -> Vec<Check> {
     let s = Scene::from_toml(&text, "weight").expect("valid");
     let run = run_for(&s, collisions);
     let w = &run.summary.pressure.walls;
-    out.push(check(
+    check(
         G,
         "floor minus ceiling pressure over the weight N m g / l_x (elastic gas under gravity)",
         MeanSe {
@@ -417,6 +430,5 @@ pub fn gravity_checks(time: f64, collisions: u64) -> Vec<Check> {
             "200 elastic disks, 60 × 60, hard walls, g = {g}, {collisions} collisions; energy budget residual {:.1e}",
             run.summary.energy.relative_residual
         ),
-    ));
-    out
+    )
 }
