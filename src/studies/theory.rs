@@ -270,3 +270,58 @@ mod tests {
         }
     }
 }
+
+/// Hydrostatic density profile of elastic hard disks of radius `a` and mass `m` at
+/// temperature `t` under gravity `g` (downwards) between walls at 0 and `l`, in the
+/// local-density approximation (PHYSICS.md §6.3): `dP/dz = −m g n` with
+/// `P = n T Z(π a² n)` (Henderson), so `dn/dz = −(m g/T) n / (Z + ν Z')`, integrated by
+/// RK4 from the floor contact `z = a` up to `l − a` with the contact density chosen so
+/// that `∫ n dz = per_length` (disks per unit floor length). Returns `n` at the points
+/// `a + k h`, `k = 0 … K`, and `h`.
+pub fn hydrostatic_profile(
+    per_length: f64,
+    a: f64,
+    m: f64,
+    g: f64,
+    t: f64,
+    l: f64,
+) -> (Vec<f64>, f64) {
+    let steps = 4000;
+    let h = (l - 2.0 * a) / steps as f64;
+    let k = m * g / t;
+    let dudn = |n: f64| {
+        let nu = PI * a * a * n;
+        let e = 1e-7 * nu.max(1e-7);
+        let z = henderson_z(nu);
+        z + nu * (henderson_z(nu + e) - henderson_z(nu - e)) / (2.0 * e)
+    };
+    let f = |n: f64| -k * n / dudn(n);
+    let integrate = |n0: f64| {
+        let mut n = vec![n0];
+        let mut y = n0;
+        for _ in 0..steps {
+            let k1 = f(y);
+            let k2 = f(y + 0.5 * h * k1);
+            let k3 = f(y + 0.5 * h * k2);
+            let k4 = f(y + h * k3);
+            y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            n.push(y);
+        }
+        n
+    };
+    let total = |n: &[f64]| {
+        // Trapezoid over the points.
+        h * (n.iter().sum::<f64>() - 0.5 * (n[0] + n[n.len() - 1]))
+    };
+    // Bisection on the contact density, below close packing.
+    let (mut lo, mut hi) = (0.0, 0.9 / (PI * a * a));
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if total(&integrate(mid)) < per_length {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (integrate(0.5 * (lo + hi)), h)
+}

@@ -32,7 +32,8 @@ pub use equilibrium::{KS_CRIT_1E4, ks_exp};
 use long_runs::long_run_checks;
 pub use walls::{
     KNUDSEN_SEED, barometric_checks, barometric_fraction, gravity_checks, hard_wall_checks,
-    ideal_energy, knudsen_check, knudsen_scene, scene_walls, thermal_equipartition_checks,
+    hydrostatic_check, hydrostatic_check_seeded, ideal_energy, knudsen_check, knudsen_scene,
+    scene_walls, thermal_equipartition_checks,
 };
 
 /// Number of standard errors a statistical check may be off (see the module docs).

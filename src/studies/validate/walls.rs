@@ -296,6 +296,7 @@ pub(super) fn wall_checks(size: Size) -> Vec<Check> {
     }
     out.extend(thermal_equipartition_checks(size.wall_collisions / 2));
     out.extend(gravity_checks(size.knudsen_time, size.wall_collisions / 4));
+    out.push(hydrostatic_check(size.wall_collisions));
     out
 }
 
@@ -431,4 +432,88 @@ fn weight_check(g: f64, collisions: u64) -> Check {
             run.summary.energy.relative_residual
         ),
     )
+}
+
+/// Hydrostatic balance of the elastic gas of `scenes/gravity-floor.toml` (1296 disks,
+/// g = 0.02, hard walls, seed 1, its warm-up) against the local-density integration
+/// with Henderson's equation of state at the run's temperature
+/// ([`theory::hydrostatic_profile`]): every slice whose centre is at least 5σ above the
+/// floor and that holds at least 5 disks on average, Bonferroni at 1e-4 over them, with
+/// a theory accuracy of 0.5 % of n (the local-density approximation's gradient
+/// corrections, of order (σ/ℓ_g)² ≈ 5e-4 at the gravity length ℓ_g = T/(m g) ≈ 90,
+/// times an unknown coefficient; Henderson's own 1e-4).
+pub fn hydrostatic_check(collisions: u64) -> Check {
+    hydrostatic_check_seeded(collisions, None)
+}
+
+/// [`hydrostatic_check`] with another seed (to re-test the check on fresh seeds).
+pub fn hydrostatic_check_seeded(collisions: u64, seed: Option<u64>) -> Check {
+    let mut s = Scene::from_toml(
+        include_str!("../../../scenes/gravity-floor.toml"),
+        "gravity-floor",
+    )
+    .expect("the shipped scene is valid");
+    if let Some(seed) = seed {
+        s.seed = seed;
+    }
+    let out = run_for(&s, collisions);
+    let t = out.summary.temperature_by_species["disk"].mean;
+    let g = -s.gravity.expect("gravity")[1];
+    let (lx, ly) = (s.box_l[0], s.box_l[1]);
+    let n_tot = s.n() as f64;
+    let (prof, h) = theory::hydrostatic_profile(n_tot / lx, 1.0, 1.0, g, t, ly);
+    let dz = ly / s.slices as f64;
+    // Slice average of the theory over [z0, z1] ∩ [a, l − a].
+    let avg = |z0: f64, z1: f64| {
+        let (lo, hi) = (z0.max(1.0), z1.min(ly - 1.0));
+        let (i0, i1) = (
+            ((lo - 1.0) / h) as usize,
+            (((hi - 1.0) / h) as usize).min(prof.len() - 1),
+        );
+        let seg = &prof[i0..=i1];
+        seg.iter().sum::<f64>() / seg.len() as f64 * (hi - lo) / (z1 - z0)
+    };
+    let mut cmp = vec![];
+    for (k, r) in out.profiles.iter().enumerate() {
+        let zc = (k as f64 + 0.5) * dz;
+        if zc >= 11.0 && r.mean_count >= 5.0 {
+            let per = n_tot / (lx * dz);
+            let n = r.density * per;
+            let se = r.density_se * per;
+            let nt = avg(k as f64 * dz, (k + 1) as f64 * dz);
+            cmp.push((zc, n, se, nt));
+        }
+    }
+    let thr = crate::studies::golden::bonferroni_t(1e-4, cmp.len().max(1), 15.0);
+    let delta = 0.005;
+    let worst = cmp
+        .iter()
+        .map(|&(_, n, se, nt)| (n - nt).abs() / ((thr * se).powi(2) + (delta * nt).powi(2)).sqrt())
+        .fold(0.0, f64::max);
+    let (zw, nw, sew, ntw) = cmp
+        .iter()
+        .copied()
+        .max_by(|a, b| {
+            ((a.1 - a.3) / a.2)
+                .abs()
+                .total_cmp(&((b.1 - b.3) / b.2).abs())
+        })
+        .unwrap_or((0.0, 0.0, 0.0, 0.0));
+    Check {
+        diagnosis: String::new(),
+        group: G.into(),
+        name: "hydrostatic profile against Henderson's local-density integration: largest |n − n_th|/tolerance of a slice".into(),
+        measured: worst,
+        se: 0.0,
+        theory: 0.0,
+        source: "dP/dz = −m g n, P = n T Z(ν) (PHYSICS.md §6.3)".into(),
+        tolerance: 1.0,
+        z: 0.0,
+        pass: worst <= 1.0 && cmp.len() >= 20,
+        note: format!(
+            "scenes/gravity-floor.toml, {collisions} collisions, T = {t:.5}; {} slices from z = 11 up with ≥ 5 disks; per slice √((t·SE)² + (0.005 n)²), t Bonferroni at 1e-4; largest |z| {:.2} at z = {zw:.1} (n = {nw:.5} ± {sew:.1e}, theory {ntw:.5})",
+            cmp.len(),
+            ((nw - ntw) / sew).abs()
+        ),
+    }
 }
