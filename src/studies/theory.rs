@@ -234,43 +234,6 @@ pub fn paper_mixture(t: f64) -> [Sp; 2] {
     ]
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::observe::flow::testdata::sample;
-    use crate::observe::flow::{FlowFit, Snapshot};
-    use rand::SeedableRng;
-    use rand_chacha::ChaCha8Rng;
-
-    /// With the uniform mode alone, the independence matrix is the zero-momentum
-    /// correction of this module, exactly.
-    #[test]
-    fn uniform_mode_is_the_zero_momentum_correction() {
-        let mut rng = ChaCha8Rng::seed_from_u64(6);
-        let Snapshot {
-            x,
-            v,
-            m,
-            species: s,
-        } = sample(&mut rng, 40.0);
-        let fit = FlowFit::new(&x, &m, [40.0, 40.0], 0).unwrap();
-        let (_, a) = fit.peculiar(&v, &m, &s, 2);
-        let sp = |n: f64, mass: f64, t: f64| Sp {
-            a: 1.0,
-            m: mass,
-            n,
-            t,
-        };
-        for (ts, tl) in [(1.0, 0.0), (0.0, 1.0)] {
-            let zm = zero_momentum_temperatures(&[sp(74.0, 1.0, ts), sp(8.0, 8.0, tl)]);
-            for sidx in 0..2 {
-                let pred = a[sidx][0] * ts + a[sidx][1] * tl;
-                assert!((pred - zm[sidx]).abs() < 1e-12, "{pred} vs {}", zm[sidx]);
-            }
-        }
-    }
-}
-
 /// Hydrostatic density profile of elastic hard disks of radius `a` and mass `m` at
 /// temperature `t` under gravity `g` (downwards) between walls at 0 and `l`, in the
 /// local-density approximation (PHYSICS.md §6.3): `dP/dz = −m g n` with
@@ -324,4 +287,41 @@ pub fn hydrostatic_profile(
         }
     }
     (integrate(0.5 * (lo + hi)), h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observe::flow::testdata::sample;
+    use crate::observe::flow::{FlowFit, Snapshot};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// With the uniform mode alone, the independence matrix is the zero-momentum
+    /// correction of this module, exactly.
+    #[test]
+    fn uniform_mode_is_the_zero_momentum_correction() {
+        let mut rng = ChaCha8Rng::seed_from_u64(6);
+        let Snapshot {
+            x,
+            v,
+            m,
+            species: s,
+        } = sample(&mut rng, 40.0);
+        let fit = FlowFit::new(&x, &m, [40.0, 40.0], 0).unwrap();
+        let (_, a) = fit.peculiar(&v, &m, &s, 2);
+        let sp = |n: f64, mass: f64, t: f64| Sp {
+            a: 1.0,
+            m: mass,
+            n,
+            t,
+        };
+        for (ts, tl) in [(1.0, 0.0), (0.0, 1.0)] {
+            let zm = zero_momentum_temperatures(&[sp(74.0, 1.0, ts), sp(8.0, 8.0, tl)]);
+            for sidx in 0..2 {
+                let pred = a[sidx][0] * ts + a[sidx][1] * tl;
+                assert!((pred - zm[sidx]).abs() < 1e-12, "{pred} vs {}", zm[sidx]);
+            }
+        }
+    }
 }
