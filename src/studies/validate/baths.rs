@@ -150,25 +150,20 @@ pub fn pzz_check(size: Size) -> Check {
         / planes.iter().map(|m| m.mean).fold(f64::MAX, f64::min)
         - 1.0;
     let thr = crate::studies::golden::bonferroni_t(1e-4, np, (nb.max(3) - 1) as f64);
-    Check {
-        diagnosis: String::new(),
-        group: "baths".into(),
-        name: "P_zz(z) flat (method of planes): largest |z| of a plane against the mean".into(),
-        measured: worst,
-        se: 0.0,
-        theory: 0.0,
-        source: "momentum balance with mirror symmetry about each line, PHYSICS.md §4.2".into(),
-        tolerance: thr,
-        z: 0.0,
-        pass: worst <= thr,
-        note: format!(
+    bound(
+        "baths",
+        "P_zz(z) flat (method of planes): largest |z| of a plane against the mean",
+        worst,
+        thr,
+        "momentum balance with mirror symmetry about each line, PHYSICS.md §4.2",
+        format!(
             "paper mixture, r = 0.9, T2/T1 = 3, {np} of 40 planes, {nb} blocks, {coll} collisions; mean P_zz = {mean:.5}, (max − min)/min = {:.2} %; \
              left out (bath layers, body force): {} at {}; threshold: Bonferroni at 1e-4 over {np} planes, Student t",
             100.0 * spread,
             excluded.join(", "),
             dev_in.join(", ")
         ),
-    }
+    )
 }
 
 pub(super) fn bath_checks(size: Size) -> Vec<Check> {

@@ -35,19 +35,7 @@ pub(super) fn long_run_checks(size: Size) -> Vec<Check> {
         e.counts.rebases,
         e.time()
     );
-    let exact = |name: &str, m: f64, tol: f64, src: &str| Check {
-        diagnosis: String::new(),
-        group: g.into(),
-        name: name.into(),
-        measured: m,
-        se: 0.0,
-        theory: 0.0,
-        source: src.into(),
-        tolerance: tol,
-        z: 0.0,
-        pass: m <= tol,
-        note: note.clone(),
-    };
+    let exact = |name: &str, m: f64, tol: f64, src: &str| bound(g, name, m, tol, src, note.clone());
     let state_ok = overlaps.is_none();
     vec![
         exact(
@@ -121,17 +109,7 @@ pub(super) fn gravity_long_run_checks(collisions: u64) -> Vec<Check> {
     let e0 = total_energy(&e);
     let k0 = e.sys.kinetic_energy();
     let start = std::time::Instant::now();
-    let why = e
-        .run(
-            Stop {
-                collisions,
-                time: None,
-            },
-            &mut NoObserver,
-            &mut Control::none(),
-        )
-        .expect("validation runs do not fail");
-    assert_eq!(why, crate::core::engine::StopReason::Collisions);
+    run_to(&mut e, collisions);
     let secs = start.elapsed().as_secs_f64();
     let e1 = total_energy(&e);
     let de = (e1 - e0).abs() / e0.abs().max(e1.abs());
@@ -142,19 +120,14 @@ pub(super) fn gravity_long_run_checks(collisions: u64) -> Vec<Check> {
         e.sys.tally.collisions, e.counts.rebases, e.sys.tally.boundary_contacts
     );
     let exact = |name: &str, m: f64| {
-        Check {
-        diagnosis: String::new(),
-        group: g.into(),
-        name: name.into(),
-        measured: m,
-        se: 0.0,
-        theory: 0.0,
-        source: "energy conservation under gravity (PHYSICS.md §6.3); round-off bound in the module docs".into(),
-        tolerance: 1e-10,
-        z: 0.0,
-        pass: m <= 1e-10,
-        note: note.clone(),
-    }
+        bound(
+            g,
+            name,
+            m,
+            1e-10,
+            "energy conservation under gravity (PHYSICS.md §6.3); round-off bound in the module docs",
+            note.clone(),
+        )
     };
     vec![
         exact(

@@ -96,6 +96,32 @@ fn check(
     }
 }
 
+/// A check that passes when `measured ≤ tolerance`: a largest |z| against a
+/// Bonferroni threshold, or a round-off error against its bound (no SE, no theory
+/// value).
+fn bound(
+    group: &str,
+    name: &str,
+    measured: f64,
+    tolerance: f64,
+    source: &str,
+    note: String,
+) -> Check {
+    Check {
+        group: group.into(),
+        name: name.into(),
+        measured,
+        se: 0.0,
+        theory: 0.0,
+        source: source.into(),
+        tolerance,
+        z: 0.0,
+        pass: measured <= tolerance,
+        note,
+        diagnosis: String::new(),
+    }
+}
+
 /// Raw data kept for plots.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Raw {
@@ -183,7 +209,10 @@ fn engine_for<P: PairRule, B: Baths>(text: &str, rule: P, baths: B) -> Engine<P,
     )
 }
 
-fn run_to<P: PairRule, B: Baths>(e: &mut Engine<P, B>, collisions: u64) {
+fn run_to<P: PairRule, B: Baths, F: crate::core::seams::Flight, W: crate::core::seams::Boundary>(
+    e: &mut Engine<P, B, F, W>,
+    collisions: u64,
+) {
     let why = e
         .run(
             Stop {

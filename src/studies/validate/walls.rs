@@ -80,24 +80,19 @@ pub fn hard_wall_checks(collisions: u64) -> Vec<Check> {
         .iter()
         .map(|r| ((r.p_zz - w.mean) / r.p_zz_se.hypot(w.se)).abs())
         .fold(0.0, f64::max);
-    out_checks.push(Check {
-        diagnosis: String::new(),
-        group: G.into(),
-        name: "P_zz(z) (method of planes) against the wall pressure: largest |z| of a plane".into(),
-        measured: worst,
-        se: 0.0,
-        theory: 0.0,
-        source: "mechanical route, PHYSICS.md §6.1".into(),
-        tolerance: thr,
-        z: 0.0,
-        pass: worst <= thr,
-        note: format!(
+    out_checks.push(bound(
+        G,
+        "P_zz(z) (method of planes) against the wall pressure: largest |z| of a plane",
+        worst,
+        thr,
+        "mechanical route, PHYSICS.md §6.1",
+        format!(
             "{note}; {} planes more than 3σ from the walls; wall pressure {:.6} ± {:.1e}; threshold Bonferroni at 1e-4, Student t",
             inner.len(),
             w.mean,
             w.se
         ),
-    });
+    ));
     let mid: Vec<_> = out
         .profiles
         .iter()
@@ -172,14 +167,20 @@ impl crate::core::engine::Observer for FlightEnergy {
     }
 }
 
-/// Time-average kinetic energy per disk (2D: the temperature) of disks without
-/// collisions between the walls `walls`, from the flights that start within `time`
-/// after `warm` (see `FlightEnergy`), with its SE over 16 groups of disks.
-pub fn ideal_energy<W: Boundary>(s: &Scene, walls: W, warm: f64, time: f64) -> MeanSe {
+/// Runs the disks of `s` without collisions under `flight` between `walls` for `warm`,
+/// then for `time` more with the observer `make(now)` builds; returns the observer.
+fn ideal_run<F: crate::core::seams::Flight, W: Boundary, O: crate::core::engine::Observer>(
+    s: &Scene,
+    flight: F,
+    walls: W,
+    warm: f64,
+    time: f64,
+    make: impl FnOnce(f64) -> O,
+) -> O {
     let fx = Effects {
         rule: Ghost,
         baths: NoBaths,
-        flight: Ballistic,
+        flight,
         boundary: walls,
     };
     let mut e = Engine::new(build_system_with(s, fx).expect("placement"), Checker::Off);
@@ -189,14 +190,22 @@ pub fn ideal_energy<W: Boundary>(s: &Scene, walls: W, warm: f64, time: f64) -> M
     };
     e.run(stop(warm), &mut NoObserver, &mut Control::none())
         .expect("ideal gas runs do not fail");
-    let mut obs = FlightEnergy {
-        start: e.now,
+    let mut obs = make(e.now);
+    e.run(stop(warm + time), &mut obs, &mut Control::none())
+        .expect("ideal gas runs do not fail");
+    obs
+}
+
+/// Time-average kinetic energy per disk (2D: the temperature) of disks without
+/// collisions between the walls `walls`, from the flights that start within `time`
+/// after `warm` (see `FlightEnergy`), with its SE over 16 groups of disks.
+pub fn ideal_energy<W: Boundary>(s: &Scene, walls: W, warm: f64, time: f64) -> MeanSe {
+    let obs = ideal_run(s, Ballistic, walls, warm, time, |now| FlightEnergy {
+        start: now,
         ly: s.box_l[1],
         mass: s.species[0].mass,
         sums: vec![(0.0, 0.0); 16],
-    };
-    e.run(stop(warm + time), &mut obs, &mut Control::none())
-        .expect("ideal gas runs do not fail");
+    });
     let ratios: Vec<f64> = obs.sums.iter().map(|g| g.0 / g.1).collect();
     mean_se(&ratios)
 }
@@ -338,23 +347,10 @@ pub fn barometric_checks<F: crate::core::seams::Flight>(flight: F, time: f64) ->
          [walls.z]\nlow = {{ kind = \"thermal\", temperature = {tw} }}\nhigh = {{ kind = \"hard\" }}\n[gravity]\ng = [0.0, -{g}]\n[profiles]\nslices = 20\n"
     );
     let s = Scene::from_toml(&text, "barometric").expect("valid");
-    let fx = Effects {
-        rule: Ghost,
-        baths: NoBaths,
-        flight,
-        boundary: scene_walls(&s),
-    };
-    let mut e = Engine::new(build_system_with(&s, fx).expect("placement"), Checker::Off);
-    let stop = |t| Stop {
-        collisions: u64::MAX,
-        time: Some(t),
-    };
     let warm = time / 10.0;
-    e.run(stop(warm), &mut NoObserver, &mut Control::none())
-        .expect("ideal gas runs do not fail");
-    let mut prof = crate::observe::Profiles::new(20, ly, vec![1.0], vec![500], e.now, 1.0);
-    e.run(stop(warm + time), &mut prof, &mut Control::none())
-        .expect("ideal gas runs do not fail");
+    let prof = ideal_run(&s, flight, scene_walls(&s), warm, time, |now| {
+        crate::observe::Profiles::new(20, ly, vec![1.0], vec![500], now, 1.0)
+    });
     let rows = prof.table(&["disk".to_string()], 1.0);
     let dz = ly / 20.0;
     // Profiles keep 16 to 32 blocks: 15 degrees of freedom is the conservative choice.
@@ -376,33 +372,26 @@ pub fn barometric_checks<F: crate::core::seams::Flight>(flight: F, time: f64) ->
         "500 disks, collisions off, 100 × {ly}, thermal floor T = {tw}, hard ceiling, g = {g} (gravity length {}), {time} τ after {warm} τ, 20 slices",
         tw / g
     );
+    let src = "Maxwell–Boltzmann in a uniform field, PHYSICS.md §6.3";
+    let mut iso = bound(
+        G,
+        "isothermal under gravity, T(z) = T_floor: largest |z| of a slice",
+        worst_t,
+        thr,
+        src,
+        format!("{note}; {nt} slices with ≥ 5 disks on average"),
+    );
+    iso.pass &= nt >= 8;
     vec![
-        Check {
-            diagnosis: String::new(),
-            group: G.into(),
-            name: "barometric law n(z) ∝ exp(−m g z/T): largest |z| of a slice".into(),
-            measured: worst_d,
-            se: 0.0,
-            theory: 0.0,
-            source: "Maxwell–Boltzmann in a uniform field, PHYSICS.md §6.3".into(),
-            tolerance: thr,
-            z: 0.0,
-            pass: worst_d <= thr,
-            note: format!("{note}; threshold Bonferroni at 1e-4 over 20 slices"),
-        },
-        Check {
-            diagnosis: String::new(),
-            group: G.into(),
-            name: "isothermal under gravity, T(z) = T_floor: largest |z| of a slice".into(),
-            measured: worst_t,
-            se: 0.0,
-            theory: 0.0,
-            source: "Maxwell–Boltzmann in a uniform field, PHYSICS.md §6.3".into(),
-            tolerance: thr,
-            z: 0.0,
-            pass: worst_t <= thr && nt >= 8,
-            note: format!("{note}; {nt} slices with ≥ 5 disks on average"),
-        },
+        bound(
+            G,
+            "barometric law n(z) ∝ exp(−m g z/T): largest |z| of a slice",
+            worst_d,
+            thr,
+            src,
+            format!("{note}; threshold Bonferroni at 1e-4 over 20 slices"),
+        ),
+        iso,
     ]
 }
 
@@ -499,21 +488,18 @@ pub fn hydrostatic_check_seeded(collisions: u64, seed: Option<u64>) -> Check {
                 .total_cmp(&((b.1 - b.3) / b.2).abs())
         })
         .unwrap_or((0.0, 0.0, 0.0, 0.0));
-    Check {
-        diagnosis: String::new(),
-        group: G.into(),
-        name: "hydrostatic profile against Henderson's local-density integration: largest |n − n_th|/tolerance of a slice".into(),
-        measured: worst,
-        se: 0.0,
-        theory: 0.0,
-        source: "dP/dz = −m g n, P = n T Z(ν) (PHYSICS.md §6.3)".into(),
-        tolerance: 1.0,
-        z: 0.0,
-        pass: worst <= 1.0 && cmp.len() >= 20,
-        note: format!(
+    let mut c = bound(
+        G,
+        "hydrostatic profile against Henderson's local-density integration: largest |n − n_th|/tolerance of a slice",
+        worst,
+        1.0,
+        "dP/dz = −m g n, P = n T Z(ν) (PHYSICS.md §6.3)",
+        format!(
             "scenes/gravity-floor.toml, {collisions} collisions, T = {t:.5}; {} slices from z = 11 up with ≥ 5 disks; per slice √((t·SE)² + (0.005 n)²), t Bonferroni at 1e-4; largest |z| {:.2} at z = {zw:.1} (n = {nw:.5} ± {sew:.1e}, theory {ntw:.5})",
             cmp.len(),
             ((nw - ntw) / sew).abs()
         ),
-    }
+    );
+    c.pass &= cmp.len() >= 20;
+    c
 }
