@@ -46,7 +46,13 @@ impl Boundary for HardWalls {
         let (dt, _) = flight.exit_time(1, q.v[1], q.x[1] - q.radius, self.ly - q.radius - q.x[1]);
         q.t + dt
     }
-    fn contact(&mut self, _i: usize, mass: f64, q: &mut Particle) -> BoundaryContact {
+    fn contact<F: Flight>(
+        &mut self,
+        _i: usize,
+        mass: f64,
+        q: &mut Particle,
+        _flight: &F,
+    ) -> Option<BoundaryContact> {
         q.x[1] = if q.v[1] < 0.0 {
             q.radius
         } else {
@@ -54,11 +60,11 @@ impl Boundary for HardWalls {
         };
         let impulse = [0.0, -(1.0 + self.gain) * mass * q.v[1]];
         q.v[1] *= -self.gain;
-        BoundaryContact {
+        Some(BoundaryContact {
             energy: 0.0,
             impulse,
             wall: if impulse[1] > 0.0 { 2 } else { 3 },
-        }
+        })
     }
 }
 

@@ -342,14 +342,20 @@ impl Boundary for Tampered {
             self.inner.contact_time(i, q, flight)
         }
     }
-    fn contact(&mut self, _i: usize, mass: f64, q: &mut Particle) -> BoundaryContact {
-        match self.broken {
+    fn contact<F: Flight>(
+        &mut self,
+        _i: usize,
+        mass: f64,
+        q: &mut Particle,
+        _flight: &F,
+    ) -> Option<BoundaryContact> {
+        Some(match self.broken {
             Broken::HalfNormal => self.half_normal(mass, q),
             _ => BoundaryContact::default(),
-        }
+        })
     }
-    fn violation(&self, x: [f64; 2], radius: f64, tol: f64) -> Option<String> {
-        self.inner.violation(x, radius, tol)
+    fn violation(&self, x: [f64; 2], radius: f64, t: f64, tol: f64) -> Option<String> {
+        self.inner.violation(x, radius, t, tol)
     }
 }
 

@@ -555,8 +555,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             }
             KIND_BOUNDARY if W::CONTACTS => {
                 let hit = self.sys.boundary_contact(i, t);
+                // Rechecks count too: a search that cannot move on is a stall.
                 self.watchdog
                     .wall_contact(i, self.sys.time_offset + t, self.counts.events)?;
+                let Some(hit) = hit else {
+                    self.predict_full(i);
+                    return Ok(None);
+                };
                 self.predict_full(i);
                 let e = Physical::Boundary {
                     i,
@@ -649,6 +654,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             && let Some(w) = self.sys.boundary.violation(
                 self.sys.position_at(i, self.now),
                 self.sys.p[i].radius,
+                self.now,
                 1e-9 * self.sys.l[0].max(self.sys.l[1]),
             )
         {

@@ -123,7 +123,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
         self.events += 1;
         let e = if let Some((i, wall)) = one {
             if wall {
-                let hit = self.sys.boundary_contact(i, t);
+                let Some(hit) = self.sys.boundary_contact(i, t) else {
+                    // A moving wall's search bound, not a contact: predict afresh.
+                    return self.step_within(horizon, obs);
+                };
                 Physical::Boundary {
                     i,
                     t,

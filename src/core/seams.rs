@@ -180,6 +180,11 @@ pub trait Flight: Clone + std::fmt::Debug {
     /// side it leaves by (`+1` above, `−1` below); `(∞, 0)` if never. Negative distances
     /// count as zero (round-off at a boundary).
     fn exit_time(&self, axis: usize, v: f64, below: f64, above: f64) -> (f64, i8);
+    /// The acceleration along `axis` (zero without a field).
+    #[inline(always)]
+    fn acceleration(&self, _axis: usize) -> f64 {
+        0.0
+    }
     /// Potential energy of a particle of mass `m` at `x` (zero without a field).
     #[inline(always)]
     fn potential(&self, _m: f64, _x: [f64; 2]) -> f64 {
@@ -321,6 +326,10 @@ impl Flight for Gravity {
         }
     }
     #[inline(always)]
+    fn acceleration(&self, axis: usize) -> f64 {
+        self.g[axis]
+    }
+    #[inline(always)]
     fn potential(&self, m: f64, x: [f64; 2]) -> f64 {
         -m * (self.g[0] * x[0] + self.g[1] * x[1])
     }
@@ -366,15 +375,24 @@ pub trait Boundary: Clone + std::fmt::Debug {
         f64::INFINITY
     }
     /// Applies the contact of particle `i` (already moved to the contact time): new
-    /// velocity, position exactly at contact distance.
+    /// velocity, position exactly at contact distance. `None` if the disk touches no wall
+    /// at this time: the time was a bound from a root search that had not converged (a
+    /// moving wall), and the event only re-predicts.
     #[inline(always)]
-    fn contact(&mut self, _i: usize, _mass: f64, _q: &mut Particle) -> BoundaryContact {
-        BoundaryContact::default()
+    fn contact<F: Flight>(
+        &mut self,
+        _i: usize,
+        _mass: f64,
+        _q: &mut Particle,
+        _flight: &F,
+    ) -> Option<BoundaryContact> {
+        None
     }
-    /// Whether a disk centre at `x` (radius `radius`) lies beyond the boundary by more
-    /// than `tol` (a missed contact), for the state checker; `None` if not.
+    /// Whether a disk centre at `x` (radius `radius`) at time `t` lies beyond the
+    /// boundary by more than `tol` (a missed contact), for the state checker; `None` if
+    /// not.
     #[inline(always)]
-    fn violation(&self, _x: [f64; 2], _radius: f64, _tol: f64) -> Option<String> {
+    fn violation(&self, _x: [f64; 2], _radius: f64, _t: f64, _tol: f64) -> Option<String> {
         None
     }
     /// Shift stored times by `-offset` (time rebasing; a moving wall keeps its phase).

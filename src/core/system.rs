@@ -364,12 +364,19 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         self.tally.add_bath(de);
     }
 
-    /// Processes the boundary contact of `i` at time `t`; returns what the boundary did.
-    pub fn boundary_contact(&mut self, i: usize, t: f64) -> crate::core::seams::BoundaryContact {
+    /// Processes the boundary event of `i` at time `t`; returns what the boundary did, or
+    /// `None` if the disk touches no wall then (a moving wall's search bound: the disk
+    /// is moved to `t` and its count bumped, so everything is predicted afresh, but
+    /// nothing is booked).
+    pub fn boundary_contact(
+        &mut self,
+        i: usize,
+        t: f64,
+    ) -> Option<crate::core::seams::BoundaryContact> {
         self.advance(i, t);
         let m = self.mass[self.p[i].species as usize];
         let mut q = self.p[i];
-        let hit = self.boundary.contact(i, m, &mut q);
+        let hit = self.boundary.contact(i, m, &mut q, &self.flight);
         // The contact puts the disk exactly at contact distance: the bath lines follow.
         let dy = q.x[1] - self.p[i].x[1];
         if dy != 0.0 {
@@ -377,9 +384,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         }
         q.count = q.count.wrapping_add(1);
         self.p[i] = q;
-        self.tally.boundary_contacts += 1;
-        self.tally.boundary_input.add(hit.energy);
-        self.tally.gross_flux.add(hit.energy.abs());
+        if let Some(hit) = hit {
+            self.tally.boundary_contacts += 1;
+            self.tally.boundary_input.add(hit.energy);
+            self.tally.gross_flux.add(hit.energy.abs());
+        }
         hit
     }
 

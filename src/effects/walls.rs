@@ -8,6 +8,17 @@
 //!   `p(v_n) = (m/T_w) v_n exp(−m v_n²/(2 T_w))`, drawn as `v_n = √(−2 (T_w/m) ln U)`,
 //!   the tangential one Gaussian with variance `T_w/m`. (A half-normal `v_n` would leave
 //!   the gas below `T_w`: the classic mistake, caught by the Knudsen-gas check.)
+//! - **Vibrating** wall (PHYSICS.md §6.2): the face moves sinusoidally into the box,
+//!   its displacement from the box edge `y_w(t) = A (1 + sin(2π f t + φ))` (so it sweeps
+//!   `[0, 2A]`; the low wall's face is at `z = y_w`, the high wall's at `l − y_w`). The
+//!   rule acts in the wall's frame, `v_n' − u_w = −r_w (v_n − u_w)`; the energy it gives
+//!   is booked. The contact time has no closed form: [`vibrating_contact`] finds it by a
+//!   root search whose every step is a guaranteed lower bound, so it never steps past a
+//!   contact.
+//! - With the TC model (`collisions.tc`), a contact with an inelastic wall less than `t_c`
+//!   after the same disk's previous wall contact is elastic (Luding & McNamara 1998
+//!   applied to wall contacts): an inelastic disk coming to rest on a floor under gravity
+//!   then keeps hopping instead of bouncing infinitely often in a finite time.
 //!
 //! Random numbers for thermal walls come from their own ChaCha8 stream (stream 2 of the
 //! scene seed), so adding a thermal wall changes neither the initial state nor the bath
@@ -35,6 +46,153 @@ pub enum Wall {
         /// Wall temperature `T_w > 0`.
         temperature: f64,
     },
+    /// A face moving sinusoidally into the box, `y_w(t) = A (1 + sin(2π f t + φ))`, with
+    /// restitution `r_w` in its frame.
+    Vibrating {
+        /// Amplitude `A > 0`.
+        amplitude: f64,
+        /// Frequency `f > 0` (cycles per unit time).
+        frequency: f64,
+        /// Phase `φ` (radians) at `t = 0`.
+        phase: f64,
+        /// Normal restitution `r_w ∈ [0, 1]` in the wall's frame.
+        restitution: f64,
+    },
+}
+
+impl Wall {
+    /// How far the wall's face reaches into the box beyond its edge: `2A` for a
+    /// vibrating wall, zero for a fixed one.
+    pub fn reach(&self) -> f64 {
+        match *self {
+            Wall::Vibrating { amplitude, .. } => 2.0 * amplitude,
+            _ => 0.0,
+        }
+    }
+}
+
+/// The motion of a vibrating wall's face as its displacement into the box,
+/// `y_w(t) = A (1 + sin(ω t + φ))`, `ω = 2π f`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vibration {
+    /// Amplitude `A`.
+    pub amplitude: f64,
+    /// Angular frequency `ω`.
+    pub omega: f64,
+    /// Phase `φ` at `t = 0` of the engine's clock (kept in `[0, 2π)` across rebasing).
+    pub phase: f64,
+}
+
+impl Vibration {
+    /// Displacement `y_w(t)` and velocity `u_w(t) = A ω cos(ω t + φ)` of the face.
+    #[inline]
+    pub fn face(&self, t: f64) -> (f64, f64) {
+        let (s, c) = (self.omega * t + self.phase).sin_cos();
+        (self.amplitude * (1.0 + s), self.amplitude * self.omega * c)
+    }
+
+    /// Acceleration of the face, `−A ω² sin(ω t + φ)`.
+    #[inline]
+    pub fn acceleration(&self, t: f64) -> f64 {
+        -self.amplitude * self.omega * self.omega * (self.omega * t + self.phase).sin()
+    }
+}
+
+/// What [`vibrating_contact`] found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Search {
+    /// The disk touches the face at this time, moving into it.
+    Contact(f64),
+    /// No contact before this time (the search stopped after its step budget): ask again
+    /// from the state then.
+    Bound(f64),
+    /// The disk never reaches the face's sweep again.
+    Never,
+}
+
+/// Search steps before [`vibrating_contact`] returns a [`Search::Bound`].
+pub const SEARCH_STEPS: usize = 256;
+
+/// First contact at or after `t0` of a disk of radius `a` with a vibrating face, in the
+/// coordinate `y` measured from the wall's edge into the box: the disk's centre moves as
+/// `y(s) = y0 + v s + g s²/2` (`s = t − t0`), the face as [`Vibration::face`]. Contact is
+/// the first zero of the gap `h(s) = y(s) − a − y_w(t0 + s)` with the disk moving into
+/// the face (`h' < 0`); `tol` is the gap counted as zero (round-off of the coordinates).
+///
+/// Every step is a guaranteed lower bound on the time to contact (PHYSICS.md §6.2,
+/// conservative advancement), the largest of three:
+/// - **quadratic**: `|h''| ≤ M = |g| + A ω²`, so `h(s) ≥ h + h' s − M s²/2`; step to that
+///   bound's first zero, `2h / (√(h'² + 2Mh) − h')` (no cancellation while approaching).
+///   Near a transversal contact this is a Newton step with a safe side: it converges
+///   quadratically and never jumps the root;
+/// - **envelope**: the face never passes `y = 2A`, so a disk above that first has to
+///   get there (a closed-form quadratic, [`crate::core::seams::first_rise`]); if it never
+///   does, [`Search::Never`];
+/// - **cubic**, leaving the face (`h ≥ 0`, `h' ≥ 0`, relative acceleration `c > 0`):
+///   `|h'''| ≤ A ω³`, so `h > 0` until `3c / (A ω³)`.
+///
+/// The gap is counted closed at `h ≤ tol`; a disk that overlaps while moving in collides
+/// now (the stable rule of ALGORITHMS.md), one that overlaps while leaving is let go.
+/// After [`SEARCH_STEPS`] steps without a contact the search returns the time reached as
+/// a [`Search::Bound`].
+pub fn vibrating_contact(
+    vib: &Vibration,
+    t0: f64,
+    y0: f64,
+    v: f64,
+    g: f64,
+    a: f64,
+    tol: f64,
+) -> Search {
+    let big_a = vib.amplitude;
+    let w2 = vib.omega * vib.omega;
+    let m = g.abs() + big_a * w2;
+    let jerk = big_a * w2 * vib.omega;
+    let top = 2.0 * big_a;
+    let mut s = 0.0f64;
+    for _ in 0..SEARCH_STEPS {
+        let t = t0 + s;
+        let y = y0 + v * s + 0.5 * g * s * s;
+        let vy = v + g * s;
+        let (yw, uw) = vib.face(t);
+        let h = y - a - yw;
+        let hd = vy - uw;
+        let c = g - vib.acceleration(t);
+        if h <= tol && (hd < 0.0 || (hd == 0.0 && c < 0.0)) {
+            return Search::Contact(t);
+        }
+        let hp = h.max(0.0);
+        // Quadratic lower bound h + h' s − M s²/2 ≥ 0 up to its positive root.
+        let root = (hd * hd + 2.0 * m * hp).sqrt();
+        let mut step = if hd <= 0.0 {
+            if root - hd > 0.0 {
+                2.0 * hp / (root - hd)
+            } else {
+                0.0
+            }
+        } else {
+            (hd + root) / m
+        };
+        if hd >= 0.0 && c > 0.0 {
+            step = step.max(3.0 * c / jerk);
+        }
+        let above = y - a - top;
+        if above > 0.0 {
+            let reach = crate::core::seams::first_rise(-0.5 * g, -vy, -above);
+            if reach.is_infinite() {
+                return Search::Never;
+            }
+            step = step.max(reach);
+        }
+        let next = t + step;
+        s = if next > t {
+            next - t0
+        } else {
+            // Below the time resolution: move on by one representable time.
+            t.next_up() - t0
+        };
+    }
+    Search::Bound(t0 + s)
 }
 
 /// The two walls of an axis: at `0` (`low`) and at the box length (`high`).
@@ -60,12 +218,79 @@ pub struct Walls {
     axes: [Option<WallPair>; 2],
     l: [f64; 2],
     rng: ChaCha8Rng,
+    /// The vibrating walls' motion, by wall index `2·axis + side`.
+    vib: [Option<Vibration>; 4],
+    /// TC model for wall contacts: `t_c` and each disk's last wall contact.
+    tc: Option<(f64, Vec<f64>)>,
+    /// Wall contacts the TC model made elastic.
+    overrides: u64,
 }
 
 impl Walls {
     /// Walls `axes[k]` along axis `k` (`None`: periodic) of a box `l`.
     pub fn new(axes: [Option<WallPair>; 2], l: [f64; 2], rng: ChaCha8Rng) -> Self {
-        Walls { axes, l, rng }
+        let mut vib = [None; 4];
+        for (axis, p) in axes.iter().enumerate() {
+            if let Some(p) = p {
+                for (side, w) in [p.low, p.high].iter().enumerate() {
+                    if let Wall::Vibrating {
+                        amplitude,
+                        frequency,
+                        phase,
+                        ..
+                    } = *w
+                    {
+                        vib[2 * axis + side] = Some(Vibration {
+                            amplitude,
+                            omega: 2.0 * std::f64::consts::PI * frequency,
+                            phase: phase.rem_euclid(2.0 * std::f64::consts::PI),
+                        });
+                    }
+                }
+            }
+        }
+        Walls {
+            axes,
+            l,
+            rng,
+            vib,
+            tc: None,
+            overrides: 0,
+        }
+    }
+
+    /// Applies the TC model to contacts of the `n` disks with inelastic walls: a contact
+    /// less than `tc` after the disk's previous wall contact is elastic.
+    pub fn with_tc(mut self, tc: f64, n: usize) -> Self {
+        self.tc = Some((tc, vec![f64::NEG_INFINITY; n]));
+        self
+    }
+
+    /// Wall contacts the TC model made elastic.
+    pub fn elastic_overrides(&self) -> u64 {
+        self.overrides
+    }
+
+    /// The motion of wall `2·axis + side`, if it vibrates (phase on the engine's clock).
+    pub fn vibration(&self, wall: usize) -> Option<Vibration> {
+        self.vib[wall]
+    }
+
+    /// Gap counted as closed along `axis` (round-off of coordinates up to the box length).
+    #[inline]
+    fn tol(&self, axis: usize) -> f64 {
+        16.0 * f64::EPSILON * self.l[axis]
+    }
+
+    /// The disk's centre and velocity along `axis` in the coordinate measured from wall
+    /// `side`'s edge into the box.
+    #[inline]
+    fn inward(&self, axis: usize, side: usize, x: f64, v: f64) -> (f64, f64) {
+        if side == 0 {
+            (x, v)
+        } else {
+            (self.l[axis] - x, -v)
+        }
     }
 
     /// The walls of each axis.
@@ -85,24 +310,42 @@ impl Walls {
         (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
     }
 
-    /// The wall `q` (at contact, moving into it) touches: axis and side (`−1` low, `+1`
-    /// high), the one with the smallest gap among the walls it moves towards.
-    fn touched(&self, q: &Particle) -> Option<(usize, i8)> {
-        let mut best: Option<(f64, usize, i8)> = None;
+    /// The wall `q` (at its contact time) touches: axis and side (`0` low, `1` high).
+    /// Of the fixed walls, the one with the smallest gap among those it moves towards (or
+    /// sits at, with no normal velocity); a vibrating wall only if the gap is closed (to
+    /// round-off) and the disk moves into it. `None` if no wall is touched (a vibrating
+    /// wall's search bound).
+    fn touched<F: Flight>(&self, q: &Particle, flight: &F) -> Option<(usize, usize)> {
+        let mut best: Option<(f64, usize, usize)> = None;
         for axis in 0..2 {
             if self.axes[axis].is_none() {
                 continue;
             }
-            let v = q.v[axis];
-            let (gap, side) = if v < 0.0 {
-                (q.x[axis] - q.radius, -1)
-            } else if v > 0.0 {
-                (self.l[axis] - q.radius - q.x[axis], 1)
-            } else {
-                continue;
-            };
-            if best.is_none_or(|b| gap < b.0) {
-                best = Some((gap, axis, side));
+            for side in 0..2 {
+                let (y, vy) = self.inward(axis, side, q.x[axis], q.v[axis]);
+                let gap = y - q.radius;
+                let gap = match self.vib[2 * axis + side] {
+                    None => {
+                        let near = gap <= self.tol(axis);
+                        if vy > 0.0 || (vy == 0.0 && !near) {
+                            continue;
+                        }
+                        gap
+                    }
+                    Some(vib) => {
+                        let (yw, uw) = vib.face(q.t);
+                        let (h, hd) = (gap - yw, vy - uw);
+                        let c = flight.acceleration(axis) * if side == 0 { 1.0 } else { -1.0 }
+                            - vib.acceleration(q.t);
+                        if h > 4.0 * self.tol(axis) || hd > 0.0 || (hd == 0.0 && c >= 0.0) {
+                            continue;
+                        }
+                        h
+                    }
+                };
+                if best.is_none_or(|b| gap < b.0) {
+                    best = Some((gap, axis, side));
+                }
             }
         }
         best.map(|b| (b.1, b.2))
@@ -137,54 +380,111 @@ impl Boundary for Walls {
 
     #[inline]
     fn contact_time<F: Flight>(&self, _i: usize, q: &Particle, flight: &F) -> f64 {
-        let mut dt = f64::INFINITY;
+        let mut t = f64::INFINITY;
         for axis in 0..2 {
-            if self.axes[axis].is_some() {
-                let below = q.x[axis] - q.radius;
-                let above = self.l[axis] - q.radius - q.x[axis];
-                dt = dt.min(flight.exit_time(axis, q.v[axis], below, above).0);
+            if self.axes[axis].is_none() {
+                continue;
+            }
+            let l = self.l[axis];
+            let (lo, hi) = (self.vib[2 * axis], self.vib[2 * axis + 1]);
+            if lo.is_none() || hi.is_none() {
+                // Fixed walls: a closed form. A vibrating side is put out of reach (it
+                // is met before the disk could travel 2l that way).
+                let below = if lo.is_none() { q.x[axis] - q.radius } else { 2.0 * l };
+                let above = if hi.is_none() { l - q.radius - q.x[axis] } else { 2.0 * l };
+                t = t.min(q.t + flight.exit_time(axis, q.v[axis], below, above).0);
+            }
+            for (side, vib) in [lo, hi].into_iter().enumerate() {
+                if let Some(vib) = vib {
+                    let (y, vy) = self.inward(axis, side, q.x[axis], q.v[axis]);
+                    let g = flight.acceleration(axis) * if side == 0 { 1.0 } else { -1.0 };
+                    match vibrating_contact(&vib, q.t, y, vy, g, q.radius, self.tol(axis)) {
+                        Search::Contact(tc) | Search::Bound(tc) => t = t.min(tc),
+                        Search::Never => {}
+                    }
+                }
             }
         }
-        q.t + dt
+        t
     }
 
-    fn contact(&mut self, _i: usize, mass: f64, q: &mut Particle) -> BoundaryContact {
-        let Some((axis, side)) = self.touched(q) else {
-            return BoundaryContact::default();
-        };
+    fn contact<F: Flight>(
+        &mut self,
+        i: usize,
+        mass: f64,
+        q: &mut Particle,
+        flight: &F,
+    ) -> Option<BoundaryContact> {
+        let (axis, side) = self.touched(q, flight)?;
         let pair = self.axes[axis].expect("touched a walled axis");
-        let wall = if side < 0 { pair.low } else { pair.high };
-        q.x[axis] = if side < 0 {
-            q.radius
-        } else {
-            self.l[axis] - q.radius
-        };
+        let wall = if side == 0 { pair.low } else { pair.high };
+        let sign = if side == 0 { 1.0 } else { -1.0 };
         let before = q.v;
+        // The TC model: elastic if this disk met a wall less than t_c ago.
+        let mut tc_elastic = |r: f64| -> f64 {
+            match &mut self.tc {
+                Some((tc, last)) => {
+                    let recent = q.t - last[i] < *tc;
+                    last[i] = q.t;
+                    if recent && r < 1.0 {
+                        self.overrides += 1;
+                        1.0
+                    } else {
+                        r
+                    }
+                }
+                None => r,
+            }
+        };
         match wall {
-            Wall::Hard { restitution } => q.v[axis] *= -restitution,
+            Wall::Hard { restitution } => {
+                let r = tc_elastic(restitution);
+                q.x[axis] = if side == 0 {
+                    q.radius
+                } else {
+                    self.l[axis] - q.radius
+                };
+                q.v[axis] *= -r;
+            }
             Wall::Thermal { temperature } => {
+                q.x[axis] = if side == 0 {
+                    q.radius
+                } else {
+                    self.l[axis] - q.radius
+                };
                 let s = (temperature / mass).sqrt();
                 let vn = s * (-2.0 * self.uniform_open0().ln()).sqrt();
                 let vt = s * self.gaussian();
-                q.v[axis] = -(side as f64) * vn;
+                q.v[axis] = sign * vn;
                 q.v[1 - axis] = vt;
+            }
+            Wall::Vibrating { restitution, .. } => {
+                let r = tc_elastic(restitution);
+                let vib = self.vib[2 * axis + side].expect("a vibrating wall has its motion");
+                let (yw, uw) = vib.face(q.t);
+                let y = q.radius + yw;
+                q.x[axis] = if side == 0 { y } else { self.l[axis] - y };
+                let vy = sign * q.v[axis];
+                let vy_after = uw - r * (vy - uw);
+                q.v[axis] = sign * vy_after;
             }
         }
         let e = |v: [f64; 2]| 0.5 * mass * (v[0] * v[0] + v[1] * v[1]);
-        BoundaryContact {
+        Some(BoundaryContact {
             energy: e(q.v) - e(before),
             impulse: [mass * (q.v[0] - before[0]), mass * (q.v[1] - before[1])],
-            wall: (2 * axis + usize::from(side > 0)) as u8,
-        }
+            wall: (2 * axis + side) as u8,
+        })
     }
 
-    fn violation(&self, x: [f64; 2], radius: f64, tol: f64) -> Option<String> {
+    fn violation(&self, x: [f64; 2], radius: f64, t: f64, tol: f64) -> Option<String> {
         for (axis, &xa) in x.iter().enumerate() {
             if self.axes[axis].is_some() {
-                let (lo, hi) = (radius, self.l[axis] - radius);
+                let reach = |side: usize| self.vib[2 * axis + side].map_or(0.0, |v| v.face(t).0);
+                let (lo, hi) = (radius + reach(0), self.l[axis] - radius - reach(1));
                 if xa < lo - tol || xa > hi + tol {
                     return Some(format!(
-                        "centre at {xa:.17e} along axis {axis} is beyond a wall (contact range [{lo}, {hi}]): a wall contact was missed"
+                        "centre at {xa:.17e} along axis {axis} is beyond a wall (contact range [{lo}, {hi}] at t = {t}): a wall contact was missed"
                     ));
                 }
             }
@@ -192,14 +492,45 @@ impl Boundary for Walls {
         None
     }
 
+    fn rebase(&mut self, offset: f64) {
+        for v in self.vib.iter_mut().flatten() {
+            v.phase = (v.phase + v.omega * offset).rem_euclid(2.0 * std::f64::consts::PI);
+        }
+        if let Some((_, last)) = &mut self.tc {
+            for t in last {
+                *t -= offset;
+            }
+        }
+    }
+
     fn save(&self, w: &mut Writer) {
         w.tag(b"WALL");
         save_chacha(w, &self.rng);
+        // What a scene with vibrating walls or the TC model adds (the scene decides, so
+        // the reader knows what to expect).
+        for v in self.vib.iter().flatten() {
+            w.f64(v.phase);
+        }
+        if let Some((_, last)) = &self.tc {
+            w.u64(self.overrides);
+            for &t in last {
+                w.f64(t);
+            }
+        }
     }
 
     fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
         r.tag(b"WALL")?;
         self.rng = load_chacha(r)?;
+        for v in self.vib.iter_mut().flatten() {
+            v.phase = r.f64()?;
+        }
+        if let Some((_, last)) = &mut self.tc {
+            self.overrides = r.u64()?;
+            for t in last.iter_mut() {
+                *t = r.f64()?;
+            }
+        }
         Ok(())
     }
 }

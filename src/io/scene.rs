@@ -59,49 +59,92 @@ struct RawWall {
     kind: String,
     restitution: Option<f64>,
     temperature: Option<f64>,
+    amplitude: Option<f64>,
+    frequency: Option<f64>,
+    phase: Option<f64>,
 }
 
 impl RawWall {
     fn from_wall(w: &Wall) -> RawWall {
+        let mut raw = RawWall {
+            kind: String::new(),
+            restitution: None,
+            temperature: None,
+            amplitude: None,
+            frequency: None,
+            phase: None,
+        };
         match *w {
-            Wall::Hard { restitution } => RawWall {
-                kind: "hard".into(),
-                restitution: Some(restitution),
-                temperature: None,
-            },
-            Wall::Thermal { temperature } => RawWall {
-                kind: "thermal".into(),
-                restitution: None,
-                temperature: Some(temperature),
-            },
+            Wall::Hard { restitution } => {
+                raw.kind = "hard".into();
+                raw.restitution = Some(restitution);
+            }
+            Wall::Thermal { temperature } => {
+                raw.kind = "thermal".into();
+                raw.temperature = Some(temperature);
+            }
+            Wall::Vibrating {
+                amplitude,
+                frequency,
+                phase,
+                restitution,
+            } => {
+                raw.kind = "vibrating".into();
+                raw.amplitude = Some(amplitude);
+                raw.frequency = Some(frequency);
+                raw.phase = Some(phase);
+                raw.restitution = Some(restitution);
+            }
+        }
+        raw
+    }
+
+    /// Rejects a key the wall kind does not have.
+    fn forbid(&self, field: &str, key: &str, value: Option<f64>, why: &str) -> Result<(), SceneError> {
+        match value {
+            Some(_) => Err(SceneError::field(format!("{field}.{key}"), why)),
+            None => Ok(()),
         }
     }
 
+    fn restitution(&self, field: &str) -> Result<f64, SceneError> {
+        let r = self.restitution.unwrap_or(1.0);
+        if !(0.0..=1.0).contains(&r) {
+            return Err(SceneError::field(
+                format!("{field}.restitution"),
+                format!("must lie in [0, 1], got {r}"),
+            ));
+        }
+        Ok(r)
+    }
+
     fn validate(&self, field: &str) -> Result<Wall, SceneError> {
+        let still = "only a vibrating wall moves (use kind = \"vibrating\")";
         match self.kind.as_str() {
             "hard" => {
-                if self.temperature.is_some() {
-                    return Err(SceneError::field(
-                        format!("{field}.temperature"),
-                        "a hard wall has no temperature (use kind = \"thermal\")",
-                    ));
-                }
-                let r = self.restitution.unwrap_or(1.0);
-                if !(0.0..=1.0).contains(&r) {
-                    return Err(SceneError::field(
-                        format!("{field}.restitution"),
-                        format!("must lie in [0, 1], got {r}"),
-                    ));
-                }
-                Ok(Wall::Hard { restitution: r })
+                self.forbid(
+                    field,
+                    "temperature",
+                    self.temperature,
+                    "a hard wall has no temperature (use kind = \"thermal\")",
+                )?;
+                self.forbid(field, "amplitude", self.amplitude, still)?;
+                self.forbid(field, "frequency", self.frequency, still)?;
+                self.forbid(field, "phase", self.phase, still)?;
+                Ok(Wall::Hard {
+                    restitution: self.restitution(field)?,
+                })
             }
             "thermal" => {
-                if self.restitution.is_some() {
-                    return Err(SceneError::field(
-                        format!("{field}.restitution"),
-                        "a thermal wall re-emits at its temperature and has no restitution",
-                    ));
-                }
+                self.forbid(
+                    field,
+                    "restitution",
+                    self.restitution,
+                    "a thermal wall re-emits at its temperature and has no restitution",
+                )?;
+                self.forbid(field, "amplitude", self.amplitude, still)?;
+                self.forbid(field, "frequency", self.frequency, still)?;
+                self.forbid(field, "phase", self.phase, still)?;
                 let t = self.temperature.ok_or_else(|| {
                     SceneError::field(
                         format!("{field}.temperature"),
@@ -112,9 +155,41 @@ impl RawWall {
                     temperature: finite_positive(&format!("{field}.temperature"), t)?,
                 })
             }
+            "vibrating" => {
+                self.forbid(
+                    field,
+                    "temperature",
+                    self.temperature,
+                    "a vibrating wall has no temperature (it moves: amplitude, frequency, phase)",
+                )?;
+                let need = |key: &str, v: Option<f64>| {
+                    let v = v.ok_or_else(|| {
+                        SceneError::field(
+                            format!("{field}.{key}"),
+                            format!("a vibrating wall needs its {key} (its face moves as A (1 + sin(2π f t + φ)) into the box)"),
+                        )
+                    })?;
+                    finite_positive(&format!("{field}.{key}"), v)
+                };
+                let amplitude = need("amplitude", self.amplitude)?;
+                let frequency = need("frequency", self.frequency)?;
+                let phase = self.phase.unwrap_or(0.0);
+                if !phase.is_finite() {
+                    return Err(SceneError::field(
+                        format!("{field}.phase"),
+                        format!("must be a finite angle in radians, got {phase}"),
+                    ));
+                }
+                Ok(Wall::Vibrating {
+                    amplitude,
+                    frequency,
+                    phase,
+                    restitution: self.restitution(field)?,
+                })
+            }
             other => Err(SceneError::field(
                 format!("{field}.kind"),
-                format!("unknown wall kind `{other}` (known: hard, thermal)"),
+                format!("unknown wall kind `{other}` (known: hard, thermal, vibrating)"),
             )),
         }
     }
@@ -629,24 +704,36 @@ impl Scene {
                                 ),
                             ));
                         }
-                        out[axis] = Some(p.validate(name)?);
+                        let pair = p.validate(name)?;
+                        let reach = pair.low.reach() + pair.high.reach();
+                        if reach > 0.0 && l - reach <= 2.0 * rmax {
+                            return Err(SceneError::field(
+                                format!("walls.{name}"),
+                                format!(
+                                    "the vibrating walls sweep {reach} of the {l} between them (twice each amplitude), leaving no more than the largest diameter {}",
+                                    2.0 * rmax
+                                ),
+                            ));
+                        }
+                        out[axis] = Some(pair);
                     }
                 }
                 out
             }
         };
-        if walls[1].is_some() {
-            // Between z walls disk centres stay in [a, ly − a]; the slab the lines wrap
-            // around (below the first line and above the last) ends at the walls, so a
-            // reset across the wrap would act at a distance no disk can bridge.
+        if let Some(pair) = walls[1] {
+            // Between z walls disk centres stay in [a, ly − a] (beyond a vibrating
+            // wall's sweep, to be met by every disk at any phase); the slab the lines
+            // wrap around (below the first line and above the last) ends at the walls,
+            // so a reset across the wrap would act at a distance no disk can bridge.
+            let (lo, hi) = (rmin + pair.low.reach(), ly - rmin - pair.high.reach());
             for (k, l) in lines.iter().enumerate() {
-                if l.z <= rmin || l.z >= ly - rmin {
+                if l.z <= lo || l.z >= hi {
                     return Err(SceneError::field(
                         "baths.line",
                         format!(
-                            "line {k} at z = {} lies where no disk centre reaches between the z walls (centres stay in [{rmin}, {}])",
+                            "line {k} at z = {} lies where not every disk centre reaches between the z walls (centres stay in [{lo}, {hi}] at every phase)",
                             l.z,
-                            ly - rmin
                         ),
                     ));
                 }

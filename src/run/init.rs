@@ -150,13 +150,14 @@ fn random_placement(
         let r = scene.species[s].radius;
         let mut ok = false;
         for _ in 0..ATTEMPTS {
-            // Along an axis with walls the centre keeps its radius from both.
-            let along = |u: f64, axis: usize, l: f64| {
-                if scene.walls[axis].is_some() {
-                    r + u * (l - 2.0 * r)
-                } else {
-                    u * l
+            // Along an axis with walls the centre keeps its radius from both (beyond a
+            // vibrating wall's whole sweep).
+            let along = |u: f64, axis: usize, l: f64| match scene.walls[axis] {
+                Some(p) => {
+                    let (lo, hi) = (r + p.low.reach(), l - r - p.high.reach());
+                    lo + u * (hi - lo)
                 }
+                None => u * l,
             };
             let x = [along(uniform(rng), 0, lx), along(uniform(rng), 1, ly)];
             let cx = ((x[0] / wx) as usize).min(ncx - 1);
@@ -208,10 +209,12 @@ fn lattice_placement(
     let rmax = scene.max_radius();
     let band = |axis: usize| {
         let l = scene.box_l[axis];
-        if scene.walls[axis].is_some() {
-            (rmax, l - 2.0 * rmax)
-        } else {
-            (0.0, l)
+        match scene.walls[axis] {
+            Some(p) => (
+                rmax + p.low.reach(),
+                l - 2.0 * rmax - p.low.reach() - p.high.reach(),
+            ),
+            None => (0.0, l),
         }
     };
     let ((ox, lx), (oy, ly)) = (band(0), band(1));

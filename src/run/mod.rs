@@ -122,6 +122,14 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
                 crate::effects::Wall::Thermal { temperature } => {
                     format!("thermal T_w = {temperature}")
                 }
+                crate::effects::Wall::Vibrating {
+                    amplitude,
+                    frequency,
+                    phase,
+                    restitution,
+                } => format!(
+                    "vibrating A = {amplitude}, f = {frequency}, φ = {phase}, r_w = {restitution}"
+                ),
             };
             e.push(format!(
                 "{axis} walls: {} (low), {} (high)",
@@ -232,7 +240,10 @@ fn with_flight<V: WithEffects, F: Flight>(scene: &Scene, v: V, flight: F) -> V::
     if scene.walls.iter().all(Option::is_none) {
         with_boundary(scene, v, flight, Periodic)
     } else {
-        let walls = Walls::new(scene.walls, scene.box_l, walls_rng(scene.seed));
+        let mut walls = Walls::new(scene.walls, scene.box_l, walls_rng(scene.seed));
+        if let Some(tc) = scene.tc {
+            walls = walls.with_tc(tc, scene.n());
+        }
         with_boundary(scene, v, flight, walls)
     }
 }
