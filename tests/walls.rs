@@ -61,7 +61,12 @@ fn compare_in<P: PairRule + Clone, F: Flight, W: Boundary>(
     reference.rebase_every = 997;
     let mut log = EventLog::default();
     while log.events.len() < events {
-        fast.step(&mut log).unwrap();
+        if let Err(e) = fast.step(&mut log) {
+            for ev in &log.events {
+                eprintln!("{ev:?}");
+            }
+            panic!("{e}");
+        }
     }
     let contacts = log
         .events
@@ -440,4 +445,95 @@ fn the_barometric_check_catches_gravity_applied_twice() {
         "gravity applied twice must fail: {:?}",
         bad[0]
     );
+}
+
+/// Vibrating walls (PHYSICS.md §6.2): a vibrating inelastic floor under gravity, a
+/// faster vibrating ceiling and a bath line between them, and vibrating walls on both
+/// axes without gravity; 2·10⁴ events each, bit for bit, full state check after each
+/// (a disk found beyond the face at its current phase is a missed contact).
+#[test]
+fn vibrating_walls_match_the_reference() {
+    let s = scene(&format!(
+        "{MIXTURE}[walls.z]\nlow = {{ kind = \"vibrating\", amplitude = 0.5, frequency = 0.5, restitution = 0.9 }}\n\
+         high = {{ kind = \"vibrating\", amplitude = 0.3, frequency = 2.0, phase = 1.0 }}\n\
+         [gravity]\ng = [0.0, -0.3]\n[baths]\n[[baths.line]]\nz = 18.0\ntemperature = 2.0\n"
+    ));
+    let g = Gravity {
+        g: s.gravity.unwrap(),
+    };
+    compare_in(&s, Constant(0.9), g, walls_of(&s), 20_000);
+    let both = scene(&format!(
+        "{MIXTURE}[walls.x]\nlow = {{ kind = \"vibrating\", amplitude = 1.0, frequency = 0.05 }}\nhigh = {{ kind = \"hard\" }}\n\
+         [walls.z]\nlow = {{ kind = \"vibrating\", amplitude = 0.02, frequency = 20.0 }}\nhigh = {{ kind = \"thermal\", temperature = 1.0 }}\n"
+    ));
+    compare(&both, Constant(0.9), walls_of(&both), 20_000);
+}
+
+/// A vibrated bed: the energy the moving floor gives is booked at every contact, so the
+/// budget (kinetic energy, the floor's input, gravity's work, the collisional loss)
+/// closes to round-off; the floor gives energy on balance; a restart is bit-identical
+/// (the face's phase, carried across time rebasing, is part of the state).
+#[test]
+fn a_vibrated_bed_closes_its_energy_budget_and_restarts_bit_identically() {
+    let s = scene(&format!(
+        "{MIXTURE}[walls.z]\nlow = {{ kind = \"vibrating\", amplitude = 0.4, frequency = 0.8, phase = 0.3 }}\nhigh = {{ kind = \"hard\" }}\n\
+         [gravity]\ng = [0.0, -0.1]\n[run]\nwarmup_collisions = 10000\ncollisions = 60000\n"
+    ));
+    let out = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    let e = &out.summary.energy;
+    assert!(
+        e.wall_input > 0.0,
+        "the vibrating floor must feed the gas: {e:?}"
+    );
+    assert!(e.field_work.abs() > 0.0 && e.collision_loss > 0.0, "{e:?}");
+    assert!(e.relative_residual < 1e-12, "{e:?}");
+    let rest = stop_and_resume(&s, 30_000, "vibrating");
+    assert_eq!(out.final_particles, rest.final_particles);
+    assert_eq!(
+        e.wall_input.to_bits(),
+        rest.summary.energy.wall_input.to_bits()
+    );
+}
+
+/// The TC model applied to wall contacts: the inelastic floor under gravity that ends
+/// in the watchdog's error without it (above) runs to its end with it, the contacts it
+/// made elastic counted.
+#[test]
+fn the_tc_model_keeps_disks_on_an_inelastic_floor_hopping() {
+    let text = format!(
+        "{MIXTURE}[walls.z]\nlow = {{ kind = \"hard\", restitution = 0.9 }}\nhigh = {{ kind = \"hard\" }}\n[gravity]\ng = [0.0, -0.3]\n\
+         [run]\ncollisions = 300000\n"
+    )
+    .replace("restitution = 0.9\n[walls", "restitution = 0.9\ntc = 1e-4\n[walls");
+    let s = scene(&text);
+    assert_eq!(s.tc, Some(1e-4));
+    let out = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    assert!(out.summary.energy.relative_residual < 1e-10);
+    assert!(
+        out.summary.wall_contacts > 100_000,
+        "{}",
+        out.summary.wall_contacts
+    );
+    assert!(out.summary.tc_elastic_walls > 0);
+    // The pair rule's TC model alone does not save it: the walls need their own.
+    let fx = Effects {
+        rule: granular_edmd::effects::Tc::new(0.9, 1e-4, s.n()),
+        baths: NoBaths,
+        flight: Gravity {
+            g: s.gravity.unwrap(),
+        },
+        boundary: walls_of(&s),
+    };
+    let mut e = Engine::new(build_system_with(&s, fx).unwrap(), Checker::Off);
+    let err = e
+        .run(
+            Stop {
+                collisions: 300_000,
+                time: None,
+            },
+            &mut NoObserver,
+            &mut Control::none(),
+        )
+        .expect_err("without the walls' TC model the disks come to rest");
+    assert!(err.to_string().contains("met a wall"), "{err}");
 }

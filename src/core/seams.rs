@@ -395,6 +395,10 @@ pub trait Boundary: Clone + std::fmt::Debug {
     fn violation(&self, _x: [f64; 2], _radius: f64, _t: f64, _tol: f64) -> Option<String> {
         None
     }
+    /// Contacts the TC model made elastic (zero unless the boundary applies it).
+    fn elastic_overrides(&self) -> u64 {
+        0
+    }
     /// Shift stored times by `-offset` (time rebasing; a moving wall keeps its phase).
     fn rebase(&mut self, _offset: f64) {}
     /// Appends the boundary's state to a checkpoint (a periodic box writes nothing).

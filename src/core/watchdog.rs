@@ -72,7 +72,9 @@ impl Watchdog {
                     time: t,
                     what: format!(
                         "disk {i} met a wall {WALL_RUN} times in a row without time advancing \
-                         (it keeps moving into the wall: an inelastic disk at rest on a wall needs the TC model)"
+                         (it keeps moving into the wall: an inelastic disk coming to rest on a fixed wall needs the TC model; \
+                         one at rest in the frame of a vibrating wall that accelerates into it faster than gravity rides it, \
+                         a lasting contact no event-driven engine holds: make that wall elastic)"
                     ),
                 });
             }

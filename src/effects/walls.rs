@@ -127,7 +127,9 @@ pub const SEARCH_STEPS: usize = 256;
 ///   quadratically and never jumps the root;
 /// - **envelope**: the face never passes `y = 2A`, so a disk above that first has to
 ///   get there (a closed-form quadratic, [`crate::core::seams::first_rise`]); if it never
-///   does, [`Search::Never`];
+///   does, [`Search::Never`]. A disk above the sweep at `t0` gets that time as a
+///   [`Search::Bound`] at once: most meet another disk first, and the search inside the
+///   sweep is done only for those that do get there;
 /// - **cubic**, leaving the face (`h ≥ 0`, `h' ≥ 0`, relative acceleration `c > 0`):
 ///   `|h'''| ≤ A ω³`, so `h > 0` until `3c / (A ω³)`.
 ///
@@ -149,6 +151,20 @@ pub fn vibrating_contact(
     let m = g.abs() + big_a * w2;
     let jerk = big_a * w2 * vib.omega;
     let top = 2.0 * big_a;
+    // Far above the sweep (most disks, most of the time): the time to reach it is a
+    // closed form, and most disks meet another before then, so the search inside the
+    // sweep waits for a bound event there.
+    let above = y0 - a - top;
+    // (Only beyond round-off: a bound that does not move the disk would repeat.)
+    if above > tol {
+        let reach = crate::core::seams::first_rise(-0.5 * g, -v, -above);
+        if reach.is_infinite() {
+            return Search::Never;
+        }
+        if t0 + reach > t0 {
+            return Search::Bound(t0 + reach);
+        }
+    }
     let mut s = 0.0f64;
     for _ in 0..SEARCH_STEPS {
         let t = t0 + s;
@@ -177,7 +193,7 @@ pub fn vibrating_contact(
             step = step.max(3.0 * c / jerk);
         }
         let above = y - a - top;
-        if above > 0.0 {
+        if above > tol {
             let reach = crate::core::seams::first_rise(-0.5 * g, -vy, -above);
             if reach.is_infinite() {
                 return Search::Never;
@@ -266,11 +282,6 @@ impl Walls {
         self
     }
 
-    /// Wall contacts the TC model made elastic.
-    pub fn elastic_overrides(&self) -> u64 {
-        self.overrides
-    }
-
     /// The motion of wall `2·axis + side`, if it vibrates (phase on the engine's clock).
     pub fn vibration(&self, wall: usize) -> Option<Vibration> {
         self.vib[wall]
@@ -310,11 +321,10 @@ impl Walls {
         (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
     }
 
-    /// The wall `q` (at its contact time) touches: axis and side (`0` low, `1` high).
-    /// Of the fixed walls, the one with the smallest gap among those it moves towards (or
-    /// sits at, with no normal velocity); a vibrating wall only if the gap is closed (to
-    /// round-off) and the disk moves into it. `None` if no wall is touched (a vibrating
-    /// wall's search bound).
+    /// The wall `q` (at its contact time) touches: axis and side (`0` low, `1` high),
+    /// the one with the smallest gap among those whose gap is closed (to round-off) and
+    /// that the disk moves into (or, a fixed wall, sits at without normal velocity).
+    /// `None` if no wall is touched (a vibrating wall's search bound).
     fn touched<F: Flight>(&self, q: &Particle, flight: &F) -> Option<(usize, usize)> {
         let mut best: Option<(f64, usize, usize)> = None;
         for axis in 0..2 {
@@ -326,8 +336,11 @@ impl Walls {
                 let gap = y - q.radius;
                 let gap = match self.vib[2 * axis + side] {
                     None => {
-                        let near = gap <= self.tol(axis);
-                        if vy > 0.0 || (vy == 0.0 && !near) {
+                        // At contact (the event may be another wall's search bound).
+                        // The closed-form contact time, rounded, leaves a gap of the
+                        // order of the speed times the time's last digit: counted as
+                        // closed up to the state checker's tolerance.
+                        if gap > 1e-9 * self.l[axis] || vy > 0.0 {
                             continue;
                         }
                         gap
@@ -390,8 +403,16 @@ impl Boundary for Walls {
             if lo.is_none() || hi.is_none() {
                 // Fixed walls: a closed form. A vibrating side is put out of reach (it
                 // is met before the disk could travel 2l that way).
-                let below = if lo.is_none() { q.x[axis] - q.radius } else { 2.0 * l };
-                let above = if hi.is_none() { l - q.radius - q.x[axis] } else { 2.0 * l };
+                let below = if lo.is_none() {
+                    q.x[axis] - q.radius
+                } else {
+                    2.0 * l
+                };
+                let above = if hi.is_none() {
+                    l - q.radius - q.x[axis]
+                } else {
+                    2.0 * l
+                };
                 t = t.min(q.t + flight.exit_time(axis, q.v[axis], below, above).0);
             }
             for (side, vib) in [lo, hi].into_iter().enumerate() {
@@ -490,6 +511,10 @@ impl Boundary for Walls {
             }
         }
         None
+    }
+
+    fn elastic_overrides(&self) -> u64 {
+        self.overrides
     }
 
     fn rebase(&mut self, offset: f64) {

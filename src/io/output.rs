@@ -71,6 +71,10 @@ pub struct RunSummary {
     pub resets: u64,
     /// Collisions the TC model made elastic.
     pub tc_elastic: u64,
+    /// Wall contacts (warm-up and production; zero in a periodic box).
+    pub wall_contacts: u64,
+    /// Wall contacts the TC model made elastic.
+    pub tc_elastic_walls: u64,
     /// Collisions per species pair, keyed `a-b` (warm-up and production).
     pub pair_collisions: std::collections::BTreeMap<String, u64>,
     /// Collision frequency over the production samples: `a-b` is how often one disk of

@@ -100,7 +100,13 @@ impl RawWall {
     }
 
     /// Rejects a key the wall kind does not have.
-    fn forbid(&self, field: &str, key: &str, value: Option<f64>, why: &str) -> Result<(), SceneError> {
+    fn forbid(
+        &self,
+        field: &str,
+        key: &str,
+        value: Option<f64>,
+        why: &str,
+    ) -> Result<(), SceneError> {
         match value {
             Some(_) => Err(SceneError::field(format!("{field}.{key}"), why)),
             None => Ok(()),
@@ -732,7 +738,7 @@ impl Scene {
                     return Err(SceneError::field(
                         "baths.line",
                         format!(
-                            "line {k} at z = {} lies where not every disk centre reaches between the z walls (centres stay in [{lo}, {hi}] at every phase)",
+                            "line {k} at z = {} lies where no disk centre reaches between the z walls at every phase of their motion (centres stay in [{lo}, {hi}])",
                             l.z,
                         ),
                     ));

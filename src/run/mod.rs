@@ -631,6 +631,8 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         grazing: t.grazing,
         resets: t.resets,
         tc_elastic: sys.rule.elastic_overrides(),
+        wall_contacts: t.boundary_contacts,
+        tc_elastic_walls: sys.boundary.elastic_overrides(),
         pair_collisions: pair,
         collision_frequency,
         pressure: prof
