@@ -117,3 +117,42 @@ fn zero_momentum_correction() {
     let e: f64 = 74.0 * t[0] + 8.0 * t[1];
     assert!(near(e, 82.0 - 1.0, 1e-12));
 }
+
+/// The dilute energy input of a vibrating wall: `2 m U²` per contact to leading order,
+/// a function of `U/√(T/m)` times `m U²`, and the closed forms (erfc) against a Monte
+/// Carlo of the same single-contact model (phase uniform in time, half-Maxwellian
+/// stream, contact rate `w + u`): 4·10⁶ samples, agreement within 5 SE (false-alarm
+/// rate 6e-7; seed fixed).
+#[test]
+fn vibrating_wall_gain_limits_and_monte_carlo() {
+    let g = vibrating_wall_gain(1e-3, 1.0, 1.0);
+    assert!((g / 2e-6 - 1.0).abs() < 1e-3, "{g}");
+    let a = vibrating_wall_gain(0.2, 1.0, 1.0);
+    let b = vibrating_wall_gain(0.2 * 2f64.sqrt(), 2.0, 1.0);
+    assert!((b / a - 2.0).abs() < 1e-9, "{a} {b}");
+    let c = vibrating_wall_gain(0.2 * 0.5, 1.0, 4.0);
+    assert!((c / a - 1.0).abs() < 1e-9, "{a} {c}");
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let u_peak = 0.5;
+    let (mut num, mut num2, mut den) = (0.0, 0.0, 0.0);
+    for _ in 0..4_000_000 {
+        let u = u_peak * (2.0 * std::f64::consts::PI * rng.random::<f64>()).cos();
+        let (u1, u2): (f64, f64) = (1.0 - rng.random::<f64>(), rng.random());
+        let w = ((-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()).abs();
+        let rate = (w + u).max(0.0);
+        let de = 2.0 * u * (u + w);
+        num += rate * de;
+        num2 += (rate * de).powi(2);
+        den += rate;
+    }
+    let n = 4e6;
+    let mc = num / den;
+    // Ratio estimator: SE from the numerator's spread (the denominator's is smaller).
+    let se = ((num2 / n - (num / n).powi(2)) / n).sqrt() / (den / n);
+    let exact = vibrating_wall_gain(u_peak, 1.0, 1.0);
+    assert!(
+        (mc - exact).abs() < 5.0 * se,
+        "Monte Carlo {mc} ± {se}, closed form {exact}"
+    );
+}

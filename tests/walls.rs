@@ -537,3 +537,62 @@ fn the_tc_model_keeps_disks_on_an_inelastic_floor_hopping() {
         .expect_err("without the walls' TC model the disks come to rest");
     assert!(err.to_string().contains("met a wall"), "{err}");
 }
+
+/// A vibrating floor whose rule forgets the wall's speed (a plain reflection at the
+/// moving face): the deliberately broken rule.
+#[derive(Clone, Debug)]
+struct StillRule(Walls);
+
+impl Boundary for StillRule {
+    const CONTACTS: bool = true;
+    fn periodic(&self, axis: usize) -> bool {
+        self.0.periodic(axis)
+    }
+    fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
+        self.0.image_shift(axis, d, l)
+    }
+    fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
+        self.0.wrap(axis, x, l)
+    }
+    fn contact_time<F: Flight>(&self, i: usize, q: &Particle, flight: &F) -> f64 {
+        self.0.contact_time(i, q, flight)
+    }
+    fn contact<F: Flight>(
+        &mut self,
+        i: usize,
+        mass: f64,
+        q: &mut Particle,
+        flight: &F,
+    ) -> Option<BoundaryContact> {
+        let before = q.v;
+        let mut hit = self.0.contact(i, mass, q, flight)?;
+        if hit.wall == 2 {
+            q.v[1] = -before[1];
+            hit.energy = 0.0;
+            hit.impulse = [0.0, mass * (q.v[1] - before[1])];
+        }
+        Some(hit)
+    }
+    fn violation(&self, x: [f64; 2], radius: f64, t: f64, tol: f64) -> Option<String> {
+        self.0.violation(x, radius, t, tol)
+    }
+}
+
+/// The dilute energy-input check of the validation suite (passing there, and in the
+/// quick suite, for the correct rule) fails for a vibrating floor whose rule forgets
+/// the wall's speed, at the quick length.
+#[test]
+fn the_energy_input_check_catches_a_rule_that_forgets_the_wall_speed() {
+    use granular_edmd::studies::validate::{
+        VIBRATION_SEED, vibrating_input_check, vibrating_input_scene,
+    };
+    let s = vibrating_input_scene(VIBRATION_SEED);
+    let time = Size::quick().knudsen_time;
+    let bad = vibrating_input_check(StillRule(scene_walls(&s)), time, VIBRATION_SEED);
+    assert!(
+        !bad.pass,
+        "a rule without the wall speed must fail: {bad:?}"
+    );
+    let good = vibrating_input_check(scene_walls(&s), time, VIBRATION_SEED);
+    assert!(good.pass, "{good:?}");
+}

@@ -289,6 +289,37 @@ pub fn hydrostatic_profile(
     (integrate(0.5 * (lo + hi)), h)
 }
 
+/// Mean energy a sinusoidally vibrating elastic wall gives per contact to disks of mass
+/// `m` arriving from a half-Maxwellian stream at temperature `t` (their density at the
+/// wall ∝ `exp(−m w²/2T)` in the normal speed `w`), in the dilute, small-amplitude limit
+/// of McNamara & Luding, PRE 58, 813 (1998) and Kumaran, JFM 364, 163 (1998): each disk
+/// meets the face once, at a phase uniform in time, at the rate `w + u` (`u = U cos θ`,
+/// `U = 2π f A` the peak wall speed), and gains `ΔE = 2 m u (u + w)` (PHYSICS.md §6.2).
+/// Averaged exactly over `w > max(0, −u)` (closed forms in erfc) and over the phase
+/// (midpoint rule, 4096 points); to leading order it is `2 m U²`, independent of `T`.
+pub fn vibrating_wall_gain(u_peak: f64, t: f64, m: f64) -> f64 {
+    use statrs::function::erf::erfc;
+    let s = (t / m).sqrt();
+    let k = (2.0 / std::f64::consts::PI).sqrt();
+    let j = |c: f64| {
+        let e = (-c * c / (2.0 * s * s)).exp();
+        let j0 = erfc(c / (s * std::f64::consts::SQRT_2));
+        let j1 = k * s * e;
+        let j2 = s * s * j0 + k * s * c * e;
+        (j0, j1, j2)
+    };
+    let n = 4096;
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..n {
+        let theta = 2.0 * std::f64::consts::PI * (i as f64 + 0.5) / n as f64;
+        let u = u_peak * theta.cos();
+        let (j0, j1, j2) = j((-u).max(0.0));
+        num += 2.0 * m * u * (j2 + 2.0 * u * j1 + u * u * j0);
+        den += j1 + u * j0;
+    }
+    num / den
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -174,6 +174,9 @@ fn extrapolation_weights(x: &[f64], x0: f64, deg: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Seed of the suite's dilute vibrating-floor runs.
+pub const VIBRATION_SEED: u64 = 13;
+
 /// Seed of the suite's contact-theorem runs.
 pub const CONTACT_SEED: u64 = 71;
 
@@ -360,6 +363,18 @@ fn ideal_run<F: crate::core::seams::Flight, W: Boundary, O: crate::core::engine:
     time: f64,
     make: impl FnOnce(f64) -> O,
 ) -> O {
+    try_ideal_run(s, flight, walls, warm, time, make).expect("ideal gas runs do not fail")
+}
+
+/// [`ideal_run`], returning the run's error (a deliberately broken wall may end it).
+fn try_ideal_run<F: crate::core::seams::Flight, W: Boundary, O: crate::core::engine::Observer>(
+    s: &Scene,
+    flight: F,
+    walls: W,
+    warm: f64,
+    time: f64,
+    make: impl FnOnce(f64) -> O,
+) -> Result<O, crate::error::RunError> {
     let fx = Effects {
         rule: Ghost,
         baths: NoBaths,
@@ -371,12 +386,10 @@ fn ideal_run<F: crate::core::seams::Flight, W: Boundary, O: crate::core::engine:
         collisions: u64::MAX,
         time: Some(t),
     };
-    e.run(stop(warm), &mut NoObserver, &mut Control::none())
-        .expect("ideal gas runs do not fail");
+    e.run(stop(warm), &mut NoObserver, &mut Control::none())?;
     let mut obs = make(e.now);
-    e.run(stop(warm + time), &mut obs, &mut Control::none())
-        .expect("ideal gas runs do not fail");
-    obs
+    e.run(stop(warm + time), &mut obs, &mut Control::none())?;
+    Ok(obs)
 }
 
 /// Time-average kinetic energy per disk (2D: the temperature) of disks without
@@ -425,6 +438,116 @@ pub fn knudsen_check<W: Boundary>(t1: f64, t2: f64, walls: W, time: f64, seed: u
         format!(
             "400 disks, collisions off, 100 × 40, flights starting within {time} τ after {} τ (renewal-reward, SE over 16 groups of disks), T1 = {t1}, T2 = {t2}",
             time / 10.0
+        ),
+    )
+}
+
+/// Peak speed `U = 2π f A` of the vibrating floor in the dilute energy-input check, in
+/// thermal speeds `√(T/m)` of the stream that meets it.
+pub const VIBRATION_SPEED: f64 = 0.1;
+
+/// The dilute energy-input scene: 2000 disks of radius 0.1 and mass 1, collisions off, 100 × 40, a vibrating
+/// elastic floor (`A = 0.01`, peak speed [`VIBRATION_SPEED`]) and a thermal ceiling at
+/// `T = 1`, so the stream reaching the floor is exactly the ceiling's half-Maxwellian.
+pub fn vibrating_input_scene(seed: u64) -> Scene {
+    let a = 0.01;
+    let f = VIBRATION_SPEED / (2.0 * std::f64::consts::PI * a);
+    let text = format!(
+        "version = 1\nseed = {seed}\n[box]\nlx = 100.0\nly = 40.0\n[[species]]\nname = \"disk\"\nradius = 0.1\nmass = 1.0\ncount = 2000\n\
+         [walls.z]\nlow = {{ kind = \"vibrating\", amplitude = {a}, frequency = {f} }}\nhigh = {{ kind = \"thermal\", temperature = 1.0 }}\n[profiles]\nslices = 10\n"
+    );
+    Scene::from_toml(&text, "vibrating-input").expect("valid")
+}
+
+/// Energy the floor (wall 2) gives per contact, summed in 16 groups of disks.
+struct FloorGain {
+    start: f64,
+    mass: f64,
+    sums: Vec<(f64, f64)>,
+}
+
+impl crate::core::engine::Observer for FloorGain {
+    fn on_physical(
+        &mut self,
+        e: crate::core::engine::Physical,
+        p: &[crate::core::system::Particle],
+    ) {
+        if let crate::core::engine::Physical::Boundary {
+            i,
+            t,
+            impulse,
+            wall,
+            ..
+        } = e
+            && wall == 2
+            && t >= self.start
+        {
+            let v = p[i].v;
+            let b = [v[0] - impulse[0] / self.mass, v[1] - impulse[1] / self.mass];
+            let de = 0.5 * self.mass * (v[0] * v[0] + v[1] * v[1] - b[0] * b[0] - b[1] * b[1]);
+            let g = &mut self.sums[i % 16];
+            g.0 += de;
+            g.1 += 1.0;
+        }
+    }
+}
+
+/// The dilute energy input of a vibrating wall (PHYSICS.md §6.2, a stated-accuracy
+/// check): the mean energy the floor of [`vibrating_input_scene`] gives per contact,
+/// over `time` after `time/10`, against [`theory::vibrating_wall_gain`] (single contact
+/// per approach at a phase uniform in time). What the estimate leaves out (disks met
+/// twice in one approach, the phase of meeting shifted by the face's excursion) is of
+/// relative order `(U/v_T)²`; the allowance is three times that, 3 %. The SE is over
+/// 16 groups of disks (independent without collisions). `walls` is the scene's own, or a
+/// deliberately broken kind.
+pub fn vibrating_input_check<W: Boundary>(walls: W, time: f64, seed: u64) -> Check {
+    let s = vibrating_input_scene(seed);
+    let name = "vibrating floor, dilute: energy given per contact over the single-contact estimate";
+    let source =
+        "dilute, small-amplitude input (McNamara & Luding 1998; Kumaran 1998), PHYSICS.md §6.2";
+    let run = try_ideal_run(&s, Ballistic, walls, time / 10.0, time, |start| FloorGain {
+        start,
+        mass: 1.0,
+        sums: vec![(0.0, 0.0); 16],
+    });
+    let obs = match run {
+        Ok(o) => o,
+        Err(e) => {
+            let nan = MeanSe {
+                mean: f64::NAN,
+                se: f64::NAN,
+            };
+            return check(
+                G,
+                name,
+                nan,
+                1.0,
+                0.0,
+                source,
+                format!("the run failed: {e}"),
+            );
+        }
+    };
+    let per: Vec<f64> = obs.sums.iter().map(|(e, c)| e / c).collect();
+    let contacts: f64 = obs.sums.iter().map(|g| g.1).sum();
+    let mean = obs.sums.iter().map(|g| g.0).sum::<f64>() / contacts;
+    let k = per.len() as f64;
+    let var = per.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (k - 1.0);
+    let theory_gain = theory::vibrating_wall_gain(VIBRATION_SPEED, 1.0, 1.0);
+    check(
+        G,
+        name,
+        MeanSe {
+            mean: mean / theory_gain,
+            se: (var / k).sqrt() / theory_gain,
+        },
+        1.0,
+        3.0 * VIBRATION_SPEED * VIBRATION_SPEED,
+        source,
+        format!(
+            "2000 disks, collisions off, 100 × 40, elastic floor vibrating at peak speed U = {VIBRATION_SPEED} v_T (A = 0.01), thermal ceiling T = 1, {time} τ after {} τ; {contacts} floor contacts; estimate {theory_gain:.6} (2 m U² = {:.6})",
+            time / 10.0,
+            2.0 * VIBRATION_SPEED * VIBRATION_SPEED
         ),
     )
 }
@@ -492,6 +615,12 @@ pub(super) fn wall_checks(size: Size) -> Vec<Check> {
     for nu in [0.2, 0.4] {
         out.extend(contact_theorem_checks(nu, size.wall_collisions / 2));
     }
+    let s = vibrating_input_scene(VIBRATION_SEED);
+    out.push(vibrating_input_check(
+        scene_walls(&s),
+        size.knudsen_time,
+        VIBRATION_SEED,
+    ));
     out
 }
 
