@@ -253,6 +253,25 @@ fn effects_once(scale: f64) -> Vec<BenchResult> {
         k,
         &mut NoObserver,
     ));
+    let tv = paper_scene(1.0, false, None)
+        + "[walls.z]\nlow = { kind = \"vibrating\", amplitude = 0.005, frequency = 1.0 }\nhigh = { kind = \"hard\" }\n";
+    let sv = Scene::from_toml(&tv, "bench").expect("valid");
+    let fx = crate::run::Effects {
+        rule: Elastic,
+        baths: NoBaths,
+        flight: crate::effects::Gravity { g: [0.0, -0.02] },
+        boundary: crate::effects::Walls::new(sv.walls, sv.box_l, crate::effects::walls_rng(1)),
+    };
+    out.push(time_engine(
+        "+ the floor above vibrating (A = 0.005, f = 1: peak speed 0.03, the same gas; the contact search)",
+        &mut Engine::new(
+            crate::run::build_system_with(&sv, fx).expect("placement"),
+            Checker::Off,
+        ),
+        warm,
+        k,
+        &mut NoObserver,
+    ));
     let tb = paper_scene(1.0, true, None);
     out.push(time_engine(
         "+ two bath lines",
