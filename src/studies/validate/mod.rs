@@ -238,7 +238,7 @@ pub fn run_all(size: Size) -> (Vec<Check>, Raw) {
     all.extend(cooling_checks(size, &mut raw));
     all.extend(bath_checks(size));
     all.extend(long_run_checks(size));
-    all.extend(long_runs::gravity_long_run_checks(size.long_collisions / 3));
+    all.extend(long_runs::gravity_long_run_checks(size.long_collisions));
     all.extend(walls::wall_checks(size));
     (all, raw)
 }
