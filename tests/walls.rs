@@ -596,3 +596,63 @@ fn the_energy_input_check_catches_a_rule_that_forgets_the_wall_speed() {
     let good = vibrating_input_check(scene_walls(&s), time, VIBRATION_SEED);
     assert!(good.pass, "{good:?}");
 }
+
+/// One disk in a 20 × 20 box between hard walls along z, with `gravity`, the disk put
+/// at `x`, `v`; an engine with the full state check after every event.
+fn one_disk(gravity: &str, x: [f64; 2], v: [f64; 2]) -> Engine<Elastic, NoBaths, Gravity, Walls> {
+    let s = scene(&format!(
+        "version = 1\nseed = 2\n[box]\nlx = 20.0\nly = 20.0\n[[species]]\nname = \"disk\"\nradius = 1.0\ncount = 1\n\
+         [walls.z]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n[gravity]\ng = {gravity}\n"
+    ));
+    let fx = Effects {
+        rule: Elastic,
+        baths: NoBaths,
+        flight: Gravity {
+            g: s.gravity.unwrap(),
+        },
+        boundary: walls_of(&s),
+    };
+    let mut sys = build_system_with(&s, fx).unwrap();
+    sys.p[0].x = x;
+    sys.p[0].v = v;
+    Engine::new(sys, Checker::Full)
+}
+
+/// Hard cases at fixed walls (PHYSICS.md §6.1, §6.3): a disk grazing the floor (at
+/// contact, moving along it, no gravity) never touches it; g = 0 exactly is free flight;
+/// a very large g (10⁵ times the scenes') keeps an elastic bouncer's energy; a disk at
+/// rest on the floor under gravity (a lasting contact) ends the run with an error naming
+/// it, never a hang.
+#[test]
+fn hard_cases_at_fixed_walls() {
+    let run = |e: &mut Engine<Elastic, NoBaths, Gravity, Walls>, n: usize| {
+        let mut log = EventLog::default();
+        for _ in 0..n {
+            e.step(&mut log)?;
+        }
+        Ok::<_, granular_edmd::error::RunError>(log)
+    };
+    // Grazing: at contact distance, moving along the floor, no field.
+    let mut e = one_disk("[0.0, 0.0]", [5.0, 1.0], [1.0, 0.0]);
+    let log = run(&mut e, 2000).unwrap();
+    assert!(
+        !log.events
+            .iter()
+            .any(|e| matches!(e, Physical::Boundary { .. })),
+        "a grazing disk must not touch the floor"
+    );
+    // Very large g: an elastic bouncer keeps kinetic plus potential energy.
+    let mut e = one_disk("[0.0, -2000.0]", [5.0, 10.0], [0.3, 0.0]);
+    let e0 = 2000.0 * 10.0 + 0.5 * 0.09;
+    run(&mut e, 20_000).unwrap();
+    let q = e.sys.p[0];
+    let x = granular_edmd::core::seams::position_at(&e.sys.flight, &q, e.now);
+    let v = granular_edmd::core::seams::velocity_at(&e.sys.flight, &q, e.now);
+    let e1 = 2000.0 * x[1] + 0.5 * (v[0] * v[0] + v[1] * v[1]);
+    assert!((e1 / e0 - 1.0).abs() < 1e-9, "{e0} → {e1}");
+    // At rest on the floor under gravity.
+    let mut e = one_disk("[0.0, -0.5]", [5.0, 1.0], [0.0, 0.0]);
+    let err = run(&mut e, 100_000).expect_err("a disk at rest on the floor cannot be held");
+    let m = err.to_string();
+    assert!(m.contains("disk 0") && m.contains("met a wall"), "{m}");
+}
