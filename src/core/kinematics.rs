@@ -124,6 +124,97 @@ pub fn collide(
     }
 }
 
+/// One side of a rough collision: velocity, angular velocity, mass, radius and moment
+/// of inertia of a disk.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoughDisk {
+    /// Velocity.
+    pub v: [f64; 2],
+    /// Angular velocity (counter-clockwise).
+    pub w: f64,
+    /// Mass.
+    pub m: f64,
+    /// Radius.
+    pub a: f64,
+    /// Moment of inertia `I = q m a²`.
+    pub i: f64,
+}
+
+/// Result of one rough collision.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoughOutcome {
+    /// Post-collision velocity of disk 1.
+    pub v1: [f64; 2],
+    /// Post-collision velocity of disk 2.
+    pub v2: [f64; 2],
+    /// Post-collision angular velocity of disk 1.
+    pub w1: f64,
+    /// Post-collision angular velocity of disk 2.
+    pub w2: f64,
+    /// Normal relative velocity of the centres before, `(v1 − v2)·n` (negative when
+    /// approaching; the same as `g_n`).
+    pub vn: f64,
+    /// Tangential relative velocity of the contact points before, `g_t`.
+    pub gt: f64,
+    /// Energy lost, translational and rotational:
+    /// `(1 − r²) μ g_n²/2 + (1 − β²) μ_t g_t²/2`.
+    pub energy_loss: f64,
+}
+
+/// The collision of two rough disks with constant normal and tangential restitution
+/// (PHYSICS.md §7): with `n` the unit vector from disk 2 to disk 1, `t = (−n_y, n_x)` and
+/// the contact points' relative velocity `g = v1 − v2 − (a1 ω1 + a2 ω2) t`,
+/// `g_n' = −r g_n` and `g_t' = −β g_t` by the impulse on disk 1
+/// `P = −μ (1 + r) g_n n − μ_t (1 + β) g_t t`, `1/μ = 1/m1 + 1/m2`,
+/// `1/μ_t = 1/m1 + 1/m2 + a1²/I1 + a2²/I2`; `v1 += P/m1`, `v2 −= P/m2`,
+/// `ω1 −= a1 (P·t)/I1`, `ω2 −= a2 (P·t)/I2`. `β = −1` is the smooth rule: the
+/// velocities are those of [`collide`] bit for bit (the normal part is computed in the
+/// same order, the tangential part is an exact zero) and the spins are untouched.
+#[allow(clippy::too_many_arguments)]
+pub fn rough_collide(d1: RoughDisk, d2: RoughDisk, n: [f64; 2], r: f64, beta: f64) -> RoughOutcome {
+    let len = (n[0] * n[0] + n[1] * n[1]).sqrt();
+    let n = [n[0] / len, n[1] / len];
+    let t = [-n[1], n[0]];
+    let vn = (d1.v[0] - d2.v[0]) * n[0] + (d1.v[1] - d2.v[1]) * n[1];
+    let spin = d1.a * d1.w + d2.a * d2.w;
+    let gt = (d1.v[0] - d2.v[0]) * t[0] + (d1.v[1] - d2.v[1]) * t[1] - spin;
+    if vn >= 0.0 || vn.is_nan() {
+        return RoughOutcome {
+            v1: d1.v,
+            v2: d2.v,
+            w1: d1.w,
+            w2: d2.w,
+            vn,
+            gt,
+            energy_loss: 0.0,
+        };
+    }
+    let mu = d1.m * d2.m / (d1.m + d2.m);
+    let mu_t = 1.0 / (1.0 / d1.m + 1.0 / d2.m + d1.a * d1.a / d1.i + d2.a * d2.a / d2.i);
+    // Normal impulse magnitude (negative) as in `collide`; the tangential one likewise.
+    let jn = (1.0 + r) * mu * vn;
+    let jt = (1.0 + beta) * mu_t * gt;
+    let (n1, n2) = (jn / d1.m, jn / d2.m);
+    let (t1, t2) = (jt / d1.m, jt / d2.m);
+    // P·t = −jt (the normal part is orthogonal to t).
+    RoughOutcome {
+        v1: [
+            d1.v[0] - n1 * n[0] - t1 * t[0],
+            d1.v[1] - n1 * n[1] - t1 * t[1],
+        ],
+        v2: [
+            d2.v[0] + n2 * n[0] + t2 * t[0],
+            d2.v[1] + n2 * n[1] + t2 * t[1],
+        ],
+        w1: d1.w + d1.a * jt / d1.i,
+        w2: d2.w + d2.a * jt / d2.i,
+        vn,
+        gt,
+        energy_loss: 0.5 * (1.0 - r * r) * mu * vn * vn
+            + 0.5 * (1.0 - beta * beta) * mu_t * gt * gt,
+    }
+}
+
 /// Kinetic energy `m v²/2`.
 #[inline]
 pub fn kinetic_energy(m: f64, v: [f64; 2]) -> f64 {

@@ -80,8 +80,20 @@ pub trait PairRule {
             r,
         }
     }
+    /// Sets up per-particle state from the initial particles (rough disks: species and
+    /// spins); called once when the system is built.
+    fn init(&mut self, _p: &[Particle]) {}
     /// Shift all stored times by `-offset` (time rebasing).
     fn rebase(&mut self, _offset: f64) {}
+    /// Energy the rule keeps in degrees of freedom of its own (rough disks: the
+    /// rotational energy `Σ I ω²/2`), for the energy budget; zero for smooth disks.
+    fn internal_energy(&self) -> f64 {
+        0.0
+    }
+    /// Rotational energy by species (rough disks; empty for smooth ones).
+    fn rotational_energy_by_species(&self) -> Vec<f64> {
+        Vec::new()
+    }
     /// Collisions the rule made elastic although `r < 1` (TC model).
     fn elastic_overrides(&self) -> u64 {
         0

@@ -101,13 +101,14 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         p: Vec<Particle>,
         l: [f64; 2],
         mass: Vec<f64>,
-        rule: P,
+        mut rule: P,
         mut baths: B,
         flight: F,
         boundary: W,
     ) -> Self {
         let y: Vec<f64> = p.iter().map(|q| q.x[1]).collect();
         baths.init(&y);
+        rule.init(&p);
         let ns = mass.len();
         System {
             p,

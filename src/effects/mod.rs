@@ -9,6 +9,7 @@
 
 pub mod lines;
 pub mod restitution;
+pub mod rough;
 pub mod walls;
 
 pub use crate::core::seams::{
@@ -17,4 +18,5 @@ pub use crate::core::seams::{
 };
 pub use lines::{BathLine, Lines, SignMode, dynamics_rng};
 pub use restitution::{Constant, Elastic, Ghost, Tc};
+pub use rough::Rough;
 pub use walls::{Wall, WallPair, Walls, walls_rng};

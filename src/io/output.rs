@@ -71,6 +71,10 @@ pub struct RunSummary {
     pub resets: u64,
     /// Collisions the TC model made elastic.
     pub tc_elastic: u64,
+    /// Rough disks: the rotational temperature `⟨I ω²⟩` by species at the end of the run
+    /// (empty for smooth disks).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub rotational_temperature_by_species: std::collections::BTreeMap<String, f64>,
     /// Wall contacts (warm-up and production; zero in a periodic box).
     pub wall_contacts: u64,
     /// Wall contacts the TC model made elastic.

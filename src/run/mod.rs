@@ -108,6 +108,20 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
     } else {
         e.push("elastic".into());
     }
+    if let Some(r) = &scene.rough {
+        let b = r.beta.iter().fold(f64::NAN, |a, &x| {
+            if a.is_nan() || a == x {
+                x
+            } else {
+                f64::INFINITY
+            }
+        });
+        e.push(if b.is_finite() {
+            format!("rough disks β = {b}")
+        } else {
+            "rough disks, β by pair".into()
+        });
+    }
     if !scene.lines.is_empty() {
         e.push(format!(
             "{} bath lines, reset distance {}",
@@ -267,9 +281,9 @@ fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
     }
     if scene.lines.is_empty() {
         match (r < 1.0, scene.tc) {
-            (false, _) => v.with(scene, fx(Elastic, NoBaths, f, w)),
-            (true, None) => v.with(scene, fx(Constant(r), NoBaths, f, w)),
-            (true, Some(tc)) => v.with(scene, fx(Tc::new(r, tc, n), NoBaths, f, w)),
+            (false, _) => with_rule(scene, v, fx(Elastic, NoBaths, f, w)),
+            (true, None) => with_rule(scene, v, fx(Constant(r), NoBaths, f, w)),
+            (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, n), NoBaths, f, w)),
         }
     } else {
         let lines = Lines::new(
@@ -279,9 +293,48 @@ fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
             dynamics_rng(scene.seed),
         );
         match (r < 1.0, scene.tc) {
-            (false, _) => v.with(scene, fx(Elastic, lines, f, w)),
-            (true, None) => v.with(scene, fx(Constant(r), lines, f, w)),
-            (true, Some(tc)) => v.with(scene, fx(Tc::new(r, tc, n), lines, f, w)),
+            (false, _) => with_rule(scene, v, fx(Elastic, lines, f, w)),
+            (true, None) => with_rule(scene, v, fx(Constant(r), lines, f, w)),
+            (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, n), lines, f, w)),
+        }
+    }
+}
+
+/// Smooth disks, or the same normal rule with rough disks on top.
+fn with_rule<V: WithEffects, P: PairRule, B: Baths, F: Flight, W: Boundary>(
+    scene: &Scene,
+    v: V,
+    fx: Effects<P, B, F, W>,
+) -> V::Output {
+    match &scene.rough {
+        None => v.with(scene, fx),
+        Some(spec) => {
+            let radius: Vec<f64> = scene.species.iter().map(|s| s.radius).collect();
+            let inertia = scene
+                .species
+                .iter()
+                .zip(&spec.inertia)
+                .map(|(s, q)| q * s.mass * s.radius * s.radius)
+                .collect();
+            let spin = if spec.thermal_spin {
+                crate::effects::rough::Spin::Thermal {
+                    temperature: scene.init_temperature,
+                    seed: scene.seed,
+                }
+            } else {
+                crate::effects::rough::Spin::Zero
+            };
+            let rule =
+                crate::effects::Rough::new(fx.rule, spec.beta.clone(), radius, inertia, spin);
+            v.with(
+                scene,
+                Effects {
+                    rule,
+                    baths: fx.baths,
+                    flight: fx.flight,
+                    boundary: fx.boundary,
+                },
+            )
         }
     }
 }
@@ -422,7 +475,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     xyz_opt: Option<&(std::path::PathBuf, f64)>,
 ) -> Result<RunOutput, RunError> {
     let sys = build_system_with(scene, fx)?;
-    let mut e0 = sys.kinetic_energy();
+    let mut e0 = sys.kinetic_energy() + sys.rule.internal_energy();
     let mut eng = Engine::new(sys, scene.checker);
     let mut phase = PHASE_WARMUP;
     let mut prof = Measures::new(scene, 0.0);
@@ -573,7 +626,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         eng.check_all()?;
     }
     let sys = &eng.sys;
-    let e1 = sys.kinetic_energy();
+    let e1 = sys.kinetic_energy() + sys.rule.internal_energy();
     let t = &sys.tally;
     let bath = t.bath_input.value();
     let loss = t.collision_loss.value();
@@ -631,6 +684,13 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         grazing: t.grazing,
         resets: t.resets,
         tc_elastic: sys.rule.elastic_overrides(),
+        rotational_temperature_by_species: names
+            .iter()
+            .cloned()
+            .zip(sys.rule.rotational_energy_by_species())
+            .zip(&scene.species)
+            .map(|((name, e), s)| (name, 2.0 * e / s.count.max(1) as f64))
+            .collect(),
         wall_contacts: t.boundary_contacts,
         tc_elastic_walls: sys.boundary.elastic_overrides(),
         pair_collisions: pair,
