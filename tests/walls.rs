@@ -656,3 +656,16 @@ fn hard_cases_at_fixed_walls() {
     let m = err.to_string();
     assert!(m.contains("disk 0") && m.contains("met a wall"), "{m}");
 }
+
+/// The contact theorem of the validation suite (passing there and in the quick suite for
+/// elastic walls) fails when the walls take energy (restitution 0.95: the equilibrium the
+/// theorem needs is gone, the gas cools at the walls), at the quick length.
+#[test]
+fn the_contact_theorem_fails_for_walls_that_take_energy() {
+    use granular_edmd::studies::validate::contact_theorem_checks_with;
+    let c = contact_theorem_checks_with(0.2, Size::quick().wall_collisions / 2, 0.95);
+    assert!(
+        c.iter().any(|c| !c.pass),
+        "inelastic walls must fail the contact theorem: {c:?}"
+    );
+}

@@ -32,9 +32,10 @@ pub use equilibrium::{KS_CRIT_1E4, ks_exp};
 use long_runs::long_run_checks;
 pub use walls::{
     CONTACT_SEED, KNUDSEN_SEED, VIBRATION_SEED, VIBRATION_SPEED, barometric_checks,
-    barometric_fraction, contact_theorem_checks, gravity_checks, hard_wall_checks,
-    hydrostatic_check, hydrostatic_check_seeded, ideal_energy, knudsen_check, knudsen_scene,
-    scene_walls, thermal_equipartition_checks, vibrating_input_check, vibrating_input_scene,
+    barometric_fraction, contact_theorem_checks, contact_theorem_checks_with, gravity_checks,
+    hard_wall_checks, hydrostatic_check, hydrostatic_check_seeded, ideal_energy, knudsen_check,
+    knudsen_scene, scene_walls, thermal_equipartition_checks, vibrating_input_check,
+    vibrating_input_scene,
 };
 
 /// Number of standard errors a statistical check may be off (see the module docs).

@@ -191,6 +191,13 @@ pub const CONTACT_SEED: u64 = 71;
 /// slices), and against Henderson's equation of state at the bulk density (the middle
 /// half of the box; Henderson's accuracy as in the wall-pressure check).
 pub fn contact_theorem_checks(nu: f64, collisions: u64) -> Vec<Check> {
+    contact_theorem_checks_with(nu, collisions, 1.0)
+}
+
+/// [`contact_theorem_checks`] with walls of restitution `r_w` (1 for the check; below 1
+/// the deliberately broken case: walls that take energy, where the theorem's
+/// equilibrium does not hold).
+pub fn contact_theorem_checks_with(nu: f64, collisions: u64, r_w: f64) -> Vec<Check> {
     let species = [(1.0, 1.0, 1296)];
     let l = box_for(&species, nu);
     let w = 0.05;
@@ -200,7 +207,7 @@ pub fn contact_theorem_checks(nu: f64, collisions: u64) -> Vec<Check> {
         l,
         CONTACT_SEED,
         &format!(
-            "[walls.z]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n[run]\nwarmup_collisions = 200000\nsample_interval = 0.25\n[profiles]\nslices = {slices}\n"
+            "[walls.z]\nlow = {{ kind = \"hard\", restitution = {r_w:?} }}\nhigh = {{ kind = \"hard\", restitution = {r_w:?} }}\n[run]\nwarmup_collisions = 200000\nsample_interval = 0.25\n[profiles]\nslices = {slices}\n"
         ),
     );
     let s = Scene::from_toml(&text, "contact-theorem").expect("valid");
