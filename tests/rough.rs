@@ -1,7 +1,7 @@
 //! Rough disks (PHYSICS.md §7): the two-body rule against its exact identities
 //! (proptest), `β = −1` against the smooth rule bit for bit, a rough scene with `β = −1`
 //! against the smooth scene bit for bit, the elastic rough gas (energy at round-off,
-//! equipartition reached from `ω = 0`) and the fast engine against the reference engine.
+//! equipartition reached from `ω = 0`), the fast engine against the reference engine, and a restart.
 //! The equipartition check uses the final state's 1296 spins and
 //! velocities (independent to a good approximation: each `m v_x²`, `I ω²` has relative
 //! variance 2), within 4.5 SE (false-alarm rate 7e-6 each); seeds fixed.
@@ -257,4 +257,42 @@ fn rough_disks_match_the_reference() {
     }
     assert_eq!(fast.sys.p, reference.sys.p);
     assert_eq!(fast.sys.rule.omega(), reference.sys.rule.omega());
+}
+
+/// A rough run stopped half-way with a checkpoint and resumed ends in the straight
+/// run's state, spins included (they are part of the checkpoint).
+#[test]
+fn a_rough_run_restarts_bit_identically() {
+    use granular_edmd::run::{Checkpointing, run_scene_checkpointed};
+    let s = scene(&format!("{GAS}[rough]\nbeta = 0.2\n"));
+    let straight = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    let dir = std::env::temp_dir().join(format!("edmd-rough-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ck = dir.join("ck.edmd");
+    let first = Checkpointing {
+        write: Some(ck.clone()),
+        every_seconds: 0.0,
+        ..Default::default()
+    };
+    let half = RunOptions {
+        collisions: Some(30_000),
+        ..Default::default()
+    };
+    run_scene_checkpointed(&s, half, &mut Control::none(), &first).unwrap();
+    let again = Checkpointing {
+        resume: Some(granular_edmd::io::checkpoint::read_file(&ck).unwrap()),
+        ..Default::default()
+    };
+    let rest =
+        run_scene_checkpointed(&s, RunOptions::default(), &mut Control::none(), &again).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(straight.final_particles, rest.final_particles);
+    assert_eq!(
+        straight.summary.rotational_temperature_by_species,
+        rest.summary.rotational_temperature_by_species
+    );
+    assert_eq!(
+        straight.summary.energy.collision_loss.to_bits(),
+        rest.summary.energy.collision_loss.to_bits()
+    );
 }
