@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::same_event;
+use common::{same_event, stop_and_resume};
 use granular_edmd::core::engine::{Control, Engine, NoObserver};
 use granular_edmd::core::kinematics::{RoughDisk, collide, rough_collide};
 use granular_edmd::core::reference::Reference;
@@ -263,29 +263,9 @@ fn rough_disks_match_the_reference() {
 /// run's state, spins included (they are part of the checkpoint).
 #[test]
 fn a_rough_run_restarts_bit_identically() {
-    use granular_edmd::run::{Checkpointing, run_scene_checkpointed};
     let s = scene(&format!("{GAS}[rough]\nbeta = 0.2\n"));
     let straight = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
-    let dir = std::env::temp_dir().join(format!("edmd-rough-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let ck = dir.join("ck.edmd");
-    let first = Checkpointing {
-        write: Some(ck.clone()),
-        every_seconds: 0.0,
-        ..Default::default()
-    };
-    let half = RunOptions {
-        collisions: Some(30_000),
-        ..Default::default()
-    };
-    run_scene_checkpointed(&s, half, &mut Control::none(), &first).unwrap();
-    let again = Checkpointing {
-        resume: Some(granular_edmd::io::checkpoint::read_file(&ck).unwrap()),
-        ..Default::default()
-    };
-    let rest =
-        run_scene_checkpointed(&s, RunOptions::default(), &mut Control::none(), &again).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
+    let rest = stop_and_resume(&s, 30_000, "rough");
     assert_eq!(straight.final_particles, rest.final_particles);
     assert_eq!(
         straight.summary.rotational_temperature_by_species,

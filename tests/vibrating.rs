@@ -79,6 +79,20 @@ fn naive_search(vib: &Vibration, f: &Flight1, a: f64, tol: f64) -> (Option<f64>,
     (None, 0)
 }
 
+/// The root of the gap between `lo` (open) and `hi` (closed), by bisection to the last
+/// digit.
+fn first_root(vib: &Vibration, f: &Flight1, a: f64, mut lo: f64, mut hi: f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if gap(vib, f, a, mid).0 > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}
+
 /// What the brute-force scan found wrong with a search's answer, if anything.
 fn brute_force_disagrees(
     vib: &Vibration,
@@ -103,15 +117,7 @@ fn brute_force_disagrees(
         let (h, _) = gap(vib, f, a, t);
         if h < -eta {
             // The first sign change on the grid: bisect it for the record.
-            let (mut lo, mut hi) = (prev.0, t);
-            for _ in 0..200 {
-                let mid = 0.5 * (lo + hi);
-                if gap(vib, f, a, mid).0 > 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
+            let hi = first_root(vib, f, a, prev.0, t);
             return Some(format!(
                 "missed a contact at t = {hi:.12} (search said {found:?}), gap there {h:.3e}"
             ));
@@ -136,15 +142,7 @@ fn brute_force_disagrees(
         // root agrees with the search.
         let after = te + dt;
         if gap(vib, f, a, after).0 < -eta {
-            let (mut lo, mut hi) = (prev.0, after);
-            for _ in 0..200 {
-                let mid = 0.5 * (lo + hi);
-                if gap(vib, f, a, mid).0 > 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
+            let hi = first_root(vib, f, a, prev.0, after);
             if (hi - te).abs() > 1e-9 * (1.0 + te.abs()) {
                 return Some(format!("contact at {te}, brute force at {hi}"));
             }

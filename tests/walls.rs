@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::same_event;
+use common::{same_event, stop_and_resume};
 use granular_edmd::core::engine::{Control, Engine, NoObserver, Physical, Stop};
 use granular_edmd::core::reference::Reference;
 use granular_edmd::core::seams::{Ballistic, Boundary, BoundaryContact, Flight, Gravity};
@@ -87,33 +87,6 @@ fn compare_in<P: PairRule + Clone, F: Flight, W: Boundary>(
         t.boundary_input.value().to_bits(),
         reference.sys.tally.boundary_input.value().to_bits()
     );
-}
-
-/// Runs `s` for `half` production collisions with a checkpoint at the end, then resumes
-/// it to the scene's full length; the resumed run's output.
-fn stop_and_resume(s: &Scene, half: u64, tag: &str) -> granular_edmd::run::RunOutput {
-    use granular_edmd::run::{Checkpointing, run_scene_checkpointed};
-    let dir = std::env::temp_dir().join(format!("edmd-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let ck = dir.join("ck.edmd");
-    let first = Checkpointing {
-        write: Some(ck.clone()),
-        every_seconds: 0.0,
-        ..Default::default()
-    };
-    let opts = RunOptions {
-        collisions: Some(half),
-        ..Default::default()
-    };
-    run_scene_checkpointed(s, opts, &mut Control::none(), &first).unwrap();
-    let again = Checkpointing {
-        resume: Some(granular_edmd::io::checkpoint::read_file(&ck).unwrap()),
-        ..Default::default()
-    };
-    let out =
-        run_scene_checkpointed(s, RunOptions::default(), &mut Control::none(), &again).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
-    out
 }
 
 const MIXTURE: &str = r#"

@@ -71,3 +71,45 @@ pub fn same_event(e: &Physical, r: &Physical) -> bool {
         _ => false,
     }
 }
+
+/// Runs `s` for `half` production collisions with a checkpoint at the end, then resumes
+/// it to the scene's full length; the resumed run's output.
+pub fn stop_and_resume(
+    s: &granular_edmd::io::scene::Scene,
+    half: u64,
+    tag: &str,
+) -> granular_edmd::run::RunOutput {
+    use granular_edmd::run::{Checkpointing, run_scene_checkpointed};
+    let dir = std::env::temp_dir().join(format!("edmd-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ck = dir.join("ck.edmd");
+    let first = Checkpointing {
+        write: Some(ck.clone()),
+        every_seconds: 0.0,
+        ..Default::default()
+    };
+    let opts = granular_edmd::run::RunOptions {
+        collisions: Some(half),
+        ..Default::default()
+    };
+    run_scene_checkpointed(
+        s,
+        opts,
+        &mut granular_edmd::core::engine::Control::none(),
+        &first,
+    )
+    .unwrap();
+    let again = Checkpointing {
+        resume: Some(granular_edmd::io::checkpoint::read_file(&ck).unwrap()),
+        ..Default::default()
+    };
+    let out = run_scene_checkpointed(
+        s,
+        granular_edmd::run::RunOptions::default(),
+        &mut granular_edmd::core::engine::Control::none(),
+        &again,
+    )
+    .unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    out
+}
