@@ -18,6 +18,7 @@ mod baths;
 mod cooling;
 mod equilibrium;
 mod long_runs;
+mod wall_contacts;
 mod walls;
 
 use baths::bath_checks;
@@ -30,12 +31,14 @@ pub use cooling::{
 use equilibrium::equilibrium_checks;
 pub use equilibrium::{KS_CRIT_1E4, ks_exp};
 use long_runs::long_run_checks;
+pub use wall_contacts::{
+    CONTACT_SEED, VIBRATION_SEED, VIBRATION_SPEED, contact_theorem_checks,
+    contact_theorem_checks_with, vibrating_input_check, vibrating_input_scene,
+};
 pub use walls::{
-    CONTACT_SEED, KNUDSEN_SEED, VIBRATION_SEED, VIBRATION_SPEED, barometric_checks,
-    barometric_fraction, contact_theorem_checks, contact_theorem_checks_with, gravity_checks,
-    hard_wall_checks, hydrostatic_check, hydrostatic_check_seeded, ideal_energy, knudsen_check,
-    knudsen_scene, scene_walls, thermal_equipartition_checks, vibrating_input_check,
-    vibrating_input_scene,
+    KNUDSEN_SEED, barometric_checks, barometric_fraction, gravity_checks, hard_wall_checks,
+    hydrostatic_check, hydrostatic_check_seeded, ideal_energy, knudsen_check, knudsen_scene,
+    scene_walls, thermal_equipartition_checks,
 };
 
 /// Number of standard errors a statistical check may be off (see the module docs).
