@@ -1,5 +1,10 @@
 //! Linked cells: a grid of at least 4×4 cells no smaller than the largest contact
-//! distance, each a fixed-capacity array of particle indices (swap-remove).
+//! distance, each a fixed-capacity array of particle indices (swap-remove), stored as one
+//! block `[count, member, member, …]`: a cell's count and its members share a cache line,
+//! and a row of three neighbouring cells is one contiguous span. A bitmap of the occupied
+//! cells (one bit a cell: it stays in the caches even at 10⁶ disks) lets a scan skip the
+//! empty ones without touching their blocks: at the usual third of a disk per cell, most
+//! are empty.
 
 /// Slots copied per cell by [`Cells::gather`] in one fixed-size step.
 pub const GATHER: usize = 8;
@@ -16,8 +21,12 @@ pub struct Cells {
     cap: usize,
     /// `⌈2⁶⁴ / nc[0]⌉`, for [`Cells::split`].
     inv_nx: u64,
-    members: Vec<u32>,
-    count: Vec<u32>,
+    /// Cell `c` is the block `blocks[c·(cap + 1) ..][.. cap + 1]`: its count, then its
+    /// members.
+    blocks: Vec<u32>,
+    /// Bit `c` set: cell `c` has members.
+    occupied: Vec<u64>,
+    ncell: usize,
 }
 
 impl Cells {
@@ -64,8 +73,9 @@ impl Cells {
             l,
             cap,
             inv_nx: (u64::MAX / nc[0] as u64) + 1,
-            members: crate::core::mem::filled(ncell * cap + GATHER, u32::MAX),
-            count: crate::core::mem::filled(ncell, 0),
+            blocks: empty_blocks(ncell, cap),
+            occupied: crate::core::mem::filled(ncell.div_ceil(64), 0),
+            ncell,
         }
     }
 
@@ -94,12 +104,15 @@ impl Cells {
     /// miss in large systems).
     #[inline]
     pub fn insert(&mut self, i: usize, c: usize) {
-        if self.count[c] as usize == self.cap {
+        let mut base = c * (self.cap + 1);
+        if self.blocks[base] as usize == self.cap {
             self.grow();
+            base = c * (self.cap + 1);
         }
-        let s = self.count[c] as usize;
-        self.members[c * self.cap + s] = i as u32;
-        self.count[c] += 1;
+        let s = self.blocks[base] as usize;
+        self.blocks[base + 1 + s] = i as u32;
+        self.blocks[base] += 1;
+        self.occupied[c >> 6] |= 1 << (c & 63);
     }
 
     /// Removes particle `i` from its cell `c`.
@@ -108,28 +121,29 @@ impl Cells {
         // A linear search of the (few) members instead of a per-particle slot index: one
         // array less, and no write into the record of the particle that moves into the
         // freed slot (a cache miss per crossing in large systems).
-        let base = c * self.cap;
-        let last = self.count[c] as usize - 1;
-        let cell = &mut self.members[base..=base + last];
+        let base = c * (self.cap + 1);
+        let k = self.blocks[base] as usize;
+        let cell = &mut self.blocks[base + 1..base + 1 + k];
         let s = cell
             .iter()
             .position(|&m| m as usize == i)
             .expect("a particle is a member of its cell");
-        cell[s] = cell[last];
-        self.count[c] -= 1;
+        cell[s] = cell[k - 1];
+        self.blocks[base] -= 1;
+        if k == 1 {
+            self.occupied[c >> 6] &= !(1 << (c & 63));
+        }
     }
 
     fn grow(&mut self) {
-        let ncell = self.count.len();
-        let cap2 = self.cap * 2;
-        let mut m = crate::core::mem::filled(ncell * cap2 + GATHER, u32::MAX);
-        for c in 0..ncell {
-            let k = self.count[c] as usize;
-            m[c * cap2..c * cap2 + k]
-                .copy_from_slice(&self.members[c * self.cap..c * self.cap + k]);
+        let (b1, b2) = (self.cap + 1, 2 * self.cap + 1);
+        let mut m = empty_blocks(self.ncell, 2 * self.cap);
+        for c in 0..self.ncell {
+            let k = self.blocks[c * b1] as usize;
+            m[c * b2..c * b2 + 1 + k].copy_from_slice(&self.blocks[c * b1..c * b1 + 1 + k]);
         }
-        self.members = m;
-        self.cap = cap2;
+        self.blocks = m;
+        self.cap *= 2;
     }
 
     /// Writes the members of the cells `cs`, in order, to the front of `out` and returns
@@ -145,22 +159,38 @@ impl Cells {
         }
         let mut len = 0;
         for &c in cs {
-            let k = self.count[c] as usize;
-            let base = c * self.cap;
-            out[len..len + GATHER].copy_from_slice(&self.members[base..base + GATHER]);
+            if (self.occupied[c >> 6] >> (c & 63)) & 1 == 0 {
+                continue;
+            }
+            let base = c * (self.cap + 1);
+            let k = self.blocks[base] as usize;
+            let m = base + 1;
+            out[len..len + GATHER].copy_from_slice(&self.blocks[m..m + GATHER]);
             if k > GATHER {
-                out[len + GATHER..len + k].copy_from_slice(&self.members[base + GATHER..base + k]);
+                out[len + GATHER..len + k].copy_from_slice(&self.blocks[m + GATHER..m + k]);
             }
             len += k;
         }
         len
     }
 
+    /// Starts loading the blocks of the occupied cells among `cs` (see
+    /// [`crate::core::mem::prefetch`]).
+    #[inline(always)]
+    pub fn prefetch(&self, cs: &[usize]) {
+        for &c in cs {
+            if (self.occupied[c >> 6] >> (c & 63)) & 1 != 0 {
+                crate::core::mem::prefetch(&self.blocks[c * (self.cap + 1)]);
+            }
+        }
+    }
+
     /// Members of cell `c`.
     #[inline(always)]
     pub fn members(&self, c: usize) -> &[u32] {
-        let k = self.count[c] as usize;
-        &self.members[c * self.cap..c * self.cap + k]
+        let base = c * (self.cap + 1);
+        let k = self.blocks[base] as usize;
+        &self.blocks[base + 1..base + 1 + k]
     }
 
     /// Column and row of cell `c`. The row is `c / nc[0]`, computed as the high word of
@@ -231,18 +261,28 @@ impl Cells {
 
     /// Bytes used.
     pub fn bytes(&self) -> usize {
-        self.members.len() * 4 + self.count.len() * 4
+        self.blocks.len() * 4 + self.occupied.len() * 8
     }
 
     /// Total number of cells.
     pub fn len(&self) -> usize {
-        self.count.len()
+        self.ncell
     }
 
     /// Whether the grid has no cells (never, by construction).
     pub fn is_empty(&self) -> bool {
-        self.count.is_empty()
+        self.ncell == 0
     }
+}
+
+/// `ncell` empty blocks of `cap` members, and [`GATHER`] slots of tail so that
+/// [`Cells::gather`]'s fixed-size copy of the last cell stays inside the array.
+fn empty_blocks(ncell: usize, cap: usize) -> Vec<u32> {
+    let mut v = crate::core::mem::filled(ncell * (cap + 1) + GATHER, u32::MAX);
+    for c in 0..ncell {
+        v[c * (cap + 1)] = 0;
+    }
+    v
 }
 
 /// `k + d` on a ring of `n`, for `d ∈ {−1, 0, 1}`, without a modulo.
@@ -270,6 +310,56 @@ fn wrap_step(k: usize, d: isize, n: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn blocks_match_a_plain_model() {
+        // Random inserts and removes, enough in one cell to make the blocks grow twice:
+        // members, gather order, bitmap and counts must match plain per-cell vectors.
+        let mut cells = Cells::new([40.0, 40.0], 2.0, 1.0, 200, 600);
+        let ncell = cells.len();
+        let mut model: Vec<Vec<u32>> = vec![Vec::new(); ncell];
+        let mut at: Vec<Option<usize>> = vec![None; 300];
+        let mut s = 7u64;
+        for step in 0..20_000 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let i = (s >> 33) as usize % at.len();
+            // Every fourth move goes to cell 5, so that it overflows its capacity.
+            let c = if step % 4 == 0 {
+                5
+            } else {
+                (s >> 13) as usize % ncell
+            };
+            if let Some(old) = at[i] {
+                cells.remove(i, old);
+                let m = &mut model[old];
+                let k = m.iter().position(|&x| x as usize == i).unwrap();
+                m.swap_remove(k);
+                at[i] = None;
+            } else {
+                cells.insert(i, c);
+                model[c].push(i as u32);
+                at[i] = Some(c);
+            }
+            if step % 97 == 0 {
+                let mut out = Vec::new();
+                let cs: Vec<usize> = (0..ncell).collect();
+                let k = cells.gather(&cs, &mut out);
+                let flat: Vec<u32> = model.iter().flatten().copied().collect();
+                assert_eq!(&out[..k], &flat[..], "step {step}");
+                for (c, m) in model.iter().enumerate() {
+                    assert_eq!(cells.members(c), &m[..]);
+                    let bit = (cells.occupied[c >> 6] >> (c & 63)) & 1;
+                    assert_eq!(bit == 1, !m.is_empty(), "cell {c} bitmap");
+                }
+            }
+        }
+        assert!(
+            cells.cap >= 4 * GATHER,
+            "the test made cell 5 grow past a gather step"
+        );
+    }
 
     #[test]
     fn split_is_exact_division() {
