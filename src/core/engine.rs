@@ -170,6 +170,7 @@ impl Control<'_> {
 }
 
 #[derive(Clone, Copy, Debug)]
+#[repr(align(32))]
 struct Slot {
     cand_t: f64,
     /// The earlier of the cell crossing and the line crossing (the line on ties); the
@@ -509,6 +510,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     #[inline]
     pub fn step<O: Observer>(&mut self, obs: &mut O) -> Result<Option<Physical>, RunError> {
         let (i, t) = self.tree.top();
+        // What this event will touch first and whose address is known now: in large
+        // systems each is a miss to memory, and loads issued together overlap.
+        crate::core::mem::prefetch(&self.ev[i]);
+        crate::core::mem::prefetch(&self.sys.p[i]);
+        self.tree.prefetch_path(i);
         let mut samples = 0u32;
         while obs.next_due() <= t {
             let due = obs.next_due();
@@ -532,11 +538,15 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         match s.kind {
             KIND_COLLISION => {
                 let j = s.cand_j as usize;
+                crate::core::mem::prefetch(&self.ev[j]);
+                self.tree.prefetch_path(j);
                 if self.sys.p[j].count != s.cand_cj {
                     self.counts.stale += 1;
                     self.predict_candidate(i);
                     return Ok(None);
                 }
+                let cj = self.ev[j].cell as usize;
+                self.cells.prefetch(&self.cells.nine(cj));
                 let (impulse, separation) = self.sys.collide(i, j, t);
                 self.counts.collisions += 1;
                 self.since_collision = 0;
@@ -589,6 +599,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     (0, s.cross_dir as isize)
                 };
                 let to = self.cells.neighbour(s.cell as usize, dx, dy);
+                if s.cand_j != u32::MAX {
+                    crate::core::mem::prefetch(&self.sys.p[s.cand_j as usize]);
+                }
+                self.cells
+                    .prefetch(&self.cells.new_row(to, s.cross_axis, s.cross_dir));
                 self.cells.remove(i, s.cell as usize);
                 self.cells.insert(i, to);
                 self.ev[i].cell = to as u32;

@@ -8,7 +8,7 @@
 //! bytes live changes.
 
 /// Arrays smaller than this stay on ordinary pages.
-const HUGE_MIN_BYTES: usize = 4 << 20;
+const HUGE_MIN_BYTES: usize = 1 << 20;
 
 /// `vec![x; n]`, with huge pages requested for large arrays before they are filled.
 pub fn filled<T: Clone>(n: usize, x: T) -> Vec<T> {
@@ -48,6 +48,24 @@ fn advise_huge(p: *const u8, bytes: usize) {
 #[cfg(not(target_os = "linux"))]
 fn advise_huge(_p: *const u8, _bytes: usize) {
     let _ = HUGE_MIN_BYTES;
+}
+
+/// Asks the CPU to start loading the cache line holding `x` (a hint: no effect on
+/// results). Large systems wait on memory at nearly every event; issuing the loads an
+/// event will need as soon as their addresses are known lets them overlap instead of
+/// following one another.
+#[inline(always)]
+pub fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults and changes no state visible to the program; the
+    // pointer comes from a reference.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            (x as *const T).cast(),
+        );
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
 }
 
 #[cfg(test)]

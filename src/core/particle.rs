@@ -3,6 +3,7 @@
 /// One disk. Position and velocity are those at the particle's own time `t`
 /// (Lubachevsky's delayed states).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(64))]
 pub struct Particle {
     /// Position at time `t`, each component in `[0, l)`.
     pub x: [f64; 2],

@@ -225,6 +225,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
             pre.resize(ids.len() + 1, PairPre::default());
         }
         let bound0 = best.0;
+        for &j in ids {
+            crate::core::mem::prefetch(&self.p[j as usize]);
+        }
         let mut k = 0usize;
         for &j in ids {
             let s = pair_pre(
