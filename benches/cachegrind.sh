@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Cache misses per event against N, simulated by valgrind's cachegrind (a count, not a
 # timing: the same for the same binary and inputs whatever else the machine does). The
-# simulated caches are this machine's: L1d 32 KiB 8-way, last level 32 MiB 16-way
-# (the L3), 64-byte lines. Each N is run twice, with C1 and C2 timed collisions after
+# simulated caches: L1d 32 KiB 8-way, last level 8 MiB 16-way, 64-byte lines. The CPU
+# reports a 32 MiB L3, but a process in this VM sees about 8 MiB of it: a pointer chase
+# (`cargo bench --bench latency`) costs 15-18 ns per load up to 4 MiB, 38 ns at 8 MiB and
+# 116-157 ns from 16 MiB on. So "last level" here means "goes to DRAM". LL=size,ways,line
+# simulates another last level (LL=524288,8,64: the 512 KiB L2). Each N is run twice, with C1 and C2 timed collisions after
 # the same warm-up; differences over the difference of the event counts give the cost
 # of one event, free of start-up. Per event: data reads, L1d read misses, last-level read
-# misses (DRAM), last-level write misses; and the last-level read misses by function.
+# misses, last-level write misses; and the last-level read misses by function.
 #   benches/cachegrind.sh [N ...]        (default 1000 100000 1000000; needs valgrind)
 #   EDMD=path/to/edmd benches/cachegrind.sh   (another build)
 set -euo pipefail
@@ -16,7 +19,7 @@ ns=(1000 100000 1000000)
 [ $# -gt 0 ] && ns=("$@")
 tmp=$(mktemp -d)
 run() {
-    valgrind --tool=cachegrind --cache-sim=yes --D1=32768,8,64 --LL=33554432,16,64 \
+    valgrind --tool=cachegrind --cache-sim=yes --D1=32768,8,64 --LL=${LL:-8388608,16,64} \
         --cachegrind-out-file="$tmp/$1-$2.out" \
         "$exe" bench scenes/elastic-mono.toml --n "$1" --collisions "$2" \
         --json "$tmp/$1-$2.json" >/dev/null 2>"$tmp/$1-$2.err"
