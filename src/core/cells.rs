@@ -159,10 +159,7 @@ impl Cells {
         }
         let mut len = 0;
         for &c in cs {
-            if (self.occupied[c >> 6] >> (c & 63)) & 1 == 0 {
-                continue;
-            }
-            let base = c * (self.cap + 1);
+            let base = self.block_or_empty(c);
             let k = self.blocks[base] as usize;
             let m = base + 1;
             out[len..len + GATHER].copy_from_slice(&self.blocks[m..m + GATHER]);
@@ -179,10 +176,18 @@ impl Cells {
     #[inline(always)]
     pub fn prefetch(&self, cs: &[usize]) {
         for &c in cs {
-            if (self.occupied[c >> 6] >> (c & 63)) & 1 != 0 {
-                crate::core::mem::prefetch(&self.blocks[c * (self.cap + 1)]);
-            }
+            crate::core::mem::prefetch(&self.blocks[self.block_or_empty(c)]);
         }
+    }
+
+    /// Start of cell `c`'s block if it has members, else of the spare empty block after
+    /// the last cell: chosen without a branch (whether a cell is empty is a coin toss the
+    /// branch predictor would lose), and the spare block is always in the cache.
+    #[inline(always)]
+    fn block_or_empty(&self, c: usize) -> usize {
+        let full = ((self.occupied[c >> 6] >> (c & 63)) & 1) as usize;
+        let spare = self.ncell * (self.cap + 1);
+        spare ^ ((c * (self.cap + 1) ^ spare) & full.wrapping_neg())
     }
 
     /// Members of cell `c`.
@@ -275,11 +280,12 @@ impl Cells {
     }
 }
 
-/// `ncell` empty blocks of `cap` members, and [`GATHER`] slots of tail so that
-/// [`Cells::gather`]'s fixed-size copy of the last cell stays inside the array.
+/// `ncell` empty blocks of `cap` members, one spare block that stays empty, and
+/// [`GATHER`] slots of tail so that [`Cells::gather`]'s fixed-size copy of the last block
+/// stays inside the array.
 fn empty_blocks(ncell: usize, cap: usize) -> Vec<u32> {
-    let mut v = crate::core::mem::filled(ncell * (cap + 1) + GATHER, u32::MAX);
-    for c in 0..ncell {
+    let mut v = crate::core::mem::filled((ncell + 1) * (cap + 1) + GATHER, u32::MAX);
+    for c in 0..=ncell {
         v[c * (cap + 1)] = 0;
     }
     v

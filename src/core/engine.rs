@@ -224,6 +224,10 @@ pub struct Engine<P, B, F = Ballistic, W = Periodic> {
     ids: Vec<u32>,
     /// Scratch: their pair coefficients.
     pre: Vec<crate::core::system::PairPre>,
+    /// The state is larger than the caches ([`crate::core::mem::PREFETCH_MIN`] particles
+    /// or more): prefetch what each event will touch. Below, everything is in the caches
+    /// and the prefetches would only cost instructions.
+    far: bool,
 }
 
 impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
@@ -249,6 +253,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             since_collision: 0,
             ids: Vec::new(),
             pre: Vec::new(),
+            far: n >= crate::core::mem::PREFETCH_MIN,
         };
         for i in 0..n {
             let c = e.cells.cell_of(e.sys.p[i].x);
@@ -386,10 +391,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             ids,
             pre,
             now,
+            far,
             ..
         } = self;
         let k = grid.gather(cells, ids);
-        sys.scan_pairs(i, &ids[..k], *now, best, pre);
+        sys.scan_pairs(i, &ids[..k], *now, best, pre, *far);
     }
 
     #[inline(always)]
@@ -512,9 +518,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         let (i, t) = self.tree.top();
         // What this event will touch first and whose address is known now: in large
         // systems each is a miss to memory, and loads issued together overlap.
-        crate::core::mem::prefetch(&self.ev[i]);
-        crate::core::mem::prefetch(&self.sys.p[i]);
-        self.tree.prefetch_path(i);
+        if self.far {
+            crate::core::mem::prefetch(&self.ev[i]);
+            crate::core::mem::prefetch(&self.sys.p[i]);
+            self.tree.prefetch_path(i);
+        }
         let mut samples = 0u32;
         while obs.next_due() <= t {
             let due = obs.next_due();
@@ -538,15 +546,19 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         match s.kind {
             KIND_COLLISION => {
                 let j = s.cand_j as usize;
-                crate::core::mem::prefetch(&self.ev[j]);
-                self.tree.prefetch_path(j);
+                if self.far {
+                    crate::core::mem::prefetch(&self.ev[j]);
+                    self.tree.prefetch_path(j);
+                }
                 if self.sys.p[j].count != s.cand_cj {
                     self.counts.stale += 1;
                     self.predict_candidate(i);
                     return Ok(None);
                 }
-                let cj = self.ev[j].cell as usize;
-                self.cells.prefetch(&self.cells.nine(cj));
+                if self.far {
+                    let cj = self.ev[j].cell as usize;
+                    self.cells.prefetch(&self.cells.nine(cj));
+                }
                 let (impulse, separation) = self.sys.collide(i, j, t);
                 self.counts.collisions += 1;
                 self.since_collision = 0;
@@ -599,11 +611,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     (0, s.cross_dir as isize)
                 };
                 let to = self.cells.neighbour(s.cell as usize, dx, dy);
-                if s.cand_j != u32::MAX {
-                    crate::core::mem::prefetch(&self.sys.p[s.cand_j as usize]);
+                if self.far {
+                    if s.cand_j != u32::MAX {
+                        crate::core::mem::prefetch(&self.sys.p[s.cand_j as usize]);
+                    }
+                    self.cells
+                        .prefetch(&self.cells.new_row(to, s.cross_axis, s.cross_dir));
                 }
-                self.cells
-                    .prefetch(&self.cells.new_row(to, s.cross_axis, s.cross_dir));
                 self.cells.remove(i, s.cell as usize);
                 self.cells.insert(i, to);
                 self.ev[i].cell = to as u32;

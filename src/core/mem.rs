@@ -50,6 +50,10 @@ fn advise_huge(_p: *const u8, _bytes: usize) {
     let _ = HUGE_MIN_BYTES;
 }
 
+/// From this many particles on the engine prefetches (about 4 MiB of state: the share of
+/// the L3 a process sees on the machines measured, `cargo bench --bench latency`).
+pub const PREFETCH_MIN: usize = 16_384;
+
 /// Asks the CPU to start loading the cache line holding `x` (a hint: no effect on
 /// results). Large systems wait on memory at nearly every event; issuing the loads an
 /// event will need as soon as their addresses are known lets them overlap instead of

@@ -210,7 +210,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// computes the pair's coefficients without branching and keeps only the pairs that
     /// approach (`b < 0`) and whose paths meet (`D = b² − a c` not below `−1e-12 (b² + a r²)`,
     /// far outside its rounding error, so no pair the exact rule would accept is
-    /// dropped); the second runs the exact rule on the few that remain.
+    /// dropped); the second runs the exact rule on the few that remain. With `prefetch`
+    /// (large systems), the partners' records are asked for first, all at once.
     #[inline(always)]
     pub fn scan_pairs(
         &self,
@@ -219,14 +220,17 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         now: f64,
         best: &mut (f64, u32),
         pre: &mut Vec<PairPre>,
+        prefetch: bool,
     ) {
         let pi = self.p[i];
         if pre.len() < ids.len() + 1 {
             pre.resize(ids.len() + 1, PairPre::default());
         }
         let bound0 = best.0;
-        for &j in ids {
-            crate::core::mem::prefetch(&self.p[j as usize]);
+        if prefetch {
+            for &j in ids {
+                crate::core::mem::prefetch(&self.p[j as usize]);
+            }
         }
         let mut k = 0usize;
         for &j in ids {
