@@ -187,7 +187,7 @@ impl Cells {
     fn block_or_empty(&self, c: usize) -> usize {
         let full = ((self.occupied[c >> 6] >> (c & 63)) & 1) as usize;
         let spare = self.ncell * (self.cap + 1);
-        spare ^ ((c * (self.cap + 1) ^ spare) & full.wrapping_neg())
+        spare ^ (((c * (self.cap + 1)) ^ spare) & full.wrapping_neg())
     }
 
     /// Members of cell `c`.
