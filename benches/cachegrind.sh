@@ -2,9 +2,10 @@
 # Cache misses per event against N, simulated by valgrind's cachegrind (a count, not a
 # timing: the same for the same binary and inputs whatever else the machine does). The
 # simulated caches: L1d 32 KiB 8-way, last level 8 MiB 16-way, 64-byte lines. The CPU
-# reports a 32 MiB L3, but a process in this VM sees about 8 MiB of it: a pointer chase
-# (`cargo bench --bench latency`) costs 15-18 ns per load up to 4 MiB, 38 ns at 8 MiB and
-# 116-157 ns from 16 MiB on. So "last level" here means "goes to DRAM". LL=size,ways,line
+# reports a 32 MiB L3, but a process in this VM sees 8-16 MiB of it, depending on the
+# other tenants: a pointer chase (`cargo bench --bench latency`) costs 14-18 ns per load
+# up to 4 MiB, 19-38 ns at 8 MiB, 62-116 ns at 16 MiB and 115-157 ns beyond (two runs).
+# So "last level" here means, roughly, "goes to DRAM". LL=size,ways,line
 # simulates another last level (LL=524288,8,64: the 512 KiB L2). Each N is run twice, with C1 and C2 timed collisions after
 # the same warm-up; differences over the difference of the event counts give the cost
 # of one event, free of start-up. Per event: data reads, L1d read misses, last-level read
