@@ -18,6 +18,8 @@ use crate::error::RunError;
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+mod check;
+
 const KIND_COLLISION: u8 = 0;
 /// Samples allowed between two consecutive events before the run stops with an error.
 pub const MAX_SAMPLES_PER_EVENT: u32 = 1_000_000;
@@ -689,66 +691,6 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             time: self.time(),
             what,
         }
-    }
-
-    /// Checks particle `i` against its neighbours and its cell.
-    pub fn check_local(&self, i: usize) -> Result<(), RunError> {
-        if W::CONTACTS
-            && let Some(w) = self.sys.boundary.violation(
-                self.sys.position_at(i, self.now),
-                self.sys.p[i].radius,
-                self.now,
-                1e-9 * self.sys.l[0].max(self.sys.l[1]),
-            )
-        {
-            return Err(self.state_error(format!("particle {i}: {w}")));
-        }
-        if let Some(w) = self.sys.check_particle(i) {
-            return Err(self.state_error(w));
-        }
-        let c = self.ev[i].cell as usize;
-        // The particle's virtual position now must lie in its cell (up to round-off).
-        let pos = self.sys.position_at(i, self.now);
-        let cxy = [c % self.cells.nc[0], c / self.cells.nc[0]];
-        for axis in 0..2 {
-            let (lo, hi) = self.cells.bounds(axis, cxy[axis]);
-            let l = self.sys.l[axis];
-            let mut d = pos[axis] - lo;
-            d -= l * ((d - 0.5 * (hi - lo)) / l).round();
-            let tol = 1e-9 * l;
-            if d < -tol || d > hi - lo + tol {
-                return Err(self.state_error(format!(
-                    "particle {i} at {pos:?} is outside its cell {c} along axis {axis} by {:.3e}",
-                    if d < 0.0 { -d } else { d - (hi - lo) }
-                )));
-            }
-        }
-        for nb in self.nine(c) {
-            for &j in self.cells.members(nb) {
-                let j = j as usize;
-                if j != i
-                    && let Some(w) = self.sys.overlap(i, j, self.now, self.overlap_tol)
-                {
-                    return Err(self.state_error(w));
-                }
-            }
-        }
-        if self.tree.get(i) < self.now {
-            return Err(self.state_error(format!(
-                "particle {i} has an event in the past ({} < now {})",
-                self.tree.get(i),
-                self.now
-            )));
-        }
-        Ok(())
-    }
-
-    /// Checks every particle.
-    pub fn check_all(&self) -> Result<(), RunError> {
-        for i in 0..self.sys.n() {
-            self.check_local(i)?;
-        }
-        Ok(())
     }
 
     /// Runs until `stop`, feeding `obs`.

@@ -1,0 +1,68 @@
+//! The engine's state checks ([`Checker`](super::Checker)): after each physical event, the
+//! particles it moved against their neighbours, their cells and the queue.
+
+use super::Engine;
+use crate::core::seams::{Baths, Boundary, Flight, PairRule};
+use crate::error::RunError;
+
+impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
+    /// Checks particle `i` against its neighbours and its cell.
+    pub fn check_local(&self, i: usize) -> Result<(), RunError> {
+        if W::CONTACTS
+            && let Some(w) = self.sys.boundary.violation(
+                self.sys.position_at(i, self.now),
+                self.sys.p[i].radius,
+                self.now,
+                1e-9 * self.sys.l[0].max(self.sys.l[1]),
+            )
+        {
+            return Err(self.state_error(format!("particle {i}: {w}")));
+        }
+        if let Some(w) = self.sys.check_particle(i) {
+            return Err(self.state_error(w));
+        }
+        let c = self.ev[i].cell as usize;
+        // The particle's virtual position now must lie in its cell (up to round-off).
+        let pos = self.sys.position_at(i, self.now);
+        let cxy = [c % self.cells.nc[0], c / self.cells.nc[0]];
+        for axis in 0..2 {
+            let (lo, hi) = self.cells.bounds(axis, cxy[axis]);
+            let l = self.sys.l[axis];
+            let mut d = pos[axis] - lo;
+            d -= l * ((d - 0.5 * (hi - lo)) / l).round();
+            let tol = 1e-9 * l;
+            if d < -tol || d > hi - lo + tol {
+                return Err(self.state_error(format!(
+                    "particle {i} at {pos:?} is outside its cell {c} along axis {axis} by {:.3e}",
+                    if d < 0.0 { -d } else { d - (hi - lo) }
+                )));
+            }
+        }
+        for nb in self.nine(c) {
+            for &j in self.cells.members(nb) {
+                let j = j as usize;
+                if j != i
+                    && let Some(w) = self.sys.overlap(i, j, self.now, self.overlap_tol)
+                {
+                    return Err(self.state_error(w));
+                }
+            }
+        }
+        if self.tree.get(i) < self.now {
+            return Err(self.state_error(format!(
+                "particle {i} has an event in the past ({} < now {})",
+                self.tree.get(i),
+                self.now
+            )));
+        }
+        Ok(())
+    }
+
+    /// Checks every particle.
+    pub fn check_all(&self) -> Result<(), RunError> {
+        for i in 0..self.sys.n() {
+            self.check_local(i)?;
+        }
+        Ok(())
+    }
+}
