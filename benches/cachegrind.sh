@@ -19,16 +19,10 @@ exe=${EDMD:-target/release/edmd}
 ns=(1000 100000 1000000)
 [ $# -gt 0 ] && ns=("$@")
 tmp=$(mktemp -d)
-run() {
-    valgrind --tool=cachegrind --cache-sim=yes --D1=32768,8,64 --LL=${LL:-8388608,16,64} \
-        --cachegrind-out-file="$tmp/$1-$2.out" \
-        "$exe" bench scenes/elastic-mono.toml --n "$1" --collisions "$2" \
-        --json "$tmp/$1-$2.json" >/dev/null 2>"$tmp/$1-$2.err"
-}
+# shellcheck source=benches/two-lengths.sh
+. benches/two-lengths.sh
 for n in "${ns[@]}"; do
-    run "$n" 200000 &
-    run "$n" 400000
-    wait
+    two_lengths cachegrind "$n" --cache-sim=yes --D1=32768,8,64 --LL="${LL:-8388608,16,64}"
 done
 python3 - "$tmp" "${ns[@]}" <<'PY'
 import json, re, sys

@@ -15,15 +15,10 @@ exe=${EDMD:-target/release/edmd}
 ns=("${@:-1000 10000 100000}")
 [ $# -gt 0 ] || ns=(1000 10000 100000)
 tmp=$(mktemp -d)
-run() {
-    valgrind --tool=callgrind --branch-sim=yes --callgrind-out-file="$tmp/$1-$2.out" \
-        "$exe" bench scenes/elastic-mono.toml --n "$1" --collisions "$2" \
-        --json "$tmp/$1-$2.json" >/dev/null 2>"$tmp/$1-$2.err"
-}
+# shellcheck source=benches/two-lengths.sh
+. benches/two-lengths.sh
 for n in "${ns[@]}"; do
-    run "$n" 200000 &
-    run "$n" 400000
-    wait
+    two_lengths callgrind "$n" --branch-sim=yes
 done
 commit=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["commit"])' "$tmp/${ns[0]}-200000.json")
 python3 - "$tmp" "$commit" "${ns[@]}" <<'PY'
