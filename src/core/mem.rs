@@ -50,8 +50,9 @@ fn advise_huge(_p: *const u8, _bytes: usize) {
     let _ = HUGE_MIN_BYTES;
 }
 
-/// From this many particles on the engine prefetches (about 4 MiB of state: the share of
-/// the L3 a process sees on the machines measured, `cargo bench --bench latency`).
+/// From this many particles on the state (about 3 MiB and more) leaves the caches a process
+/// sees here (`cargo bench --bench latency`): the engine prefetches, and the initial
+/// numbering follows space ([`crate::run::init::SPATIAL_ORDER_MIN`] is this number).
 pub const PREFETCH_MIN: usize = 16_384;
 
 /// Asks the CPU to start loading the cache line holding `x` (a hint: no effect on

@@ -24,7 +24,7 @@ pub(crate) fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
 /// random numbering turns every neighbour look-up into a cache miss. Disks move only a
 /// few diameters in a typical run, so the order stays good. Smaller systems keep the
 /// placement order (their state fits in L2; this also keeps their results unchanged).
-pub const SPATIAL_ORDER_MIN: usize = 16_384;
+pub const SPATIAL_ORDER_MIN: usize = crate::core::mem::PREFETCH_MIN;
 
 /// Interleaves the bits of `x` and `y` (16 bits each).
 fn morton(x: u32, y: u32) -> u64 {
