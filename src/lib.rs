@@ -9,11 +9,12 @@
 //! | folder | what lives there |
 //! |---|---|
 //! | [`core`] | the event loop ([`core::engine`]), the tournament-tree queue, cells, the particle state and event processing ([`core::system`]), kinematics as pure functions, the brute-force reference engine, the collapse watchdog, the checkpoint primitives, and the seams ([`core::seams`]): pair rule, baths, free flight, boundary |
-//! | [`effects`] | one file per effect behind a seam: restitution rules (elastic, constant, TC model, the ideal gas) and bath lines; walls, gravity and roughness go here next |
+//! | [`effects`] | one file per effect behind a seam: restitution rules (elastic, constant, TC model, the ideal gas), rough disks, bath lines, gravity, and hard, thermal and vibrating walls |
 //! | [`observe`] | observers fed by the engine (slice profiles, XYZ frames, event log), flow-mode fits and statistics (blocking, standard errors) |
 //! | [`io`] | scenes (TOML → validated parameters), checkpoint files, output files written atomically |
 //! | [`run`] | a scene compiled to one monomorphised engine ([`run::dispatch`]), initial placement, warm-up and production, checkpointing |
-//! | [`studies`] | the validation suite (one file per check group), the accuracy study, golden profiles, the paper's figures, benchmarks, and the theory formulas they compare against |
+//! | [`theory`] | the theory every check compares against (closed forms of PHYSICS.md, kinetic theory of the profiles and the `edmd theory` solver), one place for tests, studies and reports |
+//! | [`studies`] | the validation suite (one file per check group), the accuracy study, golden profiles, the paper's figures, benchmarks |
 //! | [`plots`] | SVG figures without system fonts |
 //! | [`sweep`] | grids of runs: plan, tasks (Slurm, GNU parallel, threads), merge |
 //!
@@ -49,3 +50,4 @@ pub mod plots;
 pub mod run;
 pub mod studies;
 pub mod sweep;
+pub mod theory;

@@ -103,7 +103,7 @@ fn eos(p: &[(f64, f64, f64)], path: &Path) -> Res<()> {
     c.draw_series(LineSeries::new(
         (0..=50).map(|k| {
             let nu = k as f64 * 0.01;
-            (nu, crate::studies::theory::henderson_z(nu))
+            (nu, crate::theory::henderson_z(nu))
         }),
         &RED,
     ))?
@@ -148,8 +148,7 @@ fn haff(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
         let col = colors[k % 3];
         let pts: Vec<_> = p.iter().filter(|x| x.0 == *r).collect();
         // Theory line through the measured point at the start of the fit window.
-        let s =
-            crate::studies::theory::haff_slope(*r, crate::studies::theory::a2_van_noije_ernst(*r));
+        let s = crate::theory::haff_slope(*r, crate::theory::a2_van_noije_ernst(*r));
         let (c0, y0) = (pts[1].1, pts[1].2);
         c.draw_series(LineSeries::new(
             pts.iter().map(|x| (x.1, y0 + s * (x.1 - c0))),
@@ -184,7 +183,7 @@ fn gamma(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
     c.draw_series(LineSeries::new(
         (0..=30).map(|k| {
             let r = 0.85 + k as f64 * 0.005;
-            (r, crate::studies::theory::gd_temperature_ratio(&sp, r))
+            (r, crate::theory::gd_temperature_ratio(&sp, r))
         }),
         &RED,
     ))?
@@ -401,7 +400,7 @@ fn gamma_curve(p: &[(f64, f64, f64, f64, f64, f64)], path: &Path) -> Res<()> {
     rs.dedup();
     for (k, &r) in rs.iter().enumerate() {
         let col = if k == 0 { BLUE } else { RED };
-        let gd = crate::studies::theory::gd_temperature_ratio(&sp, r);
+        let gd = crate::theory::gd_temperature_ratio(&sp, r);
         c.draw_series(LineSeries::new([(0.0, gd), (cmax, gd)], col))?
             .label(format!("r = {r}: Garzó–Dufty"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));

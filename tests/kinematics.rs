@@ -227,7 +227,8 @@ fn exit_brute(a: f64, v: f64, below: f64, above: f64, tmax: f64) -> (f64, i8) {
 /// either edge): same side, same time to 1e-9 (relative) or 1e-9 absolute.
 #[test]
 fn gravity_exit_times_match_brute_force() {
-    use granular_edmd::core::seams::{Flight, Gravity};
+    use granular_edmd::core::seams::Flight;
+    use granular_edmd::effects::Gravity;
     let mut n = 0;
     for &a in &[-3.0, -0.02, 0.0, 0.02, 3.0] {
         for &v in &[-2.0, -0.3, 0.0, 0.3, 2.0] {
@@ -272,7 +273,8 @@ fn gravity_exit_times_match_brute_force() {
 /// cancels: a tiny distance against a large speed.
 #[test]
 fn gravity_exit_time_is_exact_for_a_tiny_gap() {
-    use granular_edmd::core::seams::{Flight, Gravity};
+    use granular_edmd::core::seams::Flight;
+    use granular_edmd::effects::Gravity;
     let f = Gravity { g: [0.0, -1.0] };
     // s(t) = 1e8 t − t²/2 reaches 1e-8 at t ≈ 1e-16 (the textbook (−v + √(v² + 2 a d))/a
     // loses every digit).

@@ -14,7 +14,8 @@ use granular_edmd::effects::{Elastic, NoBaths};
 use granular_edmd::io::scene::Scene;
 use granular_edmd::observe::Pressure;
 use granular_edmd::run::{RunOptions, build_system, run_scene};
-use granular_edmd::studies::{golden::bonferroni_t, theory};
+use granular_edmd::studies::golden::bonferroni_t;
+use granular_edmd::theory;
 
 fn scene() -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/elastic-mono.toml");

@@ -279,7 +279,7 @@ fn boltzmann_check_catches_beta_with_the_wrong_sign() {
 /// and a wrong η (the 3D `2q/(1+q)` denominator missing its factor) caught by it.
 #[test]
 fn mean_field_rates_match_monte_carlo_and_catch_a_wrong_eta() {
-    use granular_edmd::studies::theory::rough::{RoughCooling, monte_carlo_rates};
+    use granular_edmd::theory::rough::{RoughCooling, monte_carlo_rates};
     let (r, beta, q) = (0.9, 0.2, 0.5);
     let co = RoughCooling::new(r, beta, q);
     let (a, b) = co.rates(1.0, 0.4);

@@ -194,8 +194,8 @@ fn a_polydisperse_run_restarts_bit_identically_and_reports_its_classes() {
 /// full length: 6.3 SE in `edmd validate`, 4.1 SE here, inside the 4.5 SE tolerance.)
 #[test]
 fn the_jenkins_mancini_check_sees_the_size_spread() {
-    use granular_edmd::studies::theory::henderson_z;
     use granular_edmd::studies::validate::{Size, size_checks};
+    use granular_edmd::theory::henderson_z;
     let checks = size_checks(Size::quick());
     let z = checks
         .iter()

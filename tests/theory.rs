@@ -1,6 +1,6 @@
 //! The theory module reproduces the reference numbers of PHYSICS.md (to the digits given).
 
-use granular_edmd::studies::theory::*;
+use granular_edmd::theory::*;
 
 fn near(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol

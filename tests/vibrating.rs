@@ -5,7 +5,7 @@
 //! wall's speed shown to fail the same scan. Deterministic: no statistics, seeds fixed.
 
 use granular_edmd::effects::walls::{Search, Vibration, vibrating_contact};
-use granular_edmd::studies::theory::enskog_omega_mono;
+use granular_edmd::theory::enskog_omega_mono;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -11,8 +11,9 @@ mod common;
 use common::{same_event, stop_and_resume};
 use granular_edmd::core::engine::{Control, Engine, NoObserver, Physical, Stop};
 use granular_edmd::core::reference::Reference;
-use granular_edmd::core::seams::{Ballistic, Boundary, BoundaryContact, Flight, Gravity};
+use granular_edmd::core::seams::{Ballistic, Boundary, BoundaryContact, Flight};
 use granular_edmd::core::system::Particle;
+use granular_edmd::effects::Gravity;
 use granular_edmd::effects::{
     Constant, Elastic, Lines, NoBaths, PairRule, Walls, dynamics_rng, walls_rng,
 };

@@ -261,6 +261,49 @@ pub fn wrap(x: f64, l: f64) -> f64 {
     }
 }
 
+/// First time `t ≥ 0` at which `p(t) = α t² + β t + γ`, with `γ ≤ 0`, reaches zero while
+/// rising (∞ if never), without cancellation: of the roots `q/α` and `γ/q`,
+/// `q = −(β + sign(β) √(β² − 4αγ))/2`, the one that is wanted never subtracts like terms.
+#[inline]
+pub fn first_rise(alpha: f64, beta: f64, gamma: f64) -> f64 {
+    if gamma == 0.0 {
+        // At the boundary: leaving now, or after dipping below and coming back.
+        return if beta > 0.0 || (beta == 0.0 && alpha > 0.0) {
+            0.0
+        } else if beta < 0.0 && alpha > 0.0 {
+            -beta / alpha
+        } else {
+            f64::INFINITY
+        };
+    }
+    if alpha == 0.0 {
+        return if beta > 0.0 {
+            -gamma / beta
+        } else {
+            f64::INFINITY
+        };
+    }
+    let disc = beta * beta - 4.0 * alpha * gamma;
+    if disc < 0.0 {
+        // Only possible for α < 0: p stays below zero.
+        return f64::INFINITY;
+    }
+    let sq = disc.sqrt();
+    if alpha > 0.0 {
+        // One negative and one positive root.
+        if beta >= 0.0 {
+            -2.0 * gamma / (beta + sq)
+        } else {
+            (sq - beta) / (2.0 * alpha)
+        }
+    } else if beta > 0.0 {
+        // Two positive roots: the smaller, 2|γ|/(β + √D).
+        -2.0 * gamma / (beta + sq)
+    } else {
+        f64::INFINITY
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

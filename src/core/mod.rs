@@ -1,6 +1,7 @@
 //! The event core: kinematics, cells, queue, particle state, the event loop, the
 //! brute-force reference engine, the watchdog, and the seams the effects plug into.
 pub mod cells;
+pub mod draw;
 pub mod engine;
 pub mod kinematics;
 pub mod mem;

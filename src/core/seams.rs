@@ -4,10 +4,10 @@
 //!
 //! | seam | what it decides | absent case | effects |
 //! |---|---|---|---|
-//! | [`PairRule`] | what a collision does to the pair | (always present) | `effects::restitution` |
+//! | [`PairRule`] | what a collision does to the pair | (always present) | `effects::restitution`, `effects::rough` |
 //! | [`Baths`] | one-particle events at fixed heights | [`NoBaths`] | `effects::lines` |
-//! | [`Flight`] | motion between events; one-particle crossing times | [`Ballistic`] | gravity (next) |
-//! | [`Boundary`] | images and wrapping per axis; wall contacts | [`Periodic`] | walls (next) |
+//! | [`Flight`] | motion between events; one-particle crossing times | [`Ballistic`] | `effects::gravity` |
+//! | [`Boundary`] | images and wrapping per axis; wall contacts | [`Periodic`] | `effects::walls` |
 //!
 //! Pair predictions never ask the flight for a root: under any uniform field the
 //! relative motion of two disks stays linear, so the pair rule of
@@ -276,104 +276,6 @@ impl Flight for Ballistic {
         } else {
             (f64::INFINITY, 0)
         }
-    }
-}
-
-/// Uniform acceleration `g` (gravity, any direction in the plane; PHYSICS.md §6.3):
-/// `x(t) = x0 + v0 t + g t²/2`. Two disks have the same acceleration, so their relative
-/// motion stays linear and pair predictions are those of free flight from a common time;
-/// only one-particle predictions (cell, line and wall crossings) become quadratics,
-/// solved in the cancellation-free form.
-#[derive(Clone, Copy, Debug)]
-pub struct Gravity {
-    /// The acceleration.
-    pub g: [f64; 2],
-}
-
-/// First time `t ≥ 0` at which `p(t) = α t² + β t + γ`, with `γ ≤ 0`, reaches zero while
-/// rising (∞ if never), without cancellation: of the roots `q/α` and `γ/q`,
-/// `q = −(β + sign(β) √(β² − 4αγ))/2`, the one that is wanted never subtracts like terms.
-#[inline]
-pub fn first_rise(alpha: f64, beta: f64, gamma: f64) -> f64 {
-    if gamma == 0.0 {
-        // At the boundary: leaving now, or after dipping below and coming back.
-        return if beta > 0.0 || (beta == 0.0 && alpha > 0.0) {
-            0.0
-        } else if beta < 0.0 && alpha > 0.0 {
-            -beta / alpha
-        } else {
-            f64::INFINITY
-        };
-    }
-    if alpha == 0.0 {
-        return if beta > 0.0 {
-            -gamma / beta
-        } else {
-            f64::INFINITY
-        };
-    }
-    let disc = beta * beta - 4.0 * alpha * gamma;
-    if disc < 0.0 {
-        // Only possible for α < 0: p stays below zero.
-        return f64::INFINITY;
-    }
-    let sq = disc.sqrt();
-    if alpha > 0.0 {
-        // One negative and one positive root.
-        if beta >= 0.0 {
-            -2.0 * gamma / (beta + sq)
-        } else {
-            (sq - beta) / (2.0 * alpha)
-        }
-    } else if beta > 0.0 {
-        // Two positive roots: the smaller, 2|γ|/(β + √D).
-        -2.0 * gamma / (beta + sq)
-    } else {
-        f64::INFINITY
-    }
-}
-
-impl Flight for Gravity {
-    const ACTIVE: bool = true;
-    #[inline(always)]
-    fn displacement(&self, v: [f64; 2], dt: f64) -> [f64; 2] {
-        let h = 0.5 * dt * dt;
-        [v[0] * dt + self.g[0] * h, v[1] * dt + self.g[1] * h]
-    }
-    #[inline(always)]
-    fn velocity_after(&self, v: [f64; 2], dt: f64) -> [f64; 2] {
-        [v[0] + self.g[0] * dt, v[1] + self.g[1] * dt]
-    }
-    #[inline]
-    fn exit_time(&self, axis: usize, v: f64, below: f64, above: f64) -> (f64, i8) {
-        let a = self.g[axis];
-        if a == 0.0 {
-            return Ballistic.exit_time(axis, v, below, above);
-        }
-        // Through the top: s − above rises through 0; through the bottom: −s − below.
-        let up = first_rise(0.5 * a, v, -above.max(0.0));
-        let down = first_rise(-0.5 * a, -v, -below.max(0.0));
-        if up <= down {
-            if up.is_finite() {
-                (up, 1)
-            } else {
-                (f64::INFINITY, 0)
-            }
-        } else {
-            (down, -1)
-        }
-    }
-    #[inline(always)]
-    fn acceleration(&self, axis: usize) -> f64 {
-        self.g[axis]
-    }
-    #[inline(always)]
-    fn potential(&self, m: f64, x: [f64; 2]) -> f64 {
-        -m * (self.g[0] * x[0] + self.g[1] * x[1])
-    }
-    #[inline(always)]
-    fn work(&self, m: f64, d: [f64; 2]) -> f64 {
-        m * (self.g[0] * d[0] + self.g[1] * d[1])
     }
 }
 

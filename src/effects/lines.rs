@@ -90,7 +90,7 @@ impl Lines {
     /// A uniform number in (0, 1], portable: `1 − k 2⁻⁵³` for a 53-bit integer `k`.
     #[inline]
     fn uniform_open0(&mut self) -> f64 {
-        1.0 - (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        crate::core::draw::uniform_open0(&mut self.rng)
     }
 
     /// New velocity by Eq. (2) for a particle of mass `mass` at line `line`. After a

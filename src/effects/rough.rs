@@ -49,11 +49,12 @@ pub enum LineSpin {
     Keep,
 }
 
+/// A standard normal number from two `(0, 1]` draws (the spins' own Box–Muller pairing).
 fn gaussian(rng: &mut rand_chacha::ChaCha8Rng) -> f64 {
-    use rand::Rng;
-    let mut u = || 1.0 - (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-    let (u1, u2) = (u(), u());
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    use crate::core::draw::{box_muller, uniform_open0};
+    let u1 = uniform_open0(rng);
+    let u2 = uniform_open0(rng);
+    box_muller(u1, u2)
 }
 
 /// How the spins start.

@@ -28,7 +28,7 @@ use crate::core::kinematics;
 use crate::core::persist::{CheckpointError, Reader, Writer, load_chacha, save_chacha};
 use crate::core::seams::{Boundary, BoundaryContact, Flight};
 use crate::core::system::Particle;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
@@ -126,7 +126,7 @@ pub const SEARCH_STEPS: usize = 256;
 ///   Near a transversal contact this is a Newton step with a safe side: it converges
 ///   quadratically and never jumps the root;
 /// - **envelope**: the face never passes `y = 2A`, so a disk above that first has to
-///   get there (a closed-form quadratic, [`crate::core::seams::first_rise`]); if it never
+///   get there (a closed-form quadratic, [`crate::core::kinematics::first_rise`]); if it never
 ///   does, [`Search::Never`]. A disk above the sweep at `t0` gets that time as a
 ///   [`Search::Bound`] at once: most meet another disk first, and the search inside the
 ///   sweep is done only for those that do get there;
@@ -157,7 +157,7 @@ pub fn vibrating_contact(
     let above = y0 - a - top;
     // (Only beyond round-off: a bound that does not move the disk would repeat.)
     if above > tol {
-        let reach = crate::core::seams::first_rise(-0.5 * g, -v, -above);
+        let reach = crate::core::kinematics::first_rise(-0.5 * g, -v, -above);
         if reach.is_infinite() {
             return Search::Never;
         }
@@ -194,7 +194,7 @@ pub fn vibrating_contact(
         }
         let above = y - a - top;
         if above > tol {
-            let reach = crate::core::seams::first_rise(-0.5 * g, -vy, -above);
+            let reach = crate::core::kinematics::first_rise(-0.5 * g, -vy, -above);
             if reach.is_infinite() {
                 return Search::Never;
             }
@@ -311,7 +311,7 @@ impl Walls {
 
     /// Uniform in (0, 1].
     fn uniform_open0(&mut self) -> f64 {
-        1.0 - (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        crate::core::draw::uniform_open0(&mut self.rng)
     }
 
     /// Standard normal (Box–Muller, one of the pair).

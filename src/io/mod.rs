@@ -4,4 +4,5 @@ pub mod output;
 pub mod rough;
 pub mod scene;
 pub mod sizes;
+pub mod species;
 mod wall_keys;

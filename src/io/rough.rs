@@ -2,7 +2,7 @@
 //! with field-named errors.
 
 use crate::error::SceneError;
-use crate::io::scene::Species;
+use crate::io::species::Species;
 
 /// Rough disks as a scene names them: `[rough]` with `beta` (tangential restitution
 /// `β ∈ [−1, 1]`, one number for every pair or a table `"a-b" = β` naming every pair),

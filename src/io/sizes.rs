@@ -14,7 +14,7 @@
 //! `name.1 … name.K` (class `k` holds `e_{k−1} ≤ a < e_k`, the last also `a = e_K`).
 
 use crate::error::SceneError;
-use crate::io::scene::Species;
+use crate::io::species::Species;
 
 /// One `[[species]]` table as written.
 #[derive(Debug, serde::Deserialize)]
@@ -32,7 +32,7 @@ fn num(x: &toml::Value) -> Option<f64> {
     x.as_float().or_else(|| x.as_integer().map(|i| i as f64))
 }
 
-use crate::run::init::{gaussian, uniform};
+use crate::core::draw::{gaussian, uniform};
 
 /// The radii of one species: drawn or listed.
 fn radii(
@@ -217,16 +217,16 @@ pub(crate) fn species_from_raw(
     }
     let mass = raw
         .mass
-        .map(|m| crate::io::scene::finite_positive(&f("mass"), m))
+        .map(|m| crate::io::species::finite_positive(&f("mass"), m))
         .transpose()?;
     let density = raw
         .density
-        .map(|d| crate::io::scene::finite_positive(&f("density"), d))
+        .map(|d| crate::io::species::finite_positive(&f("density"), d))
         .transpose()?;
     let rho = density.unwrap_or(1.0);
     let mass_of = |a: f64| mass.unwrap_or(rho * a * a * a);
     if let Some(a) = num(&raw.radius) {
-        let radius = crate::io::scene::finite_positive(&f("radius"), a)?;
+        let radius = crate::io::species::finite_positive(&f("radius"), a)?;
         let count = raw
             .count
             .ok_or_else(|| SceneError::field(f("count"), "missing"))?;

@@ -3,7 +3,7 @@
 
 use crate::effects::walls::{Wall, WallPair};
 use crate::error::SceneError;
-use crate::io::scene::finite_positive;
+use crate::io::species::finite_positive;
 use serde::Deserialize;
 
 #[derive(Debug, Deserialize)]

@@ -18,7 +18,7 @@
 //! `A_st += δ_st (1 − 2 m_j φ_jᵀG⁻¹φ_j) + m_j φ_jᵀ G⁻¹ H_t G⁻¹ φ_j`, where
 //! `G = Σ_l m_l φ_l φ_lᵀ` and `H_t = Σ_{l∈t} m_l φ_l φ_lᵀ`. [`FlowFit::temperatures`]
 //! inverts it. With the uniform mode alone this is the zero-momentum correction of
-//! [`crate::studies::theory::zero_momentum_temperatures`].
+//! [`crate::theory::zero_momentum_temperatures`].
 
 use crate::core::system::Particle;
 use std::f64::consts::PI;

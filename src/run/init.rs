@@ -1,22 +1,12 @@
 //! Initial states: non-overlapping placement and Maxwellian velocities, from the
 //! scene seed's ChaCha8 stream 0.
 
+use crate::core::draw::{gaussian, uniform};
 use crate::core::system::Particle;
 use crate::error::RunError;
 use crate::io::scene::{Placement, Scene};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-pub(crate) fn uniform(rng: &mut ChaCha8Rng) -> f64 {
-    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-}
-
-pub(crate) fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    // Box–Muller on (0, 1]: portable, no rejection.
-    let u1 = 1.0 - uniform(rng);
-    let u2 = uniform(rng);
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-}
 
 /// From this many disks on, particles are numbered along a Z-order (Morton) curve over
 /// a grid of about one disk per square, so that neighbours in space are neighbours in

@@ -1,8 +1,7 @@
 //! Studies: the validation suite, the accuracy study, golden profiles, the paper's
-//! figures, benchmarks and the theory formulas they compare against.
+//! figures and benchmarks (the theory they compare against is [`crate::theory`]).
 pub mod accuracy;
 pub mod bench;
 pub mod golden;
 pub mod paper;
-pub mod theory;
 pub mod validate;

@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result, bail};
 use granular_edmd::io::scene::Scene;
-use granular_edmd::studies::theory::{compare, mixture, steady, tracer};
+use granular_edmd::theory::{compare, mixture, steady, tracer};
 use std::path::PathBuf;
 
 /// Options of `edmd theory`.

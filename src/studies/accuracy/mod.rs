@@ -19,7 +19,7 @@ use crate::io::scene::{Checker, Scene};
 use crate::observe::stats::{blocked_se, blocking, mean_se};
 use crate::run::{Effects, WithEffects, build_system_with, dispatch};
 use crate::studies::golden::GoldenFile;
-use crate::studies::theory;
+use crate::theory;
 use serde::Serialize;
 use std::time::Instant;
 

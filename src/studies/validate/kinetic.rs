@@ -1,11 +1,11 @@
 //! Kinetic theory of the steady profiles (PHYSICS.md §9): the thermal diffusion of heavy
 //! tracers in an elastic gas between two lines of different temperature, measured in a
 //! run and predicted by the first-order (heat-flux) theory of
-//! [`crate::studies::theory::thermophoresis`]. Without its heat-flux terms the theory
+//! [`crate::theory::thermophoresis`]. Without its heat-flux terms the theory
 //! gives a twentieth of the measured effect (the check fails: test).
 
 use super::*;
-use crate::studies::theory::{compare, steady, tracer};
+use crate::theory::{compare, steady, tracer};
 
 /// Seed of the thermal-diffusion check (fixed before its data were seen; seed 7 was the
 /// design run).

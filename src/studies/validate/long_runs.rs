@@ -66,7 +66,7 @@ pub(super) fn long_run_checks(size: Size) -> Vec<Check> {
 
 /// Total energy `Σ (m v²/2 − m g·x)` of a system, every particle taken at time `now`.
 fn total_energy<P: PairRule, B: Baths, W: crate::core::seams::Boundary>(
-    e: &Engine<P, B, crate::core::seams::Gravity, W>,
+    e: &Engine<P, B, crate::effects::Gravity, W>,
 ) -> f64 {
     use crate::core::seams::Flight;
     let mut s = crate::core::sum::NeumaierSum::default();
@@ -97,7 +97,7 @@ pub(super) fn gravity_long_run_checks(collisions: u64) -> Vec<Check> {
     let fx = crate::run::Effects {
         rule: Elastic,
         baths: NoBaths,
-        flight: crate::core::seams::Gravity {
+        flight: crate::effects::Gravity {
             g: s.gravity.expect("the scene has gravity"),
         },
         boundary: crate::effects::Walls::new(s.walls, s.box_l, crate::effects::walls_rng(s.seed)),

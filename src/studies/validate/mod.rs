@@ -11,7 +11,7 @@ use crate::effects::{Baths, Constant, Elastic, Ghost, Lines, NoBaths, PairRule, 
 use crate::io::scene::{Checker, Scene};
 use crate::observe::stats::{MeanSe, mean_se};
 use crate::run::build_system;
-use crate::studies::theory;
+use crate::theory;
 use serde::Serialize;
 
 mod baths;

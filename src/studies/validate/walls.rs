@@ -356,7 +356,7 @@ pub fn barometric_fraction(z0: f64, z1: f64, a: f64, l: f64, m: f64, g: f64, t: 
 /// floor − ceiling pressure = N m g / l_x (mechanical route, in any state).
 pub fn gravity_checks(time: f64, collisions: u64) -> Vec<Check> {
     let g = 0.05;
-    let mut out = barometric_checks(crate::core::seams::Gravity { g: [0.0, -g] }, time);
+    let mut out = barometric_checks(crate::effects::Gravity { g: [0.0, -g] }, time);
     out.push(weight_check(g, collisions));
     out
 }

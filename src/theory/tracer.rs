@@ -154,7 +154,7 @@ pub fn tracer_profile(
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::studies::theory::hydro::Transport;
+    use crate::theory::hydro::Transport;
 
     /// The paper's small disks alone in its box.
     pub(crate) fn small_disks(r: f64, t1: f64, t2: f64) -> PeriodicGas {
@@ -164,7 +164,7 @@ pub(crate) mod tests {
             m: 1.0,
             modified: true,
         };
-        crate::studies::theory::periodic::paper_box_of(gas, 1176.0, t1, t2)
+        crate::theory::periodic::paper_box_of(gas, 1176.0, t1, t2)
     }
 
     #[test]

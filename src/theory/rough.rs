@@ -118,7 +118,7 @@ pub fn monte_carlo_rates(
     samples: usize,
     seed: u64,
 ) -> (MeanSe, MeanSe) {
-    use crate::run::init::gaussian;
+    use crate::core::draw::gaussian;
     use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let (sv, sw_) = (t_tr.sqrt(), (t_rot / q).sqrt());
@@ -194,7 +194,7 @@ mod tests {
         let (mut x, mut y) = (1.0, 0.2);
         let h = 1e-3;
         for _ in 0..20_000 {
-            (x, y) = crate::studies::theory::rk4_step2(|x, y| s.rates(x, y), x, y, h);
+            (x, y) = crate::theory::rk4_step2(|x, y| s.rates(x, y), x, y, h);
         }
         let (ex, ey) = s.evolve(1.0, 0.2, 20.0);
         assert!((ex / x - 1.0).abs() < 1e-10 && (ey / y - 1.0).abs() < 1e-10);
@@ -228,7 +228,7 @@ pub struct DsmcPoint {
 /// (the evolution in `C` is unchanged; it keeps `g_max` tight). Checkpoints every whole
 /// collision per particle up to `c1`. The total momentum is set to zero at the start.
 pub fn boltzmann_dsmc(r: f64, beta: f64, q: f64, n: usize, c1: f64, seed: u64) -> Vec<DsmcPoint> {
-    use crate::run::init::gaussian;
+    use crate::core::draw::gaussian;
     use rand::{RngExt, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let mut d: Vec<RoughDisk> = (0..n)

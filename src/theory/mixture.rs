@@ -433,7 +433,7 @@ mod tests {
 
     fn paper(r: f64, t1: f64, n_large: f64, first_order: bool) -> Mixture {
         Mixture {
-            host: crate::studies::theory::tracer::tests::small_disks(r, t1, 1.0),
+            host: crate::theory::tracer::tests::small_disks(r, t1, 1.0),
             large: Tracer {
                 a: 2.0,
                 m: 8.0,

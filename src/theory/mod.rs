@@ -1,6 +1,8 @@
-//! Closed forms the validation compares against (PHYSICS.md §2–§4). Tests and reports
-//! call the same functions; `tests/theory.rs` checks them against the reference numbers
-//! in PHYSICS.md.
+//! The theory layer: the closed forms the validation compares against (PHYSICS.md §2–§4,
+//! §6–§8) and the kinetic theory of the profiles with the `edmd theory` solver (§9). The
+//! studies, the command line, the tests and the reports call the same functions;
+//! `tests/theory.rs` checks them against the reference numbers in PHYSICS.md. It uses
+//! the scene and profile types of [`crate::io`] and [`crate::observe`], never a run.
 
 pub mod compare;
 pub mod hydro;

@@ -176,7 +176,7 @@ mod tests {
             let chi = henderson_g(phi);
             let enskog = (1.0 + 1.5 * phi * chi).powi(2) / chi + 4.0 / PI * phi * phi * chi;
             assert!((g.kappa_star(phi) - enskog).abs() < 1e-12, "{phi}");
-            assert!((g.p_star(phi) - crate::studies::theory::henderson_z(phi)).abs() < 1e-12);
+            assert!((g.p_star(phi) - crate::theory::henderson_z(phi)).abs() < 1e-12);
         }
         // The dilute elastic conductivity is the unit.
         assert!((g.kappa_star(0.0) - 1.0).abs() < 1e-15);
@@ -189,9 +189,8 @@ mod tests {
         for r in [0.99, 0.9, 0.7] {
             let g = gas(r);
             let (n, t) = (0.2 / (PI * 1.0), 1.3);
-            let omega =
-                crate::studies::theory::enskog_omega_mono(0.2, 2.0, t, 1.0) * (1.0 - g.a2() / 16.0);
-            let slope = crate::studies::theory::haff_slope(r, g.a2());
+            let omega = crate::theory::enskog_omega_mono(0.2, 2.0, t, 1.0) * (1.0 - g.a2() / 16.0);
+            let slope = crate::theory::haff_slope(r, g.a2());
             assert!((g.zeta(n, t) / omega + slope).abs() < 1e-12, "{r}");
         }
     }

@@ -413,7 +413,7 @@ pub(crate) fn paper_box_of(gas: Transport, n_disks: f64, t1: f64, t2: f64) -> Pe
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::studies::theory::kinetic::LineGas;
+    use crate::theory::kinetic::LineGas;
 
     fn gas(r: f64) -> Transport {
         Transport {
