@@ -297,6 +297,15 @@ fn theory_writes_profiles_from_the_model_or_a_run() {
         serde_json::from_str(&std::fs::read_to_string(d.join("model/theory.json")).unwrap())
             .unwrap();
     assert!(info["commit"].is_string() && info["quarter_points"].as_array().unwrap().len() == 2);
+    // Modelled line powers are said to be modelled, on stdout and per line.
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("modelled"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let lines = info["line_powers"].as_array().unwrap();
+    assert_eq!(lines.len(), 2);
+    assert!(lines.iter().all(|l| l["source"] == "modelled"), "{lines:?}");
     // A short run of the same scene, then the theory from its measured power.
     let run = d.join("run");
     let o = edmd(&[
@@ -325,6 +334,14 @@ fn theory_writes_profiles_from_the_model_or_a_run() {
         serde_json::from_str(&std::fs::read_to_string(d.join("measured/theory.json")).unwrap())
             .unwrap();
     assert!(info["source"].as_str().unwrap().starts_with("measured"));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("measured in"));
+    assert!(
+        info["line_powers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|l| l["source"] == "measured")
+    );
     let o = edmd(&[
         "theory",
         "scenes/fig2-r0.95.toml",

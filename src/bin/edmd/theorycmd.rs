@@ -236,6 +236,13 @@ pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
             summary_row(&scene, &pts, &kn, th.tracer.is_some()).as_bytes(),
         )?;
     }
+    // Said wherever the powers are printed: the modelled power is a rough estimate
+    // (REPORT.md finds it 36–46 % below the measured one in the paper's scenes).
+    let power_source = if measured.is_some() {
+        "measured"
+    } else {
+        "modelled"
+    };
     let info = serde_json::json!({
         "scene": scene.name,
         "version": env!("CARGO_PKG_VERSION"),
@@ -251,6 +258,12 @@ pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
         "newton_iterations": sol.iterations,
         "pressure": sol.p,
         "line_power_per_length": sol.powers,
+        "line_powers": scene.lines.iter().zip(&sol.powers).map(|(l, w)| serde_json::json!({
+            "z": l.z,
+            "temperature": l.temperature,
+            "power_per_length": w,
+            "source": power_source,
+        })).collect::<Vec<_>>(),
         "coldest": node(coldest),
         "hottest": node(hottest),
         "quarter_points": kn,
@@ -263,7 +276,7 @@ pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
     )
     .with_context(|| format!("{}: cannot write theory.json", out.display()))?;
     println!(
-        "{}: pressure {:.6}, T {:.5} … {:.5}, line powers {:?} per unit length{}; outputs in {}",
+        "{}: pressure {:.6}, T {:.5} … {:.5}, line powers {:?} per unit length ({}){}; outputs in {}",
         scene.name,
         sol.p,
         sol.t[coldest],
@@ -272,6 +285,12 @@ pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
             .iter()
             .map(|w| format!("{w:.4e}"))
             .collect::<Vec<_>>(),
+        match &a.source_from {
+            Some(dir) => format!("measured in {}", dir.display()),
+            None => "modelled from Maxwellian crossings, not measured: pass --source-from RUN_DIR \
+                     for the measured powers"
+                .into(),
+        },
         match &second {
             Some((_, t, _)) => {
                 let g: Vec<f64> = t.iter().zip(&sol.t).map(|(a, b)| a / b).collect();
