@@ -115,6 +115,11 @@ enum Cmd {
         /// Shortened runs (as in `cargo test`).
         #[arg(long)]
         quick: bool,
+        /// Run only these check groups (comma-separated: equilibrium, cooling, baths,
+        /// long-run, walls, rough, sizes, kinetic); not with --report, whose section
+        /// holds every group.
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
         /// Folder for the raw results and plots (default out/validate; with --report, validation).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -273,11 +278,16 @@ fn main() {
             };
             cmd_golden(regenerate, check, collisions, jobs, cases, &dir, &out)
         }
-        Cmd::Validate { quick, out, report } => {
+        Cmd::Validate {
+            quick,
+            only,
+            out,
+            report,
+        } => {
             let committed = report.is_some();
             let out = out_dir(out, committed, "validation", "validate");
             let report = report_path(report, &out);
-            cmd_validate(quick, &out, &report, committed)
+            cmd_validate(quick, &only, &out, &report, committed)
         }
         Cmd::Bench {
             scene,

@@ -4,20 +4,50 @@ use super::*;
 
 pub(crate) fn cmd_validate(
     quick: bool,
+    only: &[String],
     out: &Path,
     report: &Path,
     committed: bool,
 ) -> Result<(), ExitError> {
-    use granular_edmd::studies::validate::{Size, run_all, table};
+    use granular_edmd::studies::validate::{GROUPS, Raw, Size, run_group, table};
+    for g in only {
+        if !GROUPS.contains(&g.as_str()) {
+            return Err(ExitError::Usage(format!(
+                "--only: no check group {g:?}; the groups are {}",
+                GROUPS.join(", ")
+            )));
+        }
+    }
+    if !only.is_empty() && committed {
+        return Err(ExitError::Usage(
+            "--only with --report: the report's validation section holds every group; \
+             run the groups you want without --report"
+                .into(),
+        ));
+    }
     std::fs::create_dir_all(out)
         .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", out.display())))?;
     let size = if quick { Size::quick() } else { Size::full() };
     let start = std::time::Instant::now();
-    let (checks, raw) = run_all(size);
+    let mut raw = Raw::default();
+    let mut checks = vec![];
+    let mut times = vec![];
+    for g in GROUPS {
+        if only.is_empty() || only.iter().any(|o| o == g) {
+            let t = std::time::Instant::now();
+            checks.extend(run_group(g, size, &mut raw).expect("a known group"));
+            times.push(format!("{g} {:.0} s", t.elapsed().as_secs_f64()));
+        }
+    }
     let secs = start.elapsed().as_secs_f64();
     let cmd = format!(
-        "edmd validate{}{}",
+        "edmd validate{}{}{}",
         if quick { " --quick" } else { "" },
+        if only.is_empty() {
+            String::new()
+        } else {
+            format!(" --only {}", only.join(","))
+        },
         if committed { " --report" } else { "" }
     );
     let cmd = cmd.as_str();
@@ -44,17 +74,23 @@ pub(crate) fn cmd_validate(
         &serde_json::to_vec(&raw).map_err(|e| ExitError::Failure(e.into()))?,
     )
     .map_err(|e| ExitError::Failure(e.into()))?;
-    let plots = granular_edmd::plots::validation_plots(&raw, out)
-        .map_err(|e| ExitError::Failure(anyhow::anyhow!("plots: {e}")))?;
+    // The figures need every group's raw data.
+    let plots = if only.is_empty() {
+        granular_edmd::plots::validation_plots(&raw, out)
+            .map_err(|e| ExitError::Failure(anyhow::anyhow!("plots: {e}")))?
+    } else {
+        vec![]
+    };
     let passed = checks.iter().filter(|c| c.pass).count();
     let mut body = format!(
-        "## Validation\n\n{}\n{} of {} checks pass ({:.0} s of runs). Tolerance: |measured − theory| ≤ √((4.5·SE)² + δ_th²), \
+        "## Validation\n\n{}\n{} of {} checks pass ({:.0} s of runs: {}). Tolerance: |measured − theory| ≤ √((4.5·SE)² + δ_th²), \
          δ_th the theory's stated accuracy (PHYSICS.md §5.1); false-alarm rate 7e-6 per statistical check. \
          Raw numbers: `{}/*.json`.\n\n",
         provenance_line(cmd),
         passed,
         checks.len(),
         secs,
+        times.join(", "),
         out.display()
     );
     body += &table(&checks);
@@ -79,6 +115,8 @@ pub(crate) fn cmd_validate(
     }
     body += "\n";
     body += granular_edmd::studies::validate::COOLING_ESTIMATOR_NOTE;
+    body += "\n";
+    body += granular_edmd::studies::validate::ROUGH_DESIGN_NOTE;
     for (file, caption) in plots {
         body += &format!(
             "\n![{caption}]({})\n\n*{caption}*\n",

@@ -39,8 +39,9 @@ pub use kinetic::{
 };
 use long_runs::long_run_checks;
 pub use rough::{
-    DILUTE_N, DILUTE_NU, ROUGH_CASES, ROUGH_Q, ROUGH_R, boltzmann_check, rough_checks,
-    rough_cooling_curves, rough_cooling_curves_seeded, settle,
+    DILUTE_N, DILUTE_NU, ROUGH_CASES, ROUGH_DESIGN_NOTE, ROUGH_Q, ROUGH_R, ROUGH_RATES_CASE,
+    boltzmann_check, rough_checks, rough_cooling_curves, rough_cooling_curves_seeded,
+    rough_shear_length, settle,
 };
 pub use sizes::{EQUIPARTITION_SEED, POLY_SEED, equipartition_scene, poly_scene, size_checks};
 pub use wall_contacts::{
@@ -296,20 +297,50 @@ fn virial_block<P: PairRule, B: Baths>(
     (c0, e.sys.tally.virial.value() - v0, e.time() - t0)
 }
 
+/// The check groups, in the order the suite runs and reports them.
+pub const GROUPS: [&str; 8] = [
+    "equilibrium",
+    "cooling",
+    "baths",
+    "long-run",
+    "walls",
+    "rough",
+    "sizes",
+    "kinetic",
+];
+
+/// The checks of one group (a name of [`GROUPS`]); raw data for the plots go to `raw`.
+/// `None` for an unknown name.
+pub fn run_group(group: &str, size: Size, raw: &mut Raw) -> Option<Vec<Check>> {
+    Some(match group {
+        "equilibrium" => equilibrium_checks(size, raw),
+        "cooling" => cooling_checks(size, raw),
+        "baths" => bath_checks(size),
+        "long-run" => {
+            let mut v = long_run_checks(size);
+            v.extend(long_runs::gravity_long_run_checks(size.long_collisions));
+            v
+        }
+        "walls" => walls::wall_checks(size),
+        "rough" => rough_checks(size),
+        "sizes" => sizes::size_checks(size),
+        "kinetic" => {
+            let [td, without] =
+                thermal_diffusion_checks(size.kinetic_collisions, THERMAL_DIFFUSION_SEED);
+            raw.thermal_diffusion_without_heat_flux = Some(without);
+            vec![td]
+        }
+        _ => return None,
+    })
+}
+
 /// All checks, grouped; with raw data for the plots.
 pub fn run_all(size: Size) -> (Vec<Check>, Raw) {
     let mut raw = Raw::default();
-    let mut all = equilibrium_checks(size, &mut raw);
-    all.extend(cooling_checks(size, &mut raw));
-    all.extend(bath_checks(size));
-    all.extend(long_run_checks(size));
-    all.extend(long_runs::gravity_long_run_checks(size.long_collisions));
-    all.extend(walls::wall_checks(size));
-    all.extend(rough_checks(size));
-    all.extend(sizes::size_checks(size));
-    let [td, without] = thermal_diffusion_checks(size.kinetic_collisions, THERMAL_DIFFUSION_SEED);
-    all.push(td);
-    raw.thermal_diffusion_without_heat_flux = Some(without);
+    let mut all = vec![];
+    for g in GROUPS {
+        all.extend(run_group(g, size, &mut raw).expect("a known group"));
+    }
     (all, raw)
 }
 
