@@ -123,12 +123,14 @@ fn lines_for(text: &str) -> Lines {
 /// `edmd bench`; smaller for a quick look).
 pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
     let k = |c: f64| (c * scale).max(1000.0) as u64;
+    // Warm-ups shrink with the timed part (unchanged at scale 1).
+    let w = |c: f64| (c * scale.min(1.0)).max(1000.0) as u64;
     let mut out = vec![];
     let t = paper_scene(0.95, true, None);
     out.push(time_engine(
         "paper mixture, baths, r = 0.95",
         &mut engine(&t, Constant(0.95), lines_for(&t)),
-        500_000,
+        w(5e5),
         k(5e6),
         &mut NoObserver,
     ));
@@ -136,7 +138,7 @@ pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
     out.push(time_engine(
         "paper mixture, elastic, no baths",
         &mut engine(&t, Elastic, NoBaths),
-        500_000,
+        w(5e5),
         k(5e6),
         &mut NoObserver,
     ));
@@ -148,7 +150,7 @@ pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
         out.push(time_engine(
             &format!("equal disks, elastic, ν = 0.2, N = {n}"),
             &mut engine(&t, Elastic, NoBaths),
-            2 * n as u64,
+            w(2.0 * n as f64),
             k(5e6f64.max(5.0 * n as f64)),
             &mut NoObserver,
         ));
@@ -158,7 +160,7 @@ pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
         out.push(time_engine(
             &format!("equal disks, elastic, ν = {nu}, N = 10000"),
             &mut engine(&t, Elastic, NoBaths),
-            20_000,
+            w(2e4),
             k(5e6),
             &mut NoObserver,
         ));
@@ -193,7 +195,8 @@ pub fn effects_rounds(scale: f64) -> (Vec<BenchResult>, Vec<Vec<f64>>) {
 
 fn effects_once(scale: f64) -> Vec<BenchResult> {
     let k = (3e6 * scale).max(1000.0) as u64;
-    let warm = 500_000;
+    // The warm-up shrinks with the timed part (unchanged at scale 1).
+    let warm = (5e5 * scale.min(1.0)).max(1000.0) as u64;
     let mut out = vec![];
     let t = paper_scene(1.0, false, None);
     out.push(time_engine(
