@@ -1,7 +1,8 @@
 //! The crate as a library: the paper's mixture built in code (no scene file), run between
 //! a hot and a cold bath line, then its profiles and pressure read from the result.
 //!
-//! `cargo run --release --example mixture_in_code` (about 5 s).
+//! `cargo run --release --example mixture_in_code` (about 5 s; `-- quick` runs 1 % of
+//! it, as the test of the documented examples does).
 
 use granular_edmd::core::engine::Control;
 use granular_edmd::io::scene::{BathLine, Scene, SignMode, Species};
@@ -24,8 +25,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     scene.lines = vec![line(30.0, 3.0), line(110.0, 1.0)];
     scene.reset_distance = 2.0;
-    scene.warmup_collisions = 1_000_000;
-    scene.collisions = 4_000_000;
+    let quick = std::env::args().nth(1).as_deref() == Some("quick");
+    let scale = if quick { 100 } else { 1 };
+    scene.warmup_collisions = 1_000_000 / scale;
+    scene.collisions = 4_000_000 / scale;
     scene.slices = 20;
     // The same checks as a scene file: a mistake names its field.
     let scene = scene.check()?;

@@ -20,10 +20,10 @@ fn git(dir: &Path, args: &[&str]) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-/// A fresh clone of the repository's committed state, in a temporary folder.
-fn clone() -> PathBuf {
+/// A fresh clone of the repository's committed state, in a temporary folder of its own.
+fn clone(name: &str) -> PathBuf {
     let src = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let d = std::env::temp_dir().join(format!("edmd-clean-tree-{}", std::process::id()));
+    let d = std::env::temp_dir().join(format!("edmd-clean-tree-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     git(
         src,
@@ -38,72 +38,15 @@ fn clone() -> PathBuf {
     d
 }
 
-#[test]
-fn documented_commands_leave_a_fresh_clone_clean() {
-    let d = clone();
+/// Runs each command (the built binary) in a fresh clone; after each, no tracked file
+/// has changed and nothing lies outside `out/`; then the files the help texts name exist.
+fn leaves_clean(name: &str, runs: &[&[&str]], outputs: &[&str]) {
+    let d = clone(name);
     assert_eq!(
         git(&d, &["status", "--porcelain"]),
         "",
         "the clone starts clean"
     );
-    let runs: &[&[&str]] = &[
-        &["check", "scenes/fig2-r0.95.toml"],
-        &[
-            "run",
-            "scenes/fig2-r0.95.toml",
-            "--warmup",
-            "2000",
-            "--collisions",
-            "20000",
-        ],
-        &["plot", "out/profiles.csv"],
-        &["validate", "--quick"],
-        &["bench", "scenes/fig2-r0.95.toml", "--collisions", "50000"],
-        &["bench", "--scale", "0.001", "--max-n", "1000"],
-        &[
-            "accuracy",
-            "tests/scenes/good/minimal.toml",
-            "--collisions",
-            "40000",
-            "--micro",
-            "16",
-            "--quick",
-        ],
-        &[
-            "report",
-            "--snapshot-collisions",
-            "2000",
-            "--run-collisions",
-            "20000",
-        ],
-        &[
-            "golden",
-            "--check",
-            "--collisions",
-            "20000",
-            "--cases",
-            "fig2-r1.00",
-        ],
-        &[
-            "golden",
-            "--regenerate",
-            "--collisions",
-            "20000",
-            "--cases",
-            "fig2-r1.00",
-        ],
-        &["sweep", "run", "tests/sweeps/small.toml", "--jobs", "2"],
-        &["merge", "out/small"],
-        &["theory", "scenes/mono-lines-r0.95.toml", "--nodes", "100"],
-        &[
-            "theory",
-            "scenes/fig3-t2.toml",
-            "--compare",
-            "golden/fig3-t2.json",
-            "--nodes",
-            "100",
-        ],
-    ];
     for args in runs {
         let o = Command::new(env!("CARGO_BIN_EXE_edmd"))
             .current_dir(&d)
@@ -123,25 +66,120 @@ fn documented_commands_leave_a_fresh_clone_clean() {
             "edmd {args:?} changed tracked files or left files outside out/"
         );
     }
-    // The outputs are where the help texts say.
-    for f in [
-        "out/summary.json",
-        "out/plot/profiles.svg",
-        "out/validate/report.md",
-        "out/validate/baths.json",
-        "out/bench/bench.json",
-        "out/bench/report.md",
-        "out/accuracy/report.md",
-        "out/report/report.md",
-        "out/report/fig2.svg",
-        "out/golden/fig2-r1.00.json",
-        "out/small/merged/profiles.csv",
-        "out/theory/mono-lines-r0.95/profiles.csv",
-        "out/theory/fig3-t2/compare.md",
-    ] {
+    for f in outputs {
         assert!(d.join(f).exists(), "{f} missing");
     }
-    // With --report the committed files do change (the section of REPORT.md).
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn runs_plots_theory_and_sweeps_leave_a_fresh_clone_clean() {
+    leaves_clean(
+        "run",
+        &[
+            &["check", "scenes/fig2-r0.95.toml"],
+            &[
+                "run",
+                "scenes/fig2-r0.95.toml",
+                "--warmup",
+                "2000",
+                "--collisions",
+                "20000",
+            ],
+            &["plot", "out/profiles.csv"],
+            &["sweep", "run", "tests/sweeps/small.toml", "--jobs", "2"],
+            &["merge", "out/small"],
+            &["theory", "scenes/mono-lines-r0.95.toml", "--nodes", "100"],
+            &[
+                "theory",
+                "scenes/fig3-t2.toml",
+                "--compare",
+                "golden/fig3-t2.json",
+                "--nodes",
+                "100",
+            ],
+        ],
+        &[
+            "out/summary.json",
+            "out/plot/profiles.svg",
+            "out/small/merged/profiles.csv",
+            "out/theory/mono-lines-r0.95/profiles.csv",
+            "out/theory/fig3-t2/compare.md",
+        ],
+    );
+}
+
+/// The quick suite itself runs in `tests/validation.rs`; here one group shows where
+/// `edmd validate` writes.
+#[test]
+fn validation_and_report_leave_a_fresh_clone_clean() {
+    leaves_clean(
+        "validate",
+        &[
+            &["validate", "--quick", "--only", "baths"],
+            &[
+                "report",
+                "--snapshot-collisions",
+                "2000",
+                "--run-collisions",
+                "20000",
+            ],
+        ],
+        &[
+            "out/validate/report.md",
+            "out/validate/baths.json",
+            "out/report/report.md",
+            "out/report/fig2.svg",
+        ],
+    );
+}
+
+#[test]
+fn bench_accuracy_and_golden_leave_a_fresh_clone_clean() {
+    leaves_clean(
+        "bench",
+        &[
+            &["bench", "scenes/fig2-r0.95.toml", "--collisions", "50000"],
+            &["bench", "--scale", "0.001", "--max-n", "1000"],
+            &[
+                "accuracy",
+                "tests/scenes/good/minimal.toml",
+                "--collisions",
+                "40000",
+                "--micro",
+                "16",
+                "--quick",
+            ],
+            &[
+                "golden",
+                "--check",
+                "--collisions",
+                "20000",
+                "--cases",
+                "fig2-r1.00",
+            ],
+            &[
+                "golden",
+                "--regenerate",
+                "--collisions",
+                "20000",
+                "--cases",
+                "fig2-r1.00",
+            ],
+        ],
+        &[
+            "out/bench/bench.json",
+            "out/bench/report.md",
+            "out/accuracy/report.md",
+            "out/golden/fig2-r1.00.json",
+        ],
+    );
+}
+
+/// With `--report` the committed files do change (the section of REPORT.md).
+#[test]
+fn report_flag_changes_the_committed_record() {
+    let d = clone("report");
     let o = Command::new(env!("CARGO_BIN_EXE_edmd"))
         .current_dir(&d)
         .args(["bench", "--scale", "0.001", "--max-n", "1000", "--report"])

@@ -1,7 +1,7 @@
 //! The fast engine against the brute-force reference engine, event by event and bit
 //! for bit (times and participants), with and without baths, over at least 10⁴ events.
 
-mod common;
+use crate::common;
 
 use common::same_event;
 use granular_edmd::core::engine::{Engine, NoObserver};

@@ -2,7 +2,7 @@
 //! Exact comparisons: every particle's position, velocity and time, the
 //! energy budget's compensated sums, the profiles and their block errors.
 
-mod common;
+use crate::common;
 
 use granular_edmd::core::engine::{Control, StopReason};
 use granular_edmd::io::checkpoint::read_file;

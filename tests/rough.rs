@@ -6,7 +6,7 @@
 //! velocities (independent to a good approximation: each `m v_x²`, `I ω²` has relative
 //! variance 2), within 4.5 SE (false-alarm rate 7e-6 each); seeds fixed.
 
-mod common;
+use crate::common;
 
 use common::{fast_against_reference, stop_and_resume};
 use granular_edmd::core::engine::Control;

@@ -2,7 +2,7 @@
 //! here, outside the crate, plug into the fast engine and the reference engine without
 //! a change to either event loop, and the two agree event by event, bit for bit.
 
-mod common;
+use crate::common;
 
 use common::same_event;
 use granular_edmd::core::engine::{Engine, NoObserver, Physical};

@@ -4,7 +4,7 @@
 //! disks on top), a restart, the outputs (species.csv's summary, the XYZ radii) and the
 //! statistics of the draws. Statistical assertions use 4.5 SE (false-alarm rate 7e-6 each).
 
-mod common;
+use crate::common;
 
 use common::{fast_against_reference, stop_and_resume};
 use granular_edmd::core::engine::Control;

@@ -2,7 +2,7 @@
 //! tasks are distributed (threads, shards, a Slurm array, GNU parallel), finished tasks
 //! are skipped, interrupted ones resume bit-identically, and merge/plot read the result.
 
-mod common;
+use crate::common;
 
 use granular_edmd::core::engine::Control;
 use granular_edmd::sweep::{Sweep, TaskOutcome, derive_seed, run_task, task_dir};

@@ -6,15 +6,47 @@
 //! so a failure repeats: it is a bug until shown otherwise).
 
 use granular_edmd::effects::{Constant, PairRule};
-use granular_edmd::studies::validate::{Size, haff_check, run_all, table};
+use granular_edmd::studies::validate::{GROUPS, Raw, Size, haff_check, run_group, table};
 
-#[test]
-fn quick_validation_suite_passes() {
-    let (checks, raw) = run_all(Size::quick());
+/// One group of the quick suite (the groups run as separate tests, side by side); every
+/// check passes.
+fn quick_group(group: &str) -> Raw {
+    let mut raw = Raw::default();
+    let checks = run_group(group, Size::quick(), &mut raw).expect("a known group");
+    assert!(!checks.is_empty(), "{group}: no checks");
     let failed: Vec<_> = checks.iter().filter(|c| !c.pass).collect();
-    assert!(checks.len() >= 30);
     assert!(failed.is_empty(), "failed checks:\n{}", table(&checks));
-    // The thermal-diffusion run fails the theory without its heat-flux terms.
+    raw
+}
+
+macro_rules! quick_groups {
+    ($($name:ident = $g:expr),*) => {
+        $( #[test] fn $name() { quick_group($g); } )*
+        /// Every group of the suite has its test above.
+        #[test]
+        fn every_group_is_tested() {
+            let tested = [$($g,)* "kinetic"];
+            for g in GROUPS {
+                assert!(tested.contains(&g), "group {g} has no quick test");
+            }
+        }
+    };
+}
+
+quick_groups!(
+    quick_equilibrium = "equilibrium",
+    quick_cooling = "cooling",
+    quick_baths = "baths",
+    quick_long_run = "long-run",
+    quick_walls = "walls",
+    quick_rough = "rough",
+    quick_sizes = "sizes"
+);
+
+/// The kinetic group, and the theory without its heat-flux terms failing the same run.
+#[test]
+fn quick_kinetic() {
+    let raw = quick_group("kinetic");
     let without = raw.thermal_diffusion_without_heat_flux.expect("kept");
     assert!(!without.pass, "{without:?}");
 }

@@ -6,7 +6,7 @@
 //!
 //! The Knudsen check passes within 4.5 SE (two-sided false-alarm rate 7e-6). Seeds fixed.
 
-mod common;
+use crate::common;
 
 use common::{same_event, stop_and_resume};
 use granular_edmd::core::engine::{Control, Engine, NoObserver, Physical, Stop};

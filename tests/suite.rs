@@ -1,0 +1,24 @@
+//! The integration tests, one module per file (README.md, "Tests", says what each
+//! checks). One binary: built and linked once, its tests spread over the cores.
+
+mod common;
+
+mod clean_tree;
+mod cli;
+mod docs;
+mod engine;
+mod golden;
+mod hard_cases;
+mod kinematics;
+mod pressure;
+mod reference;
+mod restart;
+mod rough;
+mod scenes;
+mod seams;
+mod sizes;
+mod sweep;
+mod theory;
+mod validation;
+mod vibrating;
+mod walls;
