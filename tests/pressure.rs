@@ -198,3 +198,113 @@ fn the_equation_of_state_check_catches_a_doubled_impulse() {
     // Z − 1 doubles.
     assert!(((zb.mean - 1.0) / (zg.mean - 1.0) - 2.0).abs() < 1e-9);
 }
+
+/// The kinetic `P_zz` a slice's mean density gives, `Σ_{slice} m v_z² / (l_x dz)`
+/// sampled at the sampling times: the estimator the method of planes replaced, kept here
+/// to show what the wall test catches.
+struct SliceKinetic {
+    inv_dz: f64,
+    lx_dz: f64,
+    next: f64,
+    sums: Vec<f64>,
+    samples: usize,
+}
+
+impl Observer for SliceKinetic {
+    fn next_due(&self) -> f64 {
+        self.next
+    }
+    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
+        self.next = t + 1.0;
+        for q in p {
+            let z = granular_edmd::core::seams::position_at(flight, q, t)[1];
+            let v = granular_edmd::core::seams::velocity_at(flight, q, t)[1];
+            let k = ((z * self.inv_dz) as usize).min(self.sums.len() - 1);
+            self.sums[k] += q.mass * v * v / self.lx_dz;
+        }
+        self.samples += 1;
+    }
+    fn rebase(&mut self, offset: f64) {
+        self.next -= offset;
+    }
+}
+
+/// Between elastic hard walls at ν = 0.3 nothing but the walls acts on the gas, so
+/// `P_zz` is the same on every plane, up to the walls, and equals the pressure on each
+/// wall (momentum balance). Two slicings: planes through the contact height of the
+/// disks (dz = 2, radius 1) and planes inside the first layer (dz = 2.5). Seed 11,
+/// 2·10⁶ production collisions; each plane within a Student-t bound on its SE and the
+/// walls', Bonferroni-corrected at 1e-4 over the planes. The slice-density estimator
+/// fails the same test at the planes next to the walls.
+#[test]
+fn pzz_is_the_wall_pressure_on_every_plane_between_hard_walls() {
+    use granular_edmd::core::seams::Ballistic;
+    use granular_edmd::effects::{Walls, walls_rng};
+    use granular_edmd::run::{Effects, build_system_with};
+    for slices in [30usize, 24] {
+        let text = format!(
+            "version = 1\nseed = 11\n[box]\nlx = 60.0\nly = 60.0\n[[species]]\nname = \"d\"\n\
+             radius = 1.0\ncount = 344\n[walls.z]\nlow = {{ kind = \"hard\" }}\n\
+             high = {{ kind = \"hard\" }}\n[profiles]\nslices = {slices}\n"
+        );
+        let s = Scene::from_toml(&text, "walls").expect("scene");
+        let fx = Effects {
+            rule: Elastic,
+            baths: NoBaths,
+            flight: Ballistic,
+            boundary: Walls::new(s.walls, s.box_l, walls_rng(s.seed)),
+        };
+        let mut e = Engine::new(build_system_with(&s, fx).expect("placement"), Checker::Off);
+        let stop = |c| Stop {
+            collisions: c,
+            time: None,
+        };
+        e.run(
+            stop(200_000),
+            &mut granular_edmd::core::engine::NoObserver,
+            &mut Control::none(),
+        )
+        .expect("warm-up");
+        let t0 = e.time();
+        let mut pr =
+            Pressure::new(s.box_l, slices, vec![1.0], vec![344], t0, 1.0).with_walls([false, true]);
+        let dz = s.box_l[1] / slices as f64;
+        let mut old = SliceKinetic {
+            inv_dz: 1.0 / dz,
+            lx_dz: s.box_l[0] * dz,
+            next: t0,
+            sums: vec![0.0; slices],
+            samples: 0,
+        };
+        e.run(
+            stop(2_200_000),
+            &mut granular_edmd::observe::Both(&mut pr, &mut old),
+            &mut Control::none(),
+        )
+        .expect("run");
+        let sum = pr.summary(false);
+        assert_eq!(sum.walls.len(), 2);
+        let (lo, hi) = (sum.walls[0].pressure, sum.walls[1].pressure);
+        let wall = 0.5 * (lo.mean + hi.mean);
+        let wall_se = 0.5 * lo.se.hypot(hi.se);
+        let thr = bonferroni_t(1e-4, slices, (sum.blocks - 1) as f64);
+        let planes = pr.pzz_profile();
+        for (k, (p, kin)) in planes.iter().enumerate() {
+            assert!(
+                (p.mean - wall).abs() <= thr * p.se.hypot(wall_se),
+                "dz = {dz}: P_zz at z = {} is {} ± {} (kinetic {}), the walls {wall} ± {wall_se}",
+                (k as f64 + 0.5) * dz,
+                p.mean,
+                p.se,
+                kin.mean
+            );
+        }
+        // The slice-density estimator: its kinetic part in the slice touching a wall,
+        // with the plane's own collisional part, misses the wall pressure by far.
+        let first = old.sums[0] / old.samples as f64 + (planes[0].0.mean - planes[0].1.mean);
+        assert!(
+            (first - wall).abs() > 0.2 * wall,
+            "dz = {dz}: the slice estimator gives {first} next to the wall, the walls {wall}"
+        );
+    }
+}

@@ -97,6 +97,17 @@ pub trait Observer {
     /// Angular velocities and moments of inertia of rough disks, given just before each
     /// [`Observer::sample`] (never for smooth disks).
     fn spins(&mut self, _t: f64, _omega: &[f64], _inertia: &[f64]) {}
+    /// Called just before a physical event moves particle `q` to time `t` and changes its
+    /// state: the flight from `q.t` (the stored state) to `t` is then complete. An
+    /// observer of what happens along flights (plane crossings) counts it here.
+    #[inline(always)]
+    fn before_event<F: Flight>(
+        &mut self,
+        _q: &crate::core::system::Particle,
+        _flight: &F,
+        _t: f64,
+    ) {
+    }
     /// Called after each physical event, with the particles as they are after it.
     #[inline(always)]
     fn on_physical(&mut self, _e: Physical, _p: &[crate::core::system::Particle]) {}
@@ -561,6 +572,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     let cj = self.ev[j].cell as usize;
                     self.cells.prefetch(&self.cells.nine(cj));
                 }
+                obs.before_event(&self.sys.p[i], &self.sys.flight, t);
+                obs.before_event(&self.sys.p[j], &self.sys.flight, t);
                 let (impulse, separation) = self.sys.collide(i, j, t);
                 self.counts.collisions += 1;
                 self.since_collision = 0;
@@ -578,6 +591,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 Ok(Some(e))
             }
             KIND_LINE => {
+                obs.before_event(&self.sys.p[i], &self.sys.flight, t);
                 self.sys.line_cross(i, t);
                 self.counts.line_crossings += 1;
                 self.predict_full(i);
@@ -586,6 +600,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 Ok(Some(e))
             }
             KIND_BOUNDARY if W::CONTACTS => {
+                obs.before_event(&self.sys.p[i], &self.sys.flight, t);
                 let hit = self.sys.boundary_contact(i, t);
                 // Rechecks count too: a search that cannot move on is a stall.
                 self.watchdog

@@ -11,10 +11,11 @@
 //! compensation terms, the random stream's position, the observers' block sums and
 //! the time-rebasing schedule.
 //!
-//! # File format (version 1)
+//! # File format (version 2)
 //! ```text
 //! "EDMDCKPT"                 8 bytes magic
-//! format version             u32 little-endian (1)
+//! format version             u32 little-endian (2; version 1 lacked the pressure
+//!                             observer's plane crossings and is refused)
 //! header length              u64 LE, then the header: UTF-8 JSON (CheckpointHeader)
 //! body length                u64 LE, then the body: the binary state, little-endian
 //! FNV-1a 64 of the body      u64 LE
@@ -29,7 +30,7 @@ use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"EDMDCKPT";
 /// Checkpoint format version written by this build.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Readable part of a checkpoint.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]

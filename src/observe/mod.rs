@@ -416,6 +416,11 @@ impl<A: Observer, B: Observer> Observer for Both<'_, A, B> {
         }
     }
     #[inline(always)]
+    fn before_event<F: Flight>(&mut self, q: &Particle, flight: &F, t: f64) {
+        self.0.before_event(q, flight, t);
+        self.1.before_event(q, flight, t);
+    }
+    #[inline(always)]
     fn on_physical(&mut self, e: Physical, p: &[Particle]) {
         self.0.on_physical(e, p);
         self.1.on_physical(e, p);

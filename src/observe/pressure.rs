@@ -10,9 +10,13 @@
 //! state; `Z = P A/(N T)` with `T = Σ ½ m v²/N` (2D, PHYSICS.md §0).
 //!
 //! `P_zz(z_k)` at the planes `z_k = (k + ½) dz` through the slice centres (Todd, Evans &
-//! Daivis, Phys. Rev. E 52, 1627 (1995)): kinetic part `Σ_{slice k} m v_z² / (l_x dz)`,
-//! collisional part `Σ J_z^{upper} / (l_x Δt)` over the collisions whose centre line
-//! crosses the plane, `J_z^{upper}` the z-momentum given to the disk above it.
+//! Daivis, Phys. Rev. E 52, 1627 (1995)), both parts fluxes through the plane itself:
+//! kinetic part `Σ_crossings m |v_z| / (l_x Δt)`, the z-momentum the disks carry across
+//! it (each flight's crossings counted exactly, at the crossing's own `v_z` under
+//! gravity), collisional part `Σ J_z^{upper} / (l_x Δt)` over the collisions whose
+//! centre line crosses the plane, `J_z^{upper}` the z-momentum given to the disk above
+//! it. Neither uses a slice's mean density, so the profile is exact where the density
+//! varies within a slice (next to walls, at lines, in clusters).
 //!
 //! One block value per sampling interval: the first sample opens the window, each later
 //! one closes an interval (kinetic at its end, collisions within it). Bath lines and
@@ -43,6 +47,8 @@ pub struct Pressure {
     coll: [f64; 4],
     /// Collisional `Σ J_z^{upper}` per plane since the previous sample.
     planes: Vec<f64>,
+    /// Kinetic `Σ m |v_z|` of the crossings of each plane since the previous sample.
+    flux: Vec<f64>,
     /// Collisions since the previous sample, per ordered species pair `(a, b)`: how many
     /// times an `a`-disk met a `b`-disk.
     pairs: Vec<f64>,
@@ -123,6 +129,7 @@ impl Pressure {
             last: f64::NAN,
             coll: [0.0; 4],
             planes: vec![0.0; slices],
+            flux: vec![0.0; slices],
             pairs: vec![0.0; ns * ns],
             walls: [0.0; 4],
             walled: [false; 2],
@@ -237,6 +244,107 @@ impl Pressure {
     }
 }
 
+/// `⌊x⌋` without a libm call (no SSE4.1 rounding on baseline x86-64).
+#[inline(always)]
+fn floor_i64(x: f64) -> i64 {
+    let k = x as i64;
+    if (k as f64) > x { k - 1 } else { k }
+}
+
+impl Pressure {
+    /// Books the plane crossings of `q`'s flight from `t0` to `t1` (its stored state
+    /// valid over the whole interval): every plane `z_k + m l_z` passed, with
+    /// `m |v_z|` at the crossing.
+    #[inline]
+    fn crossings<F: Flight>(&mut self, q: &Particle, flight: &F, t0: f64, t1: f64) {
+        let z0 = position_at(flight, q, t0)[1];
+        let z1 = position_at(flight, q, t1)[1];
+        let v0 = velocity_at(flight, q, t0)[1];
+        let g = flight.acceleration(1);
+        if g == 0.0 {
+            let w = q.mass * v0.abs();
+            self.pass(z0, z1, |_| w);
+        } else {
+            // `v_z² = v0² + 2 g (z − z0)` along the whole parabola; split at the turn.
+            let m = q.mass;
+            let speed = move |z: f64| m * (v0 * v0 + 2.0 * g * (z - z0)).max(0.0).sqrt();
+            let turn = t0 - v0 / g;
+            if turn > t0 && turn < t1 {
+                let zt = position_at(flight, q, turn)[1];
+                self.pass(z0, zt, speed);
+                self.pass(zt, z1, speed);
+            } else {
+                self.pass(z0, z1, speed);
+            }
+        }
+    }
+
+    /// Books `w(z_plane)` on every plane passed by a monotone stretch from `za` to `zb`
+    /// (unwrapped). In units of `dz` shifted by ½ the planes are the integers. A plane
+    /// in the lower half of the box counts as lying just above itself, one in the upper
+    /// half just below: a flight that ends on a plane and the next one that starts there
+    /// count it once, and a disk reversing exactly on a plane next to a wall (a contact
+    /// at a plane's height) counts twice, as it would a plane just inside the gas.
+    ///
+    /// An end within 1e-9 of a plane is taken as on it: an event that puts a disk at a
+    /// given height (a wall contact, a line) sets it exactly, while the flight that
+    /// brought it there ends a rounding error away, on either side.
+    #[inline]
+    fn pass(&mut self, za: f64, zb: f64, w: impl Fn(f64) -> f64) {
+        let snap = |u: f64| {
+            let k = floor_i64(u + 0.5) as f64;
+            if (u - k).abs() < 1e-9 { k } else { u }
+        };
+        let (ua, ub) = (snap(za * self.inv_dz - 0.5), snap(zb * self.inv_dz - 0.5));
+        let (lo, hi) = if ua < ub {
+            (ua, ub)
+        } else if ub < ua {
+            (ub, ua)
+        } else {
+            return;
+        };
+        let n = self.slices as i64;
+        let dz = 1.0 / self.inv_dz;
+        for k in -floor_i64(-lo)..=floor_i64(hi) {
+            let slot = k.rem_euclid(n);
+            let upper = 2 * slot >= n;
+            let kf = k as f64;
+            if (kf == lo && upper) || (kf == hi && !upper) {
+                continue;
+            }
+            self.flux[slot as usize] += w((kf + 0.5) * dz);
+        }
+    }
+
+    /// Books a wall's normal impulse `j` on the planes between its face and the centre
+    /// of the disk it touches (the force acts across them), `low` for the wall at
+    /// `z = 0`: with the crossings counted by [`Pressure::pass`], `P_zz` is the wall
+    /// pressure on every plane up to the wall.
+    fn wall_planes(&mut self, centre: f64, radius: f64, low: bool, j: f64) {
+        let uc = centre * self.inv_dz - 0.5;
+        let uf = if low {
+            uc - radius * self.inv_dz
+        } else {
+            uc + radius * self.inv_dz
+        };
+        let (lo, hi) = if low { (uf, uc) } else { (uc, uf) };
+        let n = self.slices as i64;
+        for k in -floor_i64(-lo)..=floor_i64(hi) {
+            let kf = k as f64;
+            if k < 0 || k >= n || kf == uf {
+                continue;
+            }
+            // A plane exactly at the centre: its reversal was counted twice as
+            // crossings unless the plane lies on the other side of its half.
+            let upper = 2 * k >= n;
+            if kf == uc && upper != low {
+                continue;
+            }
+            self.planes[k as usize] += j;
+        }
+    }
+}
+
 impl Observer for Pressure {
     #[inline(always)]
     fn next_due(&self) -> f64 {
@@ -251,27 +359,27 @@ impl Observer for Pressure {
             self.last = t;
             self.coll = [0.0; 4];
             self.planes.iter_mut().for_each(|x| *x = 0.0);
+            self.flux.iter_mut().for_each(|x| *x = 0.0);
             self.pairs.iter_mut().for_each(|x| *x = 0.0);
             self.walls = [0.0; 4];
             return;
         }
         let s = self.slices;
         let area = self.l[0] * self.l[1];
-        let dz = self.l[1] / s as f64;
         self.buf.iter_mut().for_each(|x| *x = 0.0);
         let (mut kxx, mut kzz, mut kxz) = (0.0, 0.0, 0.0);
-        {
-            let slots = &mut self.buf[SLICES..SLICES + s];
-            for q in p {
-                let m = q.mass;
-                let v = velocity_at(flight, q, t);
-                let (mx, mz) = (m * v[0], m * v[1]);
-                kxx += mx * v[0];
-                kzz += mz * v[1];
-                kxz += mx * v[1];
-                let y = wrap(position_at(flight, q, t)[1], self.l[1]);
-                let k = ((y * self.inv_dz) as usize).min(s - 1);
-                slots[k] += mz * v[1];
+        let last = self.last;
+        for q in p {
+            let m = q.mass;
+            let v = velocity_at(flight, q, t);
+            let (mx, mz) = (m * v[0], m * v[1]);
+            kxx += mx * v[0];
+            kzz += mz * v[1];
+            kxz += mx * v[1];
+            // The crossings of the flight so far, up to this sample.
+            let t0 = q.t.max(last);
+            if t > t0 {
+                self.crossings(q, flight, t0, t);
             }
         }
         self.buf[KIN] = kxx;
@@ -281,7 +389,7 @@ impl Observer for Pressure {
             self.buf[KIN + k] /= area;
         }
         for k in 0..s {
-            self.buf[SLICES + k] /= self.l[0] * dz;
+            self.buf[SLICES + k] = self.flux[k] / (self.l[0] * dt);
             self.buf[SLICES + s + k] = self.planes[k] / (self.l[0] * dt);
         }
         self.buf[COLL] = self.coll[0] / (area * dt);
@@ -304,14 +412,34 @@ impl Observer for Pressure {
         self.last = t;
         self.coll = [0.0; 4];
         self.planes.iter_mut().for_each(|x| *x = 0.0);
+        self.flux.iter_mut().for_each(|x| *x = 0.0);
         self.pairs.iter_mut().for_each(|x| *x = 0.0);
     }
 
     #[inline]
+    fn before_event<F: Flight>(&mut self, q: &Particle, flight: &F, t: f64) {
+        // The flight since the later of its start and the previous sample; nothing
+        // before the first sample opens the window.
+        if self.last.is_nan() {
+            return;
+        }
+        let t0 = q.t.max(self.last);
+        if t > t0 {
+            self.crossings(q, flight, t0, t);
+        }
+    }
+
+    #[inline]
     fn on_physical(&mut self, e: Physical, p: &[Particle]) {
-        if let Physical::Boundary { impulse, wall, .. } = e {
+        if let Physical::Boundary {
+            i, impulse, wall, ..
+        } = e
+        {
             let w = (wall as usize).min(3);
             self.walls[w] += impulse[w / 2].abs();
+            if w / 2 == 1 {
+                self.wall_planes(p[i].x[1], p[i].radius, w == 2, impulse[1].abs());
+            }
             return;
         }
         if let Physical::Collision {
@@ -379,6 +507,7 @@ impl Persist for Pressure {
         w.f64(self.last);
         w.f64s(&self.coll);
         w.f64s(&self.planes);
+        w.f64s(&self.flux);
         w.f64s(&self.pairs);
         w.f64s(&self.walls);
         self.acc.save(w);
@@ -399,6 +528,7 @@ impl Persist for Pressure {
         let c = r.f64s("collisional stress", Some(4))?;
         self.coll.copy_from_slice(&c);
         self.planes = r.f64s("plane fluxes", Some(s))?;
+        self.flux = r.f64s("plane crossings", Some(s))?;
         self.pairs = r.f64s("pair counts", Some(ns * ns))?;
         let w = r.f64s("wall impulses", Some(4))?;
         self.walls.copy_from_slice(&w);

@@ -29,8 +29,9 @@ pub(super) fn run_for(s: &Scene, collisions: u64) -> crate::run::RunOutput {
 
 /// Elastic gas between hard walls: 1296 disks at ν = 0.2 (the equilibrium scene with
 /// walls along z), `collisions` collisions after 2·10⁵. Three checks: the two walls feel
-/// the same pressure; `P_zz(z)` by the method of planes equals it at every plane more
-/// than 3σ from a wall (mechanical route, exact in any state; Bonferroni at 1e-4); and it
+/// the same pressure; `P_zz(z)` by the method of planes equals it at every plane, up to
+/// the walls (mechanical route, exact in any state: crossings and forces through each
+/// plane, the walls' included; Bonferroni at 1e-4); and it
 /// equals Henderson's equation of state at the bulk density of the middle half of the
 /// box (the walls adsorb a layer, so the mean density is not the bulk one).
 pub fn hard_wall_checks(collisions: u64) -> Vec<Check> {
@@ -67,14 +68,7 @@ pub fn hard_wall_checks(collisions: u64) -> Vec<Check> {
     };
     let ly = s.box_l[1];
     let dz = ly / s.slices as f64;
-    let inner: Vec<_> = out
-        .profiles
-        .iter()
-        .filter(|r| {
-            let z = r.z_paper * s.z_unit;
-            z > 6.0 && z < ly - 6.0
-        })
-        .collect();
+    let inner: Vec<_> = out.profiles.iter().collect();
     let thr = crate::studies::golden::bonferroni_t(1e-4, inner.len(), (p.blocks - 1) as f64);
     let worst = inner
         .iter()
@@ -87,7 +81,7 @@ pub fn hard_wall_checks(collisions: u64) -> Vec<Check> {
         thr,
         "mechanical route, PHYSICS.md §6.1",
         format!(
-            "{note}; {} planes more than 3σ from the walls; wall pressure {:.6} ± {:.1e}; threshold Bonferroni at 1e-4, Student t",
+            "{note}; all {} planes, the walls' neighbours included; wall pressure {:.6} ± {:.1e}; threshold Bonferroni at 1e-4, Student t",
             inner.len(),
             w.mean,
             w.se
