@@ -10,6 +10,7 @@ mod engine;
 mod golden;
 mod hard_cases;
 mod kinematics;
+mod memory;
 mod pressure;
 mod reference;
 mod restart;

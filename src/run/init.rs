@@ -153,8 +153,18 @@ fn random_placement(
     let [lx, ly] = scene.box_l;
     let rmax = scene.max_radius();
     let sigma_max = 2.0 * rmax;
-    let ncx = ((lx / sigma_max) as usize).clamp(1, 4096);
-    let ncy = ((ly / sigma_max) as usize).clamp(1, 4096);
+    // Cells no smaller than the largest contact distance, and no more of them than
+    // about four per disk: a dilute scene of tiny disks would otherwise allocate a
+    // grid by its box over its radii (400 disks of radius 1e-4 in 100 × 40: 400 MB).
+    // Larger cells find the same overlaps; they only hold more candidates.
+    let mut ncx = ((lx / sigma_max) as usize).clamp(1, 4096);
+    let mut ncy = ((ly / sigma_max) as usize).clamp(1, 4096);
+    let most = 4 * scene.n() + 16;
+    if ncx * ncy > most {
+        let f = ((ncx * ncy) as f64 / most as f64).sqrt();
+        ncx = ((ncx as f64 / f) as usize).max(1);
+        ncy = ((ncy as f64 / f) as usize).max(1);
+    }
     let (wx, wy) = (lx / ncx as f64, ly / ncy as f64);
     let mut grid: Vec<Vec<usize>> = vec![Vec::new(); ncx * ncy];
     let mut placed: Vec<([f64; 2], Disk)> = Vec::with_capacity(scene.n());
