@@ -116,7 +116,7 @@ fn validation_and_report_leave_a_fresh_clone_clean() {
     leaves_clean(
         "validate",
         &[
-            &["validate", "--quick", "--only", "baths"],
+            &["validate", "--quick", "--only", "equilibrium"],
             &[
                 "report",
                 "--snapshot-collisions",
@@ -127,7 +127,7 @@ fn validation_and_report_leave_a_fresh_clone_clean() {
         ],
         &[
             "out/validate/report.md",
-            "out/validate/baths.json",
+            "out/validate/equilibrium.json",
             "out/report/report.md",
             "out/report/fig2.svg",
         ],
@@ -155,6 +155,8 @@ fn bench_accuracy_and_golden_leave_a_fresh_clone_clean() {
                 "--check",
                 "--collisions",
                 "20000",
+                "--warmup",
+                "2000",
                 "--cases",
                 "fig2-r1.00",
             ],
@@ -163,6 +165,8 @@ fn bench_accuracy_and_golden_leave_a_fresh_clone_clean() {
                 "--regenerate",
                 "--collisions",
                 "20000",
+                "--warmup",
+                "2000",
                 "--cases",
                 "fig2-r1.00",
             ],

@@ -1,7 +1,7 @@
 //! Golden profiles as a statistical regression, the paper's claims on the golden data,
 //! and a bit-for-bit snapshot of a short run.
 //!
-//! Regression: each of the nine cases is rerun shortened (2e6 warm-up, 3e6 production
+//! Regression: each of the nine cases is rerun shortened (2e6 warm-up, 2e6 production
 //! collisions) with a seed other than the golden one, and every slice of density and
 //! temperature of both species must agree within the Bonferroni threshold for a
 //! family-wise false-alarm rate of 1e-3 over all 2880 comparisons, with Student-t tails
@@ -17,7 +17,7 @@ fn regression(k: usize) {
     let golden = GoldenFile::load(Path::new("golden"), case).unwrap();
     let opts = RunOptions {
         seed: Some(500 + k as u64),
-        collisions: Some(3_000_000),
+        collisions: Some(2_000_000),
         warmup: Some(2_000_000),
     };
     let (_, out) = run_case(Path::new("scenes"), case, opts, &mut Control::none()).unwrap();

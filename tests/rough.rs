@@ -264,13 +264,12 @@ fn a_rough_run_restarts_bit_identically() {
 }
 
 /// The dilute rough gas against the Boltzmann equation (quick length, as in the
-/// suite): the true rule passes, a rule with β of the wrong sign (+0.5 run, −0.5
-/// predicted) fails it.
+/// suite): a rule with β of the wrong sign (+0.5 run, −0.5 predicted) fails it. The
+/// true rule passing the same check is the quick suite's own row
+/// (`validation::quick_rough`), not run twice.
 #[test]
 fn boltzmann_check_catches_beta_with_the_wrong_sign() {
     use granular_edmd::studies::validate::{Size, boltzmann_check};
-    let good = boltzmann_check(0.95, -0.5, -0.5, Size::quick());
-    assert!(good.pass, "{good:?}");
     let bad = boltzmann_check(0.95, 0.5, -0.5, Size::quick());
     assert!(!bad.pass, "{bad:?}");
 }

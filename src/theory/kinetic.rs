@@ -243,16 +243,16 @@ mod tests {
     #[test]
     fn the_solution_holds_the_disks_and_the_power_and_converges() {
         let s = scene(0.95, Source::Modelled { t_line: 1.0 });
-        let coarse = s.solve(200).unwrap();
-        let fine = s.solve(800).unwrap();
+        let coarse = s.solve(100).unwrap();
+        let fine = s.solve(400).unwrap();
         assert!((s.disks(&fine) / 1296.0 - 1.0).abs() < 1e-9);
         // Colder in the middle, denser there; the flux grows towards the line.
         assert!(fine.t[0] < fine.t[fine.t.len() - 1] && fine.n[0] > fine.n[fine.n.len() - 1]);
         assert!(fine.q.windows(2).all(|w| w[1] >= w[0]));
         // RK4: the midpoint temperature converges as h⁴ (measured 1e-5 between 100 and
-        // 400 steps).
+        // 400 steps; a second-order error would leave 1e-3).
         assert!(
-            (coarse.t[0] / fine.t[0] - 1.0).abs() < 1e-6,
+            (coarse.t[0] / fine.t[0] - 1.0).abs() < 3e-5,
             "{} {}",
             coarse.t[0],
             fine.t[0]

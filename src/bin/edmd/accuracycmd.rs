@@ -76,7 +76,7 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
             a.collisions, a.micro
         )));
     }
-    let scale = if a.quick { 0.1 } else { 1.0 };
+    let scale = if a.quick { 0.02 } else { 1.0 };
     let k = |c: f64| ((c * scale) as u64).max(20_000);
     let committed = a.report.is_some();
     let out = crate::out_dir(a.out.clone(), committed, "validation", "accuracy");

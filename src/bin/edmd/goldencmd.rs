@@ -5,7 +5,7 @@ use super::*;
 pub(crate) fn cmd_golden(
     regenerate: bool,
     check: bool,
-    collisions: Option<u64>,
+    (collisions, warmup): (Option<u64>, Option<u64>),
     jobs: usize,
     cases: Vec<String>,
     dir: &Path,
@@ -41,15 +41,16 @@ pub(crate) fn cmd_golden(
             .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", dir.display())))?;
         let n = collisions.unwrap_or(120_000_000);
         let cmd = format!(
-            "edmd golden --regenerate{} --collisions {n} --cases {}",
+            "edmd golden --regenerate{} --collisions {n}{} --cases {}",
             if committed { " --report" } else { "" },
+            warmup.map_or(String::new(), |w| format!(" --warmup {w}")),
             cases.join(",")
         );
         let res = parallel(&cases, jobs, |_, case| -> Result<(), String> {
             let opts = RunOptions {
                 seed: Some(GOLDEN_SEED),
                 collisions: Some(n),
-                warmup: None,
+                warmup,
             };
             let (text, out) = run_case(scenes, case, opts, &mut Control::none())?;
             let g = GoldenFile::from_run(case, text, &out.summary, out.profiles, &cmd);
@@ -79,7 +80,7 @@ pub(crate) fn cmd_golden(
         let opts = RunOptions {
             seed: Some(2000 + k as u64),
             collisions: Some(n),
-            warmup: None,
+            warmup,
         };
         run_case(scenes, case, opts, &mut Control::none()).map(|(_, o)| o)
     });

@@ -99,6 +99,9 @@ enum Cmd {
         /// Production collisions per case (default: 120e6 regenerate, 20e6 check).
         #[arg(long)]
         collisions: Option<u64>,
+        /// Warm-up collisions per case (default: each scene's run.warmup_collisions).
+        #[arg(long)]
+        warmup: Option<u64>,
         /// Parallel runs.
         #[arg(long, default_value_t = 1)]
         jobs: usize,
@@ -267,6 +270,7 @@ fn main() {
             report,
             check,
             collisions,
+            warmup,
             jobs,
             cases,
             dir,
@@ -276,7 +280,15 @@ fn main() {
             } else {
                 Path::new("out").join("golden")
             };
-            cmd_golden(regenerate, check, collisions, jobs, cases, &dir, &out)
+            cmd_golden(
+                regenerate,
+                check,
+                (collisions, warmup),
+                jobs,
+                cases,
+                &dir,
+                &out,
+            )
         }
         Cmd::Validate {
             quick,

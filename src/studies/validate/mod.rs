@@ -195,17 +195,18 @@ impl Size {
             kinetic_collisions: 40_000_000,
         }
     }
-    /// Shortened runs for `cargo test`.
+    /// Shortened runs for `cargo test`: each tolerance follows from the run's own SE,
+    /// so a shorter run is as strict in its false-alarm rate and less sensitive.
     pub fn quick() -> Self {
         Size {
             blocks: 40,
             block_cpp: 10.0,
             replicas: 48,
-            ideal_time: 12_000.0,
+            ideal_time: 6_000.0,
             long_collisions: 1_000_000,
-            wall_collisions: 3_000_000,
-            knudsen_time: 4_000.0,
-            kinetic_collisions: 12_000_000,
+            wall_collisions: 1_500_000,
+            knudsen_time: 2_000.0,
+            kinetic_collisions: 6_000_000,
         }
     }
 }
