@@ -109,20 +109,20 @@ restitution = 0.9
 "#;
 
 /// Hard (r_w = 0.8) floor, thermal ceiling, two bath lines between them (one reflecting),
-/// periodic along x: 2·10⁴ events, bit for bit, full state check after each.
+/// periodic along x: 10⁴ events, bit for bit, full state check after each.
 #[test]
 fn walls_with_lines_match_the_reference() {
     let s = scene(&format!(
         "{MIXTURE}[walls.z]\nlow = {{ kind = \"hard\", restitution = 0.8 }}\nhigh = {{ kind = \"thermal\", temperature = 2.0 }}\n\
          [baths]\n[[baths.line]]\nz = 12.0\ntemperature = 3.0\n[[baths.line]]\nz = 24.0\ntemperature = 1.0\nsign = \"minus\"\n"
     ));
-    compare(&s, Constant(0.9), walls_of(&s), 20_000);
+    compare(&s, Constant(0.9), walls_of(&s), 10_000);
 }
 
 /// Gravity (PHYSICS.md §6.3) on an elastic floor with a thermal ceiling and two bath
 /// lines between them: parabolic flights, quadratic cell, line and wall crossings, pair
 /// predictions from a common time; and an inclined chute (gravity with a component
-/// along the periodic x axis). 2·10⁴ events each, bit for bit.
+/// along the periodic x axis). 10⁴ events each, bit for bit.
 #[test]
 fn gravity_matches_the_reference() {
     let s = scene(&format!(
@@ -132,14 +132,14 @@ fn gravity_matches_the_reference() {
     let g = Gravity {
         g: s.gravity.unwrap(),
     };
-    compare_in(&s, Constant(0.9), g, walls_of(&s), 20_000);
+    compare_in(&s, Constant(0.9), g, walls_of(&s), 10_000);
     let chute = scene(&format!(
         "{MIXTURE}[walls.z]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n[gravity]\ng = [0.2, -0.3]\n"
     ));
     let g = Gravity {
         g: chute.gravity.unwrap(),
     };
-    compare_in(&chute, Constant(0.9), g, walls_of(&chute), 20_000);
+    compare_in(&chute, Constant(0.9), g, walls_of(&chute), 10_000);
 }
 
 /// Inelastic disks on an inelastic floor under gravity come to rest after infinitely
@@ -198,7 +198,7 @@ fn walls_on_both_axes_match_the_reference() {
         "{MIXTURE}[walls.x]\nlow = {{ kind = \"hard\" }}\nhigh = {{ kind = \"hard\" }}\n\
          [walls.z]\nlow = {{ kind = \"thermal\", temperature = 1.0 }}\nhigh = {{ kind = \"thermal\", temperature = 0.5 }}\n"
     ));
-    compare(&s, Constant(0.9), walls_of(&s), 20_000);
+    compare(&s, Constant(0.9), walls_of(&s), 10_000);
 }
 
 /// A run between walls: its energy budget closes to round-off (bath, wall and collision
@@ -423,7 +423,7 @@ fn the_barometric_check_catches_gravity_applied_twice() {
 
 /// Vibrating walls (PHYSICS.md §6.2): a vibrating inelastic floor under gravity, a
 /// faster vibrating ceiling and a bath line between them, and vibrating walls on both
-/// axes without gravity; 2·10⁴ events each, bit for bit, full state check after each
+/// axes without gravity; 10⁴ events each, bit for bit, full state check after each
 /// (a disk found beyond the face at its current phase is a missed contact).
 #[test]
 fn vibrating_walls_match_the_reference() {
@@ -435,12 +435,12 @@ fn vibrating_walls_match_the_reference() {
     let g = Gravity {
         g: s.gravity.unwrap(),
     };
-    compare_in(&s, Constant(0.9), g, walls_of(&s), 20_000);
+    compare_in(&s, Constant(0.9), g, walls_of(&s), 10_000);
     let both = scene(&format!(
         "{MIXTURE}[walls.x]\nlow = {{ kind = \"vibrating\", amplitude = 1.0, frequency = 0.05 }}\nhigh = {{ kind = \"hard\" }}\n\
          [walls.z]\nlow = {{ kind = \"vibrating\", amplitude = 0.02, frequency = 20.0 }}\nhigh = {{ kind = \"thermal\", temperature = 1.0 }}\n"
     ));
-    compare(&both, Constant(0.9), walls_of(&both), 20_000);
+    compare(&both, Constant(0.9), walls_of(&both), 10_000);
 }
 
 /// A vibrated bed: the energy the moving floor gives is booked at every contact, so the

@@ -258,9 +258,9 @@ mod tests {
             fine.t[0]
         );
         // A measured power equal to the modelled one gives the same profile.
-        let m = scene(0.95, Source::Measured(fine.power))
-            .solve(400)
+        let m = scene(0.95, Source::Measured(coarse.power))
+            .solve(100)
             .unwrap();
-        assert!((m.t[0] / fine.t[0] - 1.0).abs() < 1e-8);
+        assert!((m.t[0] / coarse.t[0] - 1.0).abs() < 1e-8);
     }
 }

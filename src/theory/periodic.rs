@@ -464,18 +464,19 @@ mod tests {
             half: 40.0,
             source: Source::Modelled { t_line: 1.0 },
         }
-        .solve(800)
+        .solve(400)
         .unwrap();
         // Nodes start at the line z = 30: the midpoint z = 70 is node 200, the line z = 110
-        // node 400; second-order FD against
-        // fourth-order RK4: measured 2e-6 at 800 nodes.
+        // node 400 (the shooting's steps 0 and 400 from the midpoint); second-order FD
+        // against fourth-order RK4 (its own error at 400 steps below 1e-7): measured
+        // 2e-6 at 800 nodes.
         assert!(
             (sol.t[200] / shoot.t[0] - 1.0).abs() < 2e-5,
             "{} {}",
             sol.t[200],
             shoot.t[0]
         );
-        assert!((sol.t[400] / shoot.t[800] - 1.0).abs() < 2e-5);
+        assert!((sol.t[400] / shoot.t[400] - 1.0).abs() < 2e-5);
         assert!((sol.p / shoot.p - 1.0).abs() < 2e-5);
         assert!((sol.powers[0] / shoot.power - 1.0).abs() < 1e-4);
         // Symmetric about each line and about each midpoint.
