@@ -303,16 +303,30 @@ impl Pressure {
         } else {
             return;
         };
+        let (first, last) = (-floor_i64(-lo), floor_i64(hi));
+        if first > last {
+            return;
+        }
         let n = self.slices as i64;
         let dz = 1.0 / self.inv_dz;
-        for k in -floor_i64(-lo)..=floor_i64(hi) {
-            let slot = k.rem_euclid(n);
+        // The slot of plane `first` (no integer division: a flight spans few boxes).
+        let mut slot = first;
+        while slot < 0 {
+            slot += n;
+        }
+        while slot >= n {
+            slot -= n;
+        }
+        for k in first..=last {
             let upper = 2 * slot >= n;
             let kf = k as f64;
-            if (kf == lo && upper) || (kf == hi && !upper) {
-                continue;
+            if !((kf == lo && upper) || (kf == hi && !upper)) {
+                self.flux[slot as usize] += w((kf + 0.5) * dz);
             }
-            self.flux[slot as usize] += w((kf + 0.5) * dz);
+            slot += 1;
+            if slot == n {
+                slot = 0;
+            }
         }
     }
 
