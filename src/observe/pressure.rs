@@ -485,12 +485,7 @@ impl Observer for Pressure {
                 (ya, yb, -g[1])
             };
             let n = self.slices as i64;
-            // floor(lo) + 1 without a libm call (no SSE4.1 rounding on baseline x86-64).
-            let mut k = lo as i64;
-            if (k as f64) > lo {
-                k -= 1;
-            }
-            k += 1;
+            let mut k = floor_i64(lo) + 1;
             while (k as f64) < hi {
                 let m = if k < 0 {
                     k + n
