@@ -63,6 +63,21 @@ fn run_writes_the_three_files_with_provenance() {
     }
     assert_eq!(s["seed"], 5);
     assert_eq!(s["collisions"], 22000);
+    // The time series: provenance, then the columns, one row per sample.
+    let ts = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    let mut lines = ts.lines();
+    let first = lines.next().unwrap();
+    assert!(
+        first.starts_with("# granular-edmd ") && first.contains("seed 5"),
+        "{first}"
+    );
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("time,collisions_per_particle,energy,temperature,")
+    );
+    assert_eq!(lines.count() as u64, s["timeseries_rows"].as_u64().unwrap());
     let csv = std::fs::read_to_string(d.join("profiles.csv")).unwrap();
     assert!(
         csv.starts_with("z_paper,species,density,density_se,temperature,temperature_se")

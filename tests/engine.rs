@@ -46,6 +46,7 @@ fn strip_timing(mut v: serde_json::Value) -> serde_json::Value {
         "wall_seconds",
         "collisions_per_second",
         "events_per_second",
+        "sampling_seconds",
         "commit",
     ] {
         v.as_object_mut().unwrap().remove(k);

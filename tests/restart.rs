@@ -57,6 +57,12 @@ fn physics_of(o: &RunOutput) -> serde_json::Value {
 
 fn assert_identical(a: &RunOutput, b: &RunOutput) {
     assert_eq!(physics_of(a), physics_of(b));
+    let (ra, rb) = (a.timeseries.rows(), b.timeseries.rows());
+    assert_eq!(ra.len(), rb.len(), "timeseries rows");
+    for (x, y) in ra.iter().zip(rb) {
+        let bits = |r: &[f64]| r.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(x), bits(y), "timeseries row {x:?} vs {y:?}");
+    }
     assert_eq!(a.final_particles.len(), b.final_particles.len());
     for (p, q) in a.final_particles.iter().zip(&b.final_particles) {
         for k in 0..2 {

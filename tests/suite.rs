@@ -20,6 +20,7 @@ mod seams;
 mod sizes;
 mod sweep;
 mod theory;
+mod transients;
 mod validation;
 mod vibrating;
 mod walls;

@@ -97,6 +97,25 @@ pub trait Observer {
     /// Angular velocities and moments of inertia of rough disks, given just before each
     /// [`Observer::sample`] (never for smooth disks).
     fn spins(&mut self, _t: f64, _omega: &[f64], _inertia: &[f64]) {}
+    /// Takes the sample due at `t` with the whole system at hand (its tallies, its
+    /// pair rule): what the engine calls. The default hands the spins of rough disks to
+    /// [`Observer::spins`] and the particles to [`Observer::sample`].
+    fn sample_system<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+        &mut self,
+        sys: &System<P, B, F, W>,
+        t: f64,
+    ) {
+        if let Some((w, i)) = sys.rule.spins() {
+            self.spins(t, w, i);
+        }
+        self.sample(&sys.p, &sys.flight, t);
+    }
+    /// Whether the observer asks the run to end (checked after each event; a criterion
+    /// met at a sample, such as a temperature reached).
+    #[inline(always)]
+    fn stop_requested(&self) -> bool {
+        false
+    }
     /// Called just before a physical event moves particle `q` to time `t` and changes its
     /// state: the flight from `q.t` (the stored state) to `t` is then complete. An
     /// observer of what happens along flights (plane crossings) counts it here.
@@ -162,6 +181,13 @@ pub enum StopReason {
     NoCollisions,
     /// Interrupted (Ctrl-C).
     Interrupted,
+    /// The observer asked to end the run ([`Observer::stop_requested`]).
+    Observer,
+    /// The collisions-per-particle target was reached (a collision count the run
+    /// derives from it).
+    CollisionsPerParticle,
+    /// The temperature fell to the stop value (checked at each sample).
+    Temperature,
 }
 
 /// Run controls: interrupt flag and a progress callback every `2^16` events.
@@ -539,10 +565,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         let mut samples = 0u32;
         while obs.next_due() <= t {
             let due = obs.next_due();
-            if let Some((w, i)) = self.sys.rule.spins() {
-                obs.spins(due, w, i);
+            obs.sample_system(&self.sys, due);
+            if obs.stop_requested() {
+                // The run ends at this sample, before the event: the state is the one
+                // the sample saw.
+                self.now = self.now.max(due);
+                return Ok(None);
             }
-            obs.sample(&self.sys.p, &self.sys.flight, due);
             samples += 1;
             if samples > MAX_SAMPLES_PER_EVENT {
                 return Err(self.state_error(format!(
@@ -708,6 +737,16 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         }
     }
 
+    /// Takes the samples due at or before the current time (a collision instant armed
+    /// by the last event of a run), so that a run that ends on a scheduled instant
+    /// records it.
+    pub fn sample_due<O: Observer>(&mut self, obs: &mut O) {
+        while obs.next_due() <= self.now {
+            let due = obs.next_due();
+            obs.sample_system(&self.sys, due);
+        }
+    }
+
     /// Runs until `stop`, feeding `obs`.
     pub fn run<O: Observer>(
         &mut self,
@@ -733,14 +772,19 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 let tl = tmax - self.sys.time_offset;
                 while obs.next_due() <= tl {
                     let due = obs.next_due();
-                    if let Some((w, i)) = self.sys.rule.spins() {
-                        obs.spins(due, w, i);
-                    }
-                    obs.sample(&self.sys.p, &self.sys.flight, due);
+                    obs.sample_system(&self.sys, due);
+                }
+                // The state is defined at every instant (flights are virtual): the run
+                // ends at the stop time itself, not at its last event before it.
+                if tl > self.now {
+                    self.now = tl;
                 }
                 return Ok(StopReason::Time);
             }
             self.step(obs)?;
+            if obs.stop_requested() {
+                return Ok(StopReason::Observer);
+            }
             // Nothing but cell crossings for a long time (e.g. all velocities equal). An
             // ideal gas (no pair collisions by design) is never idle in this sense.
             if P::COLLIDES && self.since_collision > idle_limit {

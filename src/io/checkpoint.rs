@@ -30,7 +30,7 @@ use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"EDMDCKPT";
 /// Checkpoint format version written by this build.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Readable part of a checkpoint.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]

@@ -122,8 +122,16 @@ pub struct RunSummary {
     pub cells: [usize; 2],
     /// Engine bytes per particle.
     pub bytes_per_particle: f64,
-    /// Why the run stopped.
+    /// Why the run stopped: `collisions`, `collisions_per_particle`, `time`,
+    /// `temperature`, `interrupted`, `no_events` or `no_collisions`.
     pub stop_reason: StopReason,
+    /// When the production samples were taken (`run.sample_interval`,
+    /// `run.sample_every_collisions` or `run.sample_log_collisions`).
+    pub schedule: crate::observe::schedule::Schedule,
+    /// Rows of `timeseries.csv`.
+    pub timeseries_rows: usize,
+    /// Wall seconds spent taking samples (profiles, pressure, rows, frames).
+    pub sampling_seconds: f64,
 }
 
 /// A finished run.
@@ -135,6 +143,28 @@ pub struct RunOutput {
     pub profiles: Vec<ProfileRow>,
     /// Final positions at the end time (wrapped into the box), with radius and species.
     pub final_particles: Vec<Particle>,
+    /// The rows of `timeseries.csv`.
+    pub timeseries: crate::observe::series::TimeSeries,
+}
+
+/// `timeseries.csv`: a provenance comment line (`#`), the column names, one row per
+/// scheduled instant (columns as [`crate::observe::series`] documents them).
+pub fn timeseries_csv(out: &RunOutput) -> Vec<u8> {
+    let s = &out.summary;
+    let mut buf = format!(
+        "# granular-edmd {} commit {} scene {:?} seed {}\n",
+        s.version, s.commit, s.scene, s.seed
+    )
+    .into_bytes();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(out.timeseries.columns())
+        .expect("writing to memory cannot fail");
+    for r in out.timeseries.rows() {
+        w.write_record(r.iter().map(|x| format!("{x:e}")))
+            .expect("writing to memory cannot fail");
+    }
+    buf.extend(w.into_inner().expect("in-memory CSV writer"));
+    buf
 }
 
 /// Writes `bytes` to `path` atomically (temporary file + rename).
@@ -313,8 +343,8 @@ pub fn profiles_json(out: &RunOutput) -> Vec<u8> {
     serde_json::to_vec_pretty(&v).expect("profile rows serialise")
 }
 
-/// Writes `summary.json`, `profiles.csv`, `profiles.json`, `species.csv` and
-/// `snapshot.svg` into `dir`, each atomically; `summary.json` last, so its presence
+/// Writes `summary.json`, `profiles.csv`, `timeseries.csv`, `profiles.json`,
+/// `species.csv` and `snapshot.svg` into `dir`, each atomically; `summary.json` last, so its presence
 /// means the set is complete.
 ///
 /// # Errors
@@ -322,6 +352,7 @@ pub fn profiles_json(out: &RunOutput) -> Vec<u8> {
 pub fn write_outputs(dir: &Path, scene: &Scene, out: &RunOutput) -> std::io::Result<()> {
     let json = serde_json::to_vec_pretty(&out.summary).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("profiles.csv"), &profiles_csv(&out.profiles))?;
+    write_atomic(&dir.join("timeseries.csv"), &timeseries_csv(out))?;
     write_atomic(&dir.join("profiles.json"), &profiles_json(out))?;
     write_atomic(&dir.join("species.csv"), &species_csv(scene, out))?;
     write_atomic(

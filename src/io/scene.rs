@@ -13,6 +13,7 @@ use crate::io::sizes::RawSpecies;
 pub use crate::io::species::Species;
 pub(crate) use crate::io::species::finite_positive;
 use crate::io::wall_keys::{RawWall, RawWallPair, RawWalls};
+pub use crate::observe::schedule::Schedule;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -37,6 +38,20 @@ struct RawScene {
     walls: Option<RawWalls>,
     gravity: Option<toml::Value>,
     rough: Option<toml::Value>,
+    timeseries: Option<RawTimeseries>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTimeseries {
+    flow_modes: Option<u32>,
+}
+
+#[derive(Debug, Deserialize, Clone, Copy)]
+#[serde(deny_unknown_fields)]
+struct RawLog {
+    first: f64,
+    factor: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -55,7 +70,8 @@ struct RawBox {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawCollisions {
-    restitution: f64,
+    enabled: Option<bool>,
+    restitution: Option<f64>,
     tc: Option<f64>,
 }
 
@@ -89,6 +105,11 @@ struct RawRun {
     warmup_collisions: Option<u64>,
     collisions: Option<u64>,
     sample_interval: Option<f64>,
+    sample_every_collisions: Option<f64>,
+    sample_log_collisions: Option<RawLog>,
+    stop_time: Option<f64>,
+    stop_collisions_per_particle: Option<f64>,
+    stop_temperature: Option<f64>,
     checker: Option<Checker>,
 }
 
@@ -143,12 +164,31 @@ pub struct Scene {
     pub placement: Placement,
     /// Remove the total momentum of the initial state.
     pub zero_momentum: bool,
+    /// Whether disks collide (`false`: an ideal gas, [`crate::effects::Ghost`]; walls
+    /// and lines act as before).
+    pub collisions_enabled: bool,
     /// Collisions before sampling starts.
     pub warmup_collisions: u64,
-    /// Collisions while sampling.
+    /// Collisions while sampling (`u64::MAX`: no collision limit, another stop ends
+    /// the run).
     pub collisions: u64,
-    /// Time between profile samples.
+    /// Time between samples of a time schedule, and of the studies that sample in time.
     pub sample_interval: f64,
+    /// When `edmd run` samples (profiles, pressure, `timeseries.csv`): in time, or in
+    /// collisions per particle (the default for a cooling scene: dissipative, with no
+    /// energy input).
+    pub schedule: Schedule,
+    /// End the run at this simulated time (from the start of the run).
+    pub stop_time: Option<f64>,
+    /// End the run after this many collisions per particle (`2 × collisions / N`, from
+    /// the start of the run).
+    pub stop_collisions_per_particle: Option<f64>,
+    /// End the run at the first sample whose temperature (all disks) is at or below
+    /// this.
+    pub stop_temperature: Option<f64>,
+    /// Flow modes `|n| ≤ K` removed for the time series' `temperature_flow_removed`
+    /// (periodic boxes); `None`: not computed.
+    pub flow_modes: Option<u32>,
     /// State checking.
     pub checker: Checker,
     /// Number of profile slices along z.
@@ -247,6 +287,7 @@ impl Scene {
             walls: None,
             gravity: None,
             rough: None,
+            timeseries: None,
         };
         Scene::validate(raw, name)
     }
@@ -268,7 +309,8 @@ impl Scene {
             },
             species: self.species.iter().map(crate::io::sizes::to_raw).collect(),
             collisions: Some(RawCollisions {
-                restitution: self.restitution,
+                enabled: Some(self.collisions_enabled),
+                restitution: Some(self.restitution),
                 tc: self.tc,
             }),
             baths: (!self.lines.is_empty()).then(|| RawBaths {
@@ -291,9 +333,26 @@ impl Scene {
             }),
             run: Some(RawRun {
                 warmup_collisions: Some(self.warmup_collisions),
-                collisions: Some(self.collisions),
-                sample_interval: Some(self.sample_interval),
+                collisions: (self.collisions != u64::MAX).then_some(self.collisions),
+                sample_interval: match self.schedule {
+                    Schedule::Time { interval } => Some(interval),
+                    _ => None,
+                },
+                sample_every_collisions: match self.schedule {
+                    Schedule::Collisions { every } => Some(every),
+                    _ => None,
+                },
+                sample_log_collisions: match self.schedule {
+                    Schedule::LogCollisions { first, factor } => Some(RawLog { first, factor }),
+                    _ => None,
+                },
+                stop_time: self.stop_time,
+                stop_collisions_per_particle: self.stop_collisions_per_particle,
+                stop_temperature: self.stop_temperature,
                 checker: Some(self.checker),
+            }),
+            timeseries: self.flow_modes.map(|k| RawTimeseries {
+                flow_modes: Some(k),
             }),
             profiles: Some(RawProfiles {
                 slices: Some(self.slices),
@@ -394,21 +453,43 @@ impl Scene {
                 ),
             ));
         }
-        let (restitution, tc) = match raw.collisions {
+        let (restitution, tc, collisions_enabled) = match raw.collisions {
             Some(c) => {
-                if !c.restitution.is_finite() || !(0.0..=1.0).contains(&c.restitution) {
+                let restitution = c.restitution.unwrap_or(1.0);
+                if !restitution.is_finite() || !(0.0..=1.0).contains(&restitution) {
                     return Err(SceneError::field(
                         "collisions.restitution",
-                        format!("must be in [0, 1], got {}", c.restitution),
+                        format!("must be in [0, 1], got {restitution}"),
                     ));
                 }
                 let tc = match c.tc {
                     Some(t) => Some(finite_positive("collisions.tc", t)?),
                     None => None,
                 };
-                (c.restitution, tc)
+                let enabled = c.enabled.unwrap_or(true);
+                if !enabled {
+                    if restitution < 1.0 {
+                        return Err(SceneError::field(
+                            "collisions.restitution",
+                            "has no effect with collisions.enabled = false (disks pass through each other)",
+                        ));
+                    }
+                    if tc.is_some() {
+                        return Err(SceneError::field(
+                            "collisions.tc",
+                            "has no effect with collisions.enabled = false (disks pass through each other)",
+                        ));
+                    }
+                    if raw.rough.is_some() {
+                        return Err(SceneError::field(
+                            "rough",
+                            "rough disks change spin only in collisions, and collisions.enabled = false",
+                        ));
+                    }
+                }
+                (restitution, tc, enabled)
             }
-            None => (1.0, None),
+            None => (1.0, None, true),
         };
         let mut lines = Vec::new();
         let mut reset_distance = rmax;
@@ -591,11 +672,119 @@ impl Scene {
             warmup_collisions: None,
             collisions: None,
             sample_interval: None,
+            sample_every_collisions: None,
+            sample_log_collisions: None,
+            stop_time: None,
+            stop_collisions_per_particle: None,
+            stop_temperature: None,
             checker: None,
         });
+        let given = [
+            run.sample_interval.is_some(),
+            run.sample_every_collisions.is_some(),
+            run.sample_log_collisions.is_some(),
+        ];
+        if given.iter().filter(|&&g| g).count() > 1 {
+            return Err(SceneError::field(
+                "run",
+                "give one schedule: run.sample_interval (time), run.sample_every_collisions or run.sample_log_collisions (collisions per particle)",
+            ));
+        }
         let sample_interval = match run.sample_interval {
             Some(s) => finite_positive("run.sample_interval", s)?,
             None => 1.0,
+        };
+        // A cooling scene (dissipative, nothing puts energy in) samples in collision
+        // units by default: in time, its samples per collision grow as it cools.
+        let input = !lines.is_empty()
+            || walls.iter().flatten().any(|p| {
+                [&p.low, &p.high]
+                    .iter()
+                    .any(|w| !matches!(w, Wall::Hard { .. }))
+            });
+        let cooling = collisions_enabled && !input && (restitution < 1.0 || rough.is_some());
+        let schedule = if let Some(e) = run.sample_every_collisions {
+            Schedule::Collisions {
+                every: finite_positive("run.sample_every_collisions", e)?,
+            }
+        } else if let Some(l) = run.sample_log_collisions {
+            let first = finite_positive("run.sample_log_collisions.first", l.first)?;
+            if !l.factor.is_finite() || l.factor <= 1.0 {
+                return Err(SceneError::field(
+                    "run.sample_log_collisions.factor",
+                    format!("must be a finite number > 1, got {}", l.factor),
+                ));
+            }
+            Schedule::LogCollisions {
+                first,
+                factor: l.factor,
+            }
+        } else if run.sample_interval.is_none() && cooling {
+            Schedule::Collisions { every: 1.0 }
+        } else {
+            Schedule::Time {
+                interval: sample_interval,
+            }
+        };
+        if !collisions_enabled {
+            for (bad, key) in [
+                (schedule.in_collisions(), schedule.key()),
+                (run.collisions.is_some(), "run.collisions"),
+                (
+                    run.warmup_collisions.is_some_and(|w| w > 0),
+                    "run.warmup_collisions",
+                ),
+                (
+                    run.stop_collisions_per_particle.is_some(),
+                    "run.stop_collisions_per_particle",
+                ),
+            ] {
+                if bad {
+                    return Err(SceneError::field(
+                        key,
+                        "counts collisions, and collisions.enabled = false: use run.stop_time and run.sample_interval",
+                    ));
+                }
+            }
+            if run.stop_time.is_none() {
+                return Err(SceneError::field(
+                    "run.stop_time",
+                    "missing: a scene without collisions (collisions.enabled = false) ends at a simulated time",
+                ));
+            }
+        }
+        let stop_time = match run.stop_time {
+            Some(t) => Some(finite_positive("run.stop_time", t)?),
+            None => None,
+        };
+        let stop_collisions_per_particle = match run.stop_collisions_per_particle {
+            Some(c) => Some(finite_positive("run.stop_collisions_per_particle", c)?),
+            None => None,
+        };
+        let stop_temperature = match run.stop_temperature {
+            Some(t) => Some(finite_positive("run.stop_temperature", t)?),
+            None => None,
+        };
+        let other_stop = stop_time.is_some()
+            || stop_collisions_per_particle.is_some()
+            || stop_temperature.is_some();
+        let flow_modes = match raw.timeseries.and_then(|t| t.flow_modes) {
+            None => None,
+            Some(k) => {
+                if walls.iter().any(Option::is_some) {
+                    return Err(SceneError::field(
+                        "timeseries.flow_modes",
+                        "the flow modes are the waves of a periodic box, and this scene has walls",
+                    ));
+                }
+                if !(1..=8).contains(&k) {
+                    return Err(SceneError::field(
+                        "timeseries.flow_modes",
+                        format!("must be 1 to 8 (waves |n| ≤ K per axis), got {k}"),
+                    ));
+                }
+                Some(k)
+            }
         };
         let prof = raw.profiles.unwrap_or(RawProfiles {
             slices: None,
@@ -625,9 +814,21 @@ impl Scene {
             init_temperature,
             placement: init.placement.unwrap_or(Placement::Random),
             zero_momentum: init.zero_momentum.unwrap_or(true),
+            collisions_enabled,
             warmup_collisions: run.warmup_collisions.unwrap_or(0),
-            collisions: run.collisions.unwrap_or(100_000),
+            collisions: run
+                .collisions
+                .unwrap_or(if other_stop || !collisions_enabled {
+                    u64::MAX
+                } else {
+                    100_000
+                }),
             sample_interval,
+            schedule,
+            stop_time,
+            stop_collisions_per_particle,
+            stop_temperature,
+            flow_modes,
             checker: run.checker.unwrap_or(Checker::Off),
             slices,
             z_unit,

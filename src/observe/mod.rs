@@ -3,13 +3,15 @@
 
 pub mod flow;
 pub mod pressure;
+pub mod schedule;
+pub mod series;
 pub mod stats;
 
 pub use pressure::{Pressure, PressureSummary, WallPressure};
 
 use crate::core::engine::{Observer, Physical};
-use crate::core::seams::{Flight, position_at, velocity_at};
-use crate::core::system::{Particle, wrap};
+use crate::core::seams::{Baths, Boundary, Flight, PairRule, position_at, velocity_at};
+use crate::core::system::{Particle, System, wrap};
 use crate::observe::stats::{BlockAccumulator, mean_se};
 use serde::Serialize;
 
@@ -39,6 +41,8 @@ pub struct Profiles {
     rot: Vec<f64>,
     rot_acc: Option<BlockAccumulator>,
     rot_buf: Vec<f64>,
+    /// The clustering index of the latest sample (NaN before the first).
+    last_cluster: f64,
 }
 
 /// One row of a profile table.
@@ -129,7 +133,14 @@ impl Profiles {
             rot: Vec::new(),
             rot_acc: None,
             rot_buf: Vec::new(),
+            last_cluster: f64::NAN,
         }
+    }
+
+    /// The clustering index of the latest sample alone (see [`Profiles::clustering`]);
+    /// NaN before the first sample.
+    pub fn last_clustering(&self) -> f64 {
+        self.last_cluster
     }
 
     /// Also profiles the rotational temperature `I⟨ω²⟩` by species and slice (rough
@@ -332,7 +343,8 @@ impl Observer for Profiles {
             .map(|c| (c / area - m) * (c / area - m))
             .sum::<f64>()
             / self.cells.len() as f64;
-        self.cluster.push(&[var / (m * m)]);
+        self.last_cluster = var / (m * m);
+        self.cluster.push(&[self.last_cluster]);
         self.next = t + self.interval;
     }
 
@@ -392,9 +404,9 @@ impl Observer for EventLog {
 }
 
 /// Runs two observers side by side.
-pub struct Both<'a, A, B>(pub &'a mut A, pub &'a mut B);
+pub struct Both<'a, A, C>(pub &'a mut A, pub &'a mut C);
 
-impl<A: Observer, B: Observer> Observer for Both<'_, A, B> {
+impl<A: Observer, C: Observer> Observer for Both<'_, A, C> {
     #[inline(always)]
     fn next_due(&self) -> f64 {
         self.0.next_due().min(self.1.next_due())
@@ -414,6 +426,22 @@ impl<A: Observer, B: Observer> Observer for Both<'_, A, B> {
         if self.1.next_due() <= t {
             self.1.sample(p, flight, t);
         }
+    }
+    fn sample_system<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+        &mut self,
+        sys: &System<P, B, F, W>,
+        t: f64,
+    ) {
+        if self.0.next_due() <= t {
+            self.0.sample_system(sys, t);
+        }
+        if self.1.next_due() <= t {
+            self.1.sample_system(sys, t);
+        }
+    }
+    #[inline(always)]
+    fn stop_requested(&self) -> bool {
+        self.0.stop_requested() || self.1.stop_requested()
     }
     #[inline(always)]
     fn before_event<F: Flight>(&mut self, q: &Particle, flight: &F, t: f64) {

@@ -58,6 +58,8 @@ pub struct Pressure {
     walled: [bool; 2],
     acc: BlockAccumulator,
     buf: Vec<f64>,
+    /// `[P_xx, P_zz, P_xz]` of the interval the latest sample closed (NaN before).
+    last_tensor: [f64; 3],
 }
 
 const KIN: usize = 0;
@@ -135,7 +137,14 @@ impl Pressure {
             walled: [false; 2],
             acc: BlockAccumulator::new(dim, 16),
             buf: vec![0.0; dim],
+            last_tensor: [f64::NAN; 3],
         }
+    }
+
+    /// `[P_xx, P_zz, P_xz]` (kinetic at the latest sample plus collisional over the
+    /// interval it closed); NaN until a sample has closed an interval.
+    pub fn last_tensor(&self) -> [f64; 3] {
+        self.last_tensor
     }
 
     /// Reports the pressure on the walls of the axes marked `true`.
@@ -422,6 +431,7 @@ impl Observer for Pressure {
             self.buf[wb + w] = self.walls[w] / (self.l[1 - w / 2] * dt);
         }
         self.walls = [0.0; 4];
+        self.last_tensor = [0, 1, 2].map(|k| self.buf[KIN + k] + self.buf[COLL + k]);
         self.acc.push(&self.buf);
         self.last = t;
         self.coll = [0.0; 4];

@@ -2,18 +2,20 @@
 //! production, with everything the outputs need.
 
 pub mod init;
+mod production;
 
 use crate::core::engine::{Control, Engine, NoObserver, Stop, StopReason};
 use crate::core::system::System;
 use crate::effects::{
-    Ballistic, Baths, Boundary, Constant, Elastic, Flight, Gravity, Lines, NoBaths, PairRule,
-    Periodic, Tc, Walls, dynamics_rng, walls_rng,
+    Ballistic, Baths, Boundary, Constant, Elastic, Flight, Ghost, Gravity, Lines, NoBaths,
+    PairRule, Periodic, Tc, Walls, dynamics_rng, walls_rng,
 };
 use crate::error::RunError;
 use crate::io::checkpoint::CheckpointHeader;
 use crate::io::scene::Scene;
-use crate::observe::{Both, Pressure, Profiles, XyzFrames};
+use crate::observe::{Pressure, Profiles, XyzFrames};
 use crate::run::init::initial_particles;
+use production::Production;
 use std::time::Instant;
 
 /// The crate version.
@@ -100,7 +102,9 @@ pub fn build_system_with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
 /// Names of the effects of a scene, as compiled.
 pub fn effect_names(scene: &Scene) -> Vec<String> {
     let mut e = vec![];
-    if scene.restitution < 1.0 {
+    if !scene.collisions_enabled {
+        e.push("no collisions (ideal gas)".into());
+    } else if scene.restitution < 1.0 {
         e.push(format!("restitution r = {}", scene.restitution));
         if let Some(tc) = scene.tc {
             e.push(format!("TC model t_c = {tc}"));
@@ -304,6 +308,21 @@ fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
             boundary: w.clone(),
         }
     }
+    if !scene.collisions_enabled {
+        // An ideal gas: no pair predictions compiled in, no rough disks (the scene
+        // refuses them), walls and lines as in any scene.
+        return if scene.lines.is_empty() {
+            v.with(scene, fx(Ghost, NoBaths, f, w))
+        } else {
+            let lines = Lines::new(
+                scene.lines.clone(),
+                scene.box_l[1],
+                scene.reset_distance,
+                dynamics_rng(scene.seed),
+            );
+            v.with(scene, fx(Ghost, lines, f, w))
+        };
+    }
     if scene.lines.is_empty() {
         match (r < 1.0, scene.tc) {
             (false, _) => with_rule(scene, v, fx(Elastic, NoBaths, f, w)),
@@ -413,33 +432,24 @@ fn new_pressure(scene: &Scene, start: f64) -> Pressure {
     .with_walls([scene.walls[0].is_some(), scene.walls[1].is_some()])
 }
 
-/// The production observers of a run: profiles and pressure.
-struct Measures {
-    prof: Profiles,
-    press: Pressure,
-}
-
-impl Measures {
-    fn new(scene: &Scene, start: f64) -> Self {
-        Measures {
-            prof: new_profiles(scene, start),
-            press: new_pressure(scene, start),
-        }
-    }
-}
-
-impl crate::core::persist::Persist for Measures {
-    fn save(&self, w: &mut crate::core::persist::Writer) {
-        self.prof.save(w);
-        self.press.save(w);
-    }
-    fn load(
-        &mut self,
-        r: &mut crate::core::persist::Reader,
-    ) -> Result<(), crate::core::persist::CheckpointError> {
-        self.prof.load(r)?;
-        self.press.load(r)
-    }
+/// The production observer of a scene, sampling from time `start` with `collisions`
+/// done and the run's initial energy `e0`.
+fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64) -> Production {
+    let clock = crate::observe::schedule::Clock::new(scene.schedule, scene.n(), start, collisions);
+    let series = crate::observe::series::TimeSeries::new(
+        scene.species.iter().map(|s| s.name.clone()).collect(),
+        scene.species.iter().map(|s| s.count).collect(),
+        scene.rough.is_some(),
+        scene.flow_modes,
+        e0,
+    );
+    Production::new(
+        clock,
+        new_profiles(scene, start),
+        new_pressure(scene, start),
+        series,
+        scene.stop_temperature,
+    )
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -448,8 +458,7 @@ fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     scene: &Scene,
     text: &str,
     eng: &Engine<P, B, F, W>,
-    prof: &Measures,
-    xyz: Option<&mut XyzFrames>,
+    prod: &mut Production,
     phase: u64,
     e0: f64,
     wall: f64,
@@ -462,8 +471,8 @@ fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     w.u64(phase);
     eng.save(&mut w);
     if phase == PHASE_PRODUCTION {
-        prof.save(&mut w);
-        match xyz {
+        prod.save(&mut w);
+        match prod.xyz.as_mut() {
             Some(x) => {
                 // The frames must be on disk before a checkpoint claims them.
                 x.sync().map_err(RunError::Output)?;
@@ -507,7 +516,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     let mut e0 = sys.kinetic_energy() + sys.rule.internal_energy();
     let mut eng = Engine::new(sys, scene.checker);
     let mut phase = PHASE_WARMUP;
-    let mut prof = Measures::new(scene, 0.0);
+    let mut prod = new_production(scene, 0.0, 0, e0);
     let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
     let make_xyz = |start: f64, offset: f64| -> Result<Option<XyzFrames>, RunError> {
         xyz_opt
@@ -528,7 +537,6 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             })
             .transpose()
     };
-    let mut xyz: Option<XyzFrames> = None;
     let mut wall_before = 0.0;
     if let Some((header, body)) = &ck.resume {
         use crate::io::checkpoint::{Persist, Reader};
@@ -539,9 +547,10 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         phase = r.u64().map_err(bad)?;
         eng.load(&mut r).map_err(bad)?;
         if phase == PHASE_PRODUCTION {
-            prof.load(&mut r).map_err(bad)?;
+            prod = new_production(scene, eng.now, 0, e0);
+            prod.load(&mut r).map_err(bad)?;
             let has_xyz = r.u64().map_err(bad)? != 0;
-            xyz = make_xyz(eng.now, eng.sys.time_offset)?;
+            let mut xyz = make_xyz(eng.now, eng.sys.time_offset)?;
             match (has_xyz, xyz.as_mut()) {
                 (true, Some(x)) => x.load(&mut r).map_err(bad)?,
                 (true, None) => {
@@ -550,6 +559,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
                 }
                 (false, _) => {}
             }
+            prod.set_xyz(xyz);
         }
         if !r.finished() {
             return Err(RunError::Checkpoint(
@@ -568,8 +578,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     let mut last_ck = Instant::now();
     // Writes a checkpoint if the run keeps them (no-op otherwise).
     let save = |eng: &Engine<P, B, F, W>,
-                prof: &Measures,
-                xyz: Option<&mut XyzFrames>,
+                prod: &mut Production,
                 phase: u64,
                 why: &str|
      -> Result<(), RunError> {
@@ -579,8 +588,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
                 scene,
                 &ck.scene_text,
                 eng,
-                prof,
-                xyz,
+                prod,
                 phase,
                 e0,
                 wall_before + start.elapsed().as_secs_f64(),
@@ -590,9 +598,15 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         }
     };
     let chunked = ck.write.is_some();
+    // The collision count that ends the run: the scene's collisions after its warm-up,
+    // or fewer if it asks to stop after so many collisions per particle.
+    let full = scene.warmup_collisions.saturating_add(scene.collisions);
+    let per_particle = scene
+        .stop_collisions_per_particle
+        .map(|c| (c * scene.n() as f64 / 2.0).ceil().min(u64::MAX as f64) as u64);
+    let total = per_particle.map_or(full, |c| c.min(full));
     let mut reason;
     loop {
-        let total = scene.warmup_collisions + scene.collisions;
         let done = eng.sys.tally.collisions;
         if phase == PHASE_WARMUP && done >= scene.warmup_collisions {
             if done >= total {
@@ -603,11 +617,11 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             }
             phase = PHASE_PRODUCTION;
             eng.sys.baths.mark(eng.now + eng.sys.time_offset);
-            prof = Measures::new(scene, eng.now);
-            xyz = make_xyz(eng.now, eng.sys.time_offset)?;
+            prod = new_production(scene, eng.now, done, e0);
+            prod.set_xyz(make_xyz(eng.now, eng.sys.time_offset)?);
         }
         let target = if phase == PHASE_WARMUP {
-            scene.warmup_collisions
+            scene.warmup_collisions.min(total)
         } else {
             total
         };
@@ -617,16 +631,12 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             } else {
                 target
             },
-            time: None,
+            time: scene.stop_time,
         };
-        reason = match (phase == PHASE_WARMUP, xyz.as_mut()) {
-            (true, _) => eng.run(stop, &mut NoObserver, ctl)?,
-            (false, None) => eng.run(stop, &mut Both(&mut prof.prof, &mut prof.press), ctl)?,
-            (false, Some(x)) => eng.run(
-                stop,
-                &mut Both(&mut Both(&mut prof.prof, &mut prof.press), x),
-                ctl,
-            )?,
+        reason = if phase == PHASE_WARMUP {
+            eng.run(stop, &mut NoObserver, ctl)?
+        } else {
+            eng.run(stop, &mut prod, ctl)?
         };
         if reason != StopReason::Collisions {
             break;
@@ -635,20 +645,33 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             && eng.sys.tally.collisions < target
             && last_ck.elapsed().as_secs_f64() >= ck.every_seconds
         {
-            save(&eng, &prof, xyz.as_mut(), phase, "interval")?;
+            save(&eng, &mut prod, phase, "interval")?;
             last_ck = Instant::now();
         }
-        if phase == PHASE_PRODUCTION && eng.sys.tally.collisions >= total {
+        if eng.sys.tally.collisions >= total {
             break;
         }
     }
+    if phase == PHASE_PRODUCTION && reason != StopReason::Interrupted {
+        // A run that ends on a scheduled collision instant records it.
+        eng.sample_due(&mut prod);
+    }
+    reason = match reason {
+        StopReason::Observer => StopReason::Temperature,
+        StopReason::Collisions
+            if per_particle.is_some_and(|c| c <= full && eng.sys.tally.collisions >= c) =>
+        {
+            StopReason::CollisionsPerParticle
+        }
+        r => r,
+    };
     let why = if reason == StopReason::Interrupted {
         "interrupt"
     } else {
         "end"
     };
-    save(&eng, &prof, xyz.as_mut(), phase, why)?;
-    if let Some(x) = xyz.as_mut() {
+    save(&eng, &mut prod, phase, why)?;
+    if let Some(x) = prod.xyz.as_mut() {
         x.finish().map_err(RunError::Output)?;
     }
     let wall = wall_before + start.elapsed().as_secs_f64();
@@ -675,14 +698,14 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         }
     }
     let ke = sys.kinetic_energy_by_species();
-    let temps = prof.prof.species_temperature();
-    let freq = prof.press.frequencies();
+    let temps = prod.prof.species_temperature();
+    let freq = prod.press.frequencies();
     let mut collision_frequency = std::collections::BTreeMap::new();
     for a in 0..ns {
         for b in 0..ns {
             collision_frequency.insert(format!("{}-{}", names[a], names[b]), freq[a][b]);
         }
-        let all = prof.press.frequency_with_all(a);
+        let all = prod.press.frequency_with_all(a);
         collision_frequency.insert(format!("{}-all", names[a]), all);
     }
     let now = eng.now;
@@ -725,7 +748,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         tc_elastic_walls: sys.boundary.elastic_overrides(),
         pair_collisions: pair,
         collision_frequency,
-        pressure: prof
+        pressure: prod
             .press
             .summary(scene.lines.is_empty() && scene.walls.iter().all(Option::is_none)),
         sim_time: eng.time(),
@@ -761,23 +784,27 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
                 })
                 .collect()
         },
-        rot_temperature_by_species: prof
+        rot_temperature_by_species: prod
             .prof
             .species_rot_temperature()
             .map(|t| names.iter().cloned().zip(t).collect())
             .unwrap_or_default(),
         momentum: sys.momentum(),
-        profile_samples: prof.prof.samples(),
-        clustering: prof.prof.clustering(),
+        profile_samples: prod.prof.samples(),
+        clustering: prod.prof.clustering(),
         cells: eng.cell_grid(),
         bytes_per_particle: eng.bytes_per_particle(),
         stop_reason: reason,
+        schedule: scene.schedule,
+        timeseries_rows: prod.series.rows().len(),
+        sampling_seconds: prod.sampling.as_secs_f64(),
     };
-    let mut profiles = prof.prof.table(&names, scene.z_unit);
-    crate::observe::attach_pzz(&mut profiles, &prof.press);
+    let mut profiles = prod.prof.table(&names, scene.z_unit);
+    crate::observe::attach_pzz(&mut profiles, &prod.press);
     Ok(RunOutput {
         profiles,
         summary,
         final_particles,
+        timeseries: prod.series,
     })
 }

@@ -13,6 +13,7 @@ pub fn physics_only(mut v: serde_json::Value) -> serde_json::Value {
         "collisions_per_second",
         "events_per_second",
         "events",
+        "sampling_seconds",
     ] {
         m.remove(k);
     }

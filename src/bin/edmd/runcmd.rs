@@ -74,11 +74,14 @@ impl Progress {
     pub fn new(label: &str, total: u64, every: f64, allow_bar: bool) -> Self {
         let bar = (allow_bar && std::io::stderr().is_terminal()).then(|| {
             let b = indicatif::ProgressBar::new(total);
+            // A run that ends by time or temperature has no collision total.
+            let template = if total == 0 {
+                "{msg} {pos} collisions  {per_sec}"
+            } else {
+                "{msg} {bar:40} {pos}/{len} collisions  {per_sec}  eta {eta}"
+            };
             b.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{msg} {bar:40} {pos}/{len} collisions  {per_sec}  eta {eta}",
-                )
-                .expect("static template"),
+                indicatif::ProgressStyle::with_template(template).expect("static template"),
             );
             b.set_message(label.to_string());
             b
@@ -111,6 +114,10 @@ impl Progress {
         let secs = self.start.elapsed().as_secs_f64();
         let first = self.first.unwrap_or(0);
         let rate = done.saturating_sub(first) as f64 / secs.max(1e-9);
+        if self.total == 0 {
+            tracing::info!("{}: {done} collisions, {rate:.3e} collisions/s", self.label);
+            return;
+        }
         let left = if rate > 0.0 {
             format!(
                 "about {:.0} s left",
@@ -202,8 +209,19 @@ fn execute(
     a: &RunArgs,
 ) -> Result<(), ExitError> {
     let interrupted = interrupt_flag();
-    let total = opts.warmup.unwrap_or(scene.warmup_collisions)
-        + opts.collisions.unwrap_or(scene.collisions);
+    // The collision total the progress shows; 0 when the run ends otherwise (time,
+    // temperature) and only a collisions-per-particle stop bounds it.
+    let total = {
+        let full = opts
+            .warmup
+            .unwrap_or(scene.warmup_collisions)
+            .saturating_add(opts.collisions.unwrap_or(scene.collisions));
+        let per_particle = scene
+            .stop_collisions_per_particle
+            .map(|c| (c * scene.n() as f64 / 2.0).ceil() as u64);
+        let t = per_particle.map_or(full, |c| c.min(full));
+        if t == u64::MAX { 0 } else { t }
+    };
     let mut prog = Progress::new(&scene.name, total, a.log_every, true);
     let mut cb = |c: u64| prog.update(c);
     let mut ctl = Control {
@@ -233,16 +251,31 @@ fn execute(
         );
     }
     println!(
-        "{}: {} collisions, {} events in {:.2} s ({:.3e} collisions/s, {:.3e} events/s); energy budget residual {:.2e}; outputs in {}",
+        "{}: {} collisions, {} events in {:.2} s ({:.3e} collisions/s, {:.3e} events/s); ended by {}; energy budget residual {:.2e}; outputs in {}",
         s.scene,
         s.collisions,
         s.events,
         s.wall_seconds,
         s.collisions_per_second,
         s.events_per_second,
+        stop_words(s),
         s.energy.relative_residual,
         out.display()
     );
+    if s.wall_seconds > 1.0 && s.sampling_seconds > 0.5 * s.wall_seconds {
+        eprintln!(
+            "warning: taking the {} samples cost {:.1} s of the run's {:.1} s, more than the collisions; sample less often ({}{})",
+            s.timeseries_rows,
+            s.sampling_seconds,
+            s.wall_seconds,
+            s.schedule.key(),
+            if s.schedule.in_collisions() {
+                ""
+            } else {
+                ", or in collision units with run.sample_every_collisions"
+            }
+        );
+    }
     Ok(())
 }
 
@@ -661,4 +694,20 @@ CPU time of all tasks: {wall:.0} s. The tasks ran on commit(s) {}.
         crate::provenance_line(&format!("edmd merge {} --report", root.display()))
     ));
     Ok(s)
+}
+
+/// What ended a run, in words for the one-line report.
+fn stop_words(s: &granular_edmd::run::RunSummary) -> String {
+    match s.stop_reason {
+        StopReason::Collisions => "the collision count".into(),
+        StopReason::CollisionsPerParticle => {
+            "the collisions per particle (run.stop_collisions_per_particle)".into()
+        }
+        StopReason::Time => format!("the time (run.stop_time), t = {:.6e}", s.sim_time),
+        StopReason::Temperature => "the temperature (run.stop_temperature)".into(),
+        StopReason::Interrupted => "an interrupt".into(),
+        StopReason::NoEvents => "no events left".into(),
+        StopReason::NoCollisions => "no collisions for a long time".into(),
+        StopReason::Observer => "an observer".into(),
+    }
 }

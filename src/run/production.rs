@@ -1,0 +1,159 @@
+//! The production observer of `edmd run`: profiles, pressure and time series on the
+//! scene's schedule, XYZ frames on their own interval, and the temperature stop.
+//!
+//! One type for every run, so each combination of effects compiles the production loop
+//! once; what a scene does not ask for (frames) is an empty slot looked at only at
+//! sample times, never per event.
+
+use crate::core::engine::{Observer, Physical};
+use crate::core::persist::{CheckpointError, Reader, Writer};
+use crate::core::seams::{Baths, Boundary, Flight, PairRule};
+use crate::core::system::{Particle, System};
+use crate::observe::schedule::Clock;
+use crate::observe::series::{RowContext, TimeSeries};
+use crate::observe::{Pressure, Profiles, XyzFrames};
+use std::time::{Duration, Instant};
+
+/// Profiles, pressure and the time series on one clock; frames beside them.
+pub(crate) struct Production {
+    pub clock: Clock,
+    pub prof: Profiles,
+    pub press: Pressure,
+    pub series: TimeSeries,
+    pub xyz: Option<XyzFrames>,
+    /// The earlier of the clock's and the frames' next instants.
+    due: f64,
+    /// End the run at the first row whose temperature is at or below this.
+    stop_temperature: Option<f64>,
+    stop: bool,
+    /// Wall time spent taking samples (profiles, pressure, rows, frames).
+    pub sampling: Duration,
+}
+
+impl Production {
+    pub fn new(
+        clock: Clock,
+        prof: Profiles,
+        press: Pressure,
+        series: TimeSeries,
+        stop_temperature: Option<f64>,
+    ) -> Self {
+        let due = clock.next_due();
+        Production {
+            clock,
+            prof,
+            press,
+            series,
+            xyz: None,
+            due,
+            stop_temperature,
+            stop: false,
+            sampling: Duration::ZERO,
+        }
+    }
+
+    /// Sets (or clears) the frames and recomputes the next instant.
+    pub fn set_xyz(&mut self, xyz: Option<XyzFrames>) {
+        self.xyz = xyz;
+        self.refresh();
+    }
+
+    fn refresh(&mut self) {
+        let x = self.xyz.as_ref().map_or(f64::INFINITY, Observer::next_due);
+        self.due = self.clock.next_due().min(x);
+    }
+
+    /// Writes the state a resumed run needs (the frames are saved by the caller).
+    pub fn save(&self, w: &mut Writer) {
+        use crate::core::persist::Persist;
+        self.clock.save(w);
+        self.prof.save(w);
+        self.press.save(w);
+        self.series.save(w);
+    }
+
+    /// Reads what [`Production::save`] wrote.
+    pub fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
+        use crate::core::persist::Persist;
+        self.clock.load(r)?;
+        self.prof.load(r)?;
+        self.press.load(r)?;
+        self.series.load(r)?;
+        self.refresh();
+        Ok(())
+    }
+}
+
+impl Observer for Production {
+    #[inline(always)]
+    fn next_due(&self) -> f64 {
+        self.due
+    }
+
+    fn sample_system<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+        &mut self,
+        sys: &System<P, B, F, W>,
+        t: f64,
+    ) {
+        let start = Instant::now();
+        if self.clock.next_due() <= t {
+            if let Some((w, i)) = sys.rule.spins() {
+                self.prof.spins(t, w, i);
+            }
+            self.prof.sample(&sys.p, &sys.flight, t);
+            self.press.sample(&sys.p, &sys.flight, t);
+            self.series.record(
+                sys,
+                t,
+                RowContext {
+                    collisions_per_particle: self.clock.collisions_per_particle(),
+                    pressure: self.press.last_tensor(),
+                    clustering: self.prof.last_clustering(),
+                },
+            );
+            self.clock.sampled(t);
+            if let (Some(tmin), Some(tnow)) =
+                (self.stop_temperature, self.series.last_temperature())
+                && tnow <= tmin
+            {
+                self.stop = true;
+            }
+        }
+        if let Some(x) = self.xyz.as_mut()
+            && x.next_due() <= t
+        {
+            x.sample_system(sys, t);
+        }
+        self.refresh();
+        self.sampling += start.elapsed();
+    }
+
+    #[inline(always)]
+    fn before_event<F: Flight>(&mut self, q: &Particle, flight: &F, t: f64) {
+        self.press.before_event(q, flight, t);
+    }
+
+    #[inline(always)]
+    fn on_physical(&mut self, e: Physical, p: &[Particle]) {
+        self.press.on_physical(e, p);
+        if let Physical::Collision { t, .. } = e {
+            self.clock.collision(t);
+            self.due = self.due.min(self.clock.next_due());
+        }
+    }
+
+    #[inline(always)]
+    fn stop_requested(&self) -> bool {
+        self.stop
+    }
+
+    fn rebase(&mut self, offset: f64) {
+        self.clock.rebase(offset);
+        self.prof.rebase(offset);
+        self.press.rebase(offset);
+        if let Some(x) = self.xyz.as_mut() {
+            x.rebase(offset);
+        }
+        self.due -= offset;
+    }
+}

@@ -1,0 +1,189 @@
+//! Transients from a scene: schedules in collision units, the stop criteria, the time
+//! series (its instants, its budget, a resumed run), collisions switched off, and the
+//! default schedule of a cooling scene. Exact checks: counts, times and bits.
+
+use granular_edmd::core::engine::{Control, StopReason};
+use granular_edmd::io::checkpoint::read_file;
+use granular_edmd::io::scene::{Scene, Schedule};
+use granular_edmd::run::{Checkpointing, RunOptions, RunOutput, run_scene, run_scene_checkpointed};
+
+fn cooling(extra_run: &str) -> Scene {
+    let text = format!(
+        "version = 1\nseed = 3\n[box]\nlx = 39.633\nly = 39.633\n[[species]]\nname = \"disk\"\nradius = 1.0\ncount = 100\n[collisions]\nrestitution = 0.9\n[timeseries]\nflow_modes = 1\n[run]\n{extra_run}\n"
+    );
+    Scene::from_toml(&text, "cooling").unwrap()
+}
+
+fn run(s: &Scene) -> RunOutput {
+    run_scene(s, RunOptions::default(), &mut Control::none()).unwrap()
+}
+
+fn col(o: &RunOutput, name: &str) -> Vec<f64> {
+    o.timeseries
+        .column(name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+}
+
+#[test]
+fn a_cooling_scene_samples_in_collision_units_by_default_a_driven_one_in_time() {
+    assert_eq!(
+        cooling("collisions = 1000").schedule,
+        Schedule::Collisions { every: 1.0 }
+    );
+    let elastic = Scene::from_toml(
+        "version = 1\n[box]\nlx = 40.0\nly = 40.0\n[[species]]\nname = \"d\"\nradius = 1.0\ncount = 100\n",
+        "e",
+    )
+    .unwrap();
+    assert_eq!(elastic.schedule, Schedule::Time { interval: 1.0 });
+    let driven = Scene::from_file(std::path::Path::new("scenes/fig2-r0.95.toml")).unwrap();
+    assert!(matches!(driven.schedule, Schedule::Time { .. }));
+}
+
+#[test]
+fn collision_schedule_rows_fall_on_their_collision_counts() {
+    let o = run(&cooling(
+        "sample_every_collisions = 0.25\nstop_collisions_per_particle = 10",
+    ));
+    assert_eq!(o.summary.stop_reason, StopReason::CollisionsPerParticle);
+    // N = 100: C = 0.25 is 12.5 → 13 collisions, C = 0.5 is 25, …; the last row is the
+    // run's final collision (C = 10, 500 collisions).
+    assert_eq!(o.summary.collisions, 500);
+    let c = col(&o, "collisions_per_particle");
+    let want: Vec<f64> = (0..=40)
+        .map(|k| (k as f64 * 0.25 * 50.0).ceil() / 50.0)
+        .collect();
+    assert_eq!(c, want);
+    let t = col(&o, "time");
+    assert!(t.windows(2).all(|w| w[1] > w[0]), "times increase");
+    assert_eq!(*t.last().unwrap(), o.summary.sim_time);
+}
+
+#[test]
+fn log_schedule_rows_are_geometric_in_collisions() {
+    let o = run(&cooling(
+        "sample_log_collisions = { first = 0.1, factor = 1.5 }\nstop_collisions_per_particle = 20",
+    ));
+    let c = col(&o, "collisions_per_particle");
+    let mut want = vec![0.0];
+    let mut k = 0;
+    loop {
+        let target = (0.1 * 1.5f64.powi(k) * 50.0).ceil() / 50.0;
+        k += 1;
+        if target > 20.0 {
+            break;
+        }
+        if target > *want.last().unwrap() {
+            want.push(target);
+        }
+    }
+    assert_eq!(c, want);
+}
+
+#[test]
+fn stop_time_and_stop_temperature_end_the_run_where_they_say() {
+    let o = run(&cooling("stop_time = 7.5\nsample_every_collisions = 0.5"));
+    assert_eq!(o.summary.stop_reason, StopReason::Time);
+    assert_eq!(o.summary.sim_time, 7.5);
+    assert!(*col(&o, "time").last().unwrap() <= 7.5);
+    let o = run(&cooling(
+        "stop_temperature = 0.05\nsample_every_collisions = 0.5",
+    ));
+    assert_eq!(o.summary.stop_reason, StopReason::Temperature);
+    let t = col(&o, "temperature");
+    let n = t.len();
+    assert!(t[n - 1] <= 0.05 && t[n - 2] > 0.05, "{:?}", &t[n - 2..]);
+    assert_eq!(*col(&o, "time").last().unwrap(), o.summary.sim_time);
+}
+
+#[test]
+fn the_energy_budget_closes_on_every_row_and_the_temperature_follows_the_energy() {
+    let o = run(&cooling("stop_collisions_per_particle = 30"));
+    let (e, res, loss) = (
+        col(&o, "energy"),
+        col(&o, "energy_residual"),
+        col(&o, "collision_loss"),
+    );
+    let worst = res.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    assert!(worst < 1e-12 * e[0], "worst residual {worst}");
+    // A cooling gas: E(0) − E(t) is the booked collision loss, row by row.
+    for k in 0..e.len() {
+        assert!(((e[0] - e[k]) - loss[k]).abs() < 1e-12 * e[0]);
+    }
+    let t = col(&o, "temperature");
+    for k in 0..e.len() {
+        assert!(
+            (t[k] * 100.0 - e[k]).abs() < 1e-12 * e[0],
+            "smooth disks: E = N T"
+        );
+    }
+    assert_eq!(o.summary.timeseries_rows, e.len());
+}
+
+#[test]
+fn a_resumed_cooling_run_gives_the_same_rows_bit_for_bit() {
+    let s = cooling("sample_every_collisions = 0.5\nstop_collisions_per_particle = 40");
+    let straight = run(&s);
+    let dir = std::env::temp_dir().join(format!("edmd-transients-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ck.edmd");
+    let ck = Checkpointing {
+        write: Some(path.clone()),
+        every_seconds: f64::INFINITY,
+        scene_text: String::new(),
+        resume: None,
+    };
+    // Stop between two scheduled instants (C = 13.37), then resume to the end.
+    let first = run_scene_checkpointed(
+        &s,
+        RunOptions {
+            collisions: Some(668),
+            ..RunOptions::default()
+        },
+        &mut Control::none(),
+        &ck,
+    )
+    .unwrap();
+    assert_eq!(first.summary.collisions, 668);
+    let (header, body) = read_file(&path).unwrap();
+    let resumed = run_scene_checkpointed(
+        &s,
+        RunOptions::default(),
+        &mut Control::none(),
+        &Checkpointing {
+            resume: Some((header, body)),
+            ..Checkpointing::default()
+        },
+    )
+    .unwrap();
+    let bits = |o: &RunOutput| {
+        o.timeseries
+            .rows()
+            .iter()
+            .map(|r| r.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&straight), bits(&resumed));
+    assert_eq!(straight.timeseries.rows().len(), 81);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn collisions_switched_off_is_an_ideal_gas_that_ends_by_time() {
+    let text = "version = 1\n[box]\nlx = 20.0\nly = 20.0\n[[species]]\nname = \"d\"\nradius = 1.0\ncount = 30\n[collisions]\nenabled = false\n[run]\nstop_time = 50.0\nsample_interval = 0.5\n";
+    let s = Scene::from_toml(text, "ideal").unwrap();
+    let o = run(&s);
+    assert_eq!(o.summary.collisions, 0);
+    assert_eq!(o.summary.stop_reason, StopReason::Time);
+    assert!(
+        o.summary
+            .effects
+            .iter()
+            .any(|e| e.contains("no collisions"))
+    );
+    // Overlapping disks pass through each other: every velocity is the initial one, so
+    // the energy is constant on every row to the last bit.
+    let e = col(&o, "energy");
+    assert!(e.iter().all(|x| x.to_bits() == e[0].to_bits()));
+    assert_eq!(e.len(), 101);
+}
