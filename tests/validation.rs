@@ -36,6 +36,7 @@ macro_rules! quick_groups {
 quick_groups!(
     quick_equilibrium = "equilibrium",
     quick_cooling = "cooling",
+    quick_transients = "transients",
     quick_baths = "baths",
     quick_long_run = "long-run",
     quick_walls = "walls",
@@ -164,5 +165,29 @@ fn flow_corrected_temperature_ratio_is_one_in_equilibrium() {
         "uncorrected T_L/T_S = {} ± {}",
         r.mean,
         r.se
+    );
+}
+
+/// The shear-instability checks tell the two boxes apart: the box below L_c fails the
+/// growth-rate check of the box above it, and the box above fails the no-growth check.
+#[test]
+fn shear_checks_tell_a_stable_box_from_an_unstable_one() {
+    use granular_edmd::io::scene::Scene;
+    use granular_edmd::observe::stats::mean_se;
+    use granular_edmd::studies::validate::{
+        HCS_STABLE, HCS_UNSTABLE, K_SIGMA, shear_growth, shear_growth_theory,
+    };
+    let l = Scene::from_toml(HCS_UNSTABLE, "u").unwrap().box_l[0];
+    let th = shear_growth_theory(0.9, 0.2, l);
+    let stable = mean_se(&shear_growth(HCS_STABLE, 16));
+    let tol = ((K_SIGMA * stable.se).powi(2) + (0.3 * th).powi(2)).sqrt();
+    assert!(
+        (stable.mean - th).abs() > tol,
+        "the stable box passes the growth check: {stable:?} vs {th}"
+    );
+    let unstable = mean_se(&shear_growth(HCS_UNSTABLE, 16));
+    assert!(
+        unstable.mean - K_SIGMA * unstable.se > 0.0,
+        "the unstable box passes the no-growth check: {unstable:?}"
     );
 }

@@ -21,6 +21,7 @@ mod kinetic;
 mod long_runs;
 mod rough;
 mod sizes;
+mod transients;
 mod wall_contacts;
 mod walls;
 
@@ -44,6 +45,10 @@ pub use rough::{
     rough_shear_length, settle,
 };
 pub use sizes::{EQUIPARTITION_SEED, POLY_SEED, equipartition_scene, poly_scene, size_checks};
+pub use transients::{
+    HCS_STABLE, HCS_UNSTABLE, KNUDSEN_SCENE, SHEAR_WINDOW, TRANSIENT_SEED, haff_from_scene,
+    shear_growth, shear_growth_theory,
+};
 pub use wall_contacts::{
     CONTACT_SEED, VIBRATION_SEED, VIBRATION_SPEED, contact_theorem_checks,
     contact_theorem_checks_with, vibrating_input_check, vibrating_input_scene,
@@ -299,9 +304,10 @@ fn virial_block<P: PairRule, B: Baths>(
 }
 
 /// The check groups, in the order the suite runs and reports them.
-pub const GROUPS: [&str; 8] = [
+pub const GROUPS: [&str; 9] = [
     "equilibrium",
     "cooling",
+    "transients",
     "baths",
     "long-run",
     "walls",
@@ -316,6 +322,7 @@ pub fn run_group(group: &str, size: Size, raw: &mut Raw) -> Option<Vec<Check>> {
     Some(match group {
         "equilibrium" => equilibrium_checks(size, raw),
         "cooling" => cooling_checks(size, raw),
+        "transients" => transients::transient_checks(size),
         "baths" => bath_checks(size),
         "long-run" => {
             let mut v = long_run_checks(size);
