@@ -429,3 +429,127 @@ fn gamma_curve(p: &[(f64, f64, f64, f64, f64, f64)], path: &Path) -> Res<()> {
     root.present()?;
     Ok(())
 }
+
+/// One run's time series as [`timeseries_figure`] draws it.
+#[derive(Clone, Debug)]
+pub struct SeriesCurve {
+    /// Legend label.
+    pub label: String,
+    /// Collisions per particle of each row.
+    pub c: Vec<f64>,
+    /// `ln T`: relative to the flow where the series has it, else lab frame.
+    pub ln_t: Vec<f64>,
+    /// `ln(E_shear/T)` where the series has the shear-wave energy.
+    pub ln_shear: Option<Vec<f64>>,
+}
+
+/// Time series against collisions per particle: `ln T` with Haff's line for restitution
+/// `haff` (through each curve's first row), and, where present, `ln(E_shear/T)`.
+///
+/// # Errors
+/// Drawing or I/O errors.
+pub fn timeseries_figure(
+    curves: &[SeriesCurve],
+    haff: Option<f64>,
+    title: &str,
+    path: &Path,
+) -> Res<()> {
+    let shear = curves.iter().any(|c| c.ln_shear.is_some());
+    let root = SVGBackend::new(path, (if shear { 1100 } else { 640 }, 440)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 18))?;
+    let panels = if shear {
+        root.split_evenly((1, 2))
+    } else {
+        vec![root.clone()]
+    };
+    let finite = |v: &[f64]| {
+        v.iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .collect::<Vec<_>>()
+    };
+    let cmax = curves
+        .iter()
+        .flat_map(|c| c.c.iter().copied())
+        .fold(0.0, f64::max)
+        .max(1e-9);
+    let all_t: Vec<f64> = curves.iter().flat_map(|c| finite(&c.ln_t)).collect();
+    let (ylo, yhi) = (
+        all_t.iter().copied().fold(f64::INFINITY, f64::min) - 0.2,
+        all_t.iter().copied().fold(f64::NEG_INFINITY, f64::max) + 0.2,
+    );
+    let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
+    let mut c = ChartBuilder::on(&panels[0])
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..cmax, ylo..yhi)?;
+    c.configure_mesh()
+        .x_desc("collisions per particle C")
+        .y_desc("ln T")
+        .draw()?;
+    for (k, cu) in curves.iter().enumerate() {
+        let col = colors[k % colors.len()];
+        let pts: Vec<(f64, f64)> =
+            cu.c.iter()
+                .zip(&cu.ln_t)
+                .filter(|p| p.1.is_finite())
+                .map(|(&a, &b)| (a, b))
+                .collect();
+        c.draw_series(pts.iter().map(|&p| Circle::new(p, 2, col.filled())))?
+            .label(cu.label.clone())
+            .legend(move |(x, y)| Circle::new((x + 10, y), 3, col.filled()));
+        if let (Some(r), Some(&(c0, y0))) = (haff, pts.first()) {
+            let s = crate::theory::haff_slope(r, crate::theory::a2_van_noije_ernst(r));
+            c.draw_series(LineSeries::new(
+                [(c0, y0), (cmax, y0 + s * (cmax - c0))],
+                col,
+            ))?;
+        }
+    }
+    c.configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .draw()?;
+    if shear {
+        let all_s: Vec<f64> = curves
+            .iter()
+            .filter_map(|c| c.ln_shear.as_deref())
+            .flat_map(finite)
+            .collect();
+        let (slo, shi) = (
+            all_s.iter().copied().fold(f64::INFINITY, f64::min) - 0.5,
+            all_s.iter().copied().fold(f64::NEG_INFINITY, f64::max) + 0.5,
+        );
+        let mut c = ChartBuilder::on(&panels[1])
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..cmax, slo..shi)?;
+        c.configure_mesh()
+            .x_desc("collisions per particle C")
+            .y_desc("ln(E_shear / T)")
+            .draw()?;
+        for (k, cu) in curves.iter().enumerate() {
+            let col = colors[k % colors.len()];
+            if let Some(s) = &cu.ln_shear {
+                c.draw_series(LineSeries::new(
+                    cu.c.iter()
+                        .zip(s)
+                        .filter(|p| p.1.is_finite())
+                        .map(|(&a, &b)| (a, b)),
+                    col,
+                ))?
+                .label(cu.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+            }
+        }
+        c.configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}

@@ -388,3 +388,35 @@ fn theory_writes_profiles_from_the_model_or_a_run() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("size distributions"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A cooling scene from the command line: it ends where it says, its time series plots
+/// with Haff's line.
+#[test]
+fn a_cooling_scene_runs_and_its_time_series_plots() {
+    let d = tmp("cooling");
+    let o = edmd(&[
+        "run",
+        "scenes/hcs-r0.90-stable.toml",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let line = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        line.contains("ended by the collisions per particle"),
+        "{line}"
+    );
+    let svg = d.join("hcs.svg");
+    let o = edmd(&[
+        "plot",
+        d.join("timeseries.csv").to_str().unwrap(),
+        "--haff",
+        "0.9",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("ln(E_shear / T)") && text.matches("<circle").count() > 100);
+    std::fs::remove_dir_all(&d).ok();
+}

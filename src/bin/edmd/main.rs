@@ -76,7 +76,7 @@ enum Cmd {
         #[arg(long)]
         figure: Vec<String>,
     },
-    /// Plot profiles (profiles.csv of runs, or a merged profiles.csv) like the paper's figures.
+    /// Plot profiles (profiles.csv of runs, or a merged profiles.csv) like the paper's figures, or time series (timeseries.csv) against collisions per particle.
     Plot(plotcmd::PlotArgs),
     /// Kinetic theory of a scene's steady profiles between its bath lines (one species, or
     /// the paper's two): profiles.csv in a run's columns and theory.json into

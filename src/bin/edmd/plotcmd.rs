@@ -1,5 +1,6 @@
 //! `edmd plot`: profiles.csv files (single runs, or a sweep's merged profiles.csv) into a
-//! figure like the paper's Figs. 2–3.
+//! figure like the paper's Figs. 2–3; timeseries.csv files into `ln T` (and the shear-wave
+//! energy) against collisions per particle.
 
 use crate::ExitError;
 use granular_edmd::observe::ProfileRow;
@@ -27,6 +28,68 @@ pub struct PlotArgs {
     /// Merged input: only tasks whose scene column contains this text (repeatable).
     #[arg(long)]
     pub scene: Vec<String>,
+    /// Time series: draw Haff's law for this restitution (with the van Noije–Ernst a2)
+    /// through each curve's first row.
+    #[arg(long)]
+    pub haff: Option<f64>,
+}
+
+/// Whether `path` is a timeseries.csv (its header, after the provenance comment, names
+/// `collisions_per_particle`).
+fn is_timeseries(path: &Path) -> bool {
+    csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(path)
+        .and_then(|mut r| r.headers().cloned())
+        .is_ok_and(|h| h.iter().any(|c| c == "collisions_per_particle"))
+}
+
+/// One timeseries.csv as a curve: `ln T` (relative to the flow where present) and
+/// `ln(E_shear/T)`.
+fn read_timeseries(path: &Path) -> Result<granular_edmd::plots::SeriesCurve, String> {
+    let err = |e: csv::Error| format!("{}: {e}", path.display());
+    let mut rd = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(path)
+        .map_err(err)?;
+    let head: Vec<String> = rd
+        .headers()
+        .map_err(err)?
+        .iter()
+        .map(String::from)
+        .collect();
+    let idx = |n: &str| head.iter().position(|h| h == n);
+    let c_col = idx("collisions_per_particle").ok_or("no collisions_per_particle")?;
+    let t_col = idx("temperature_flow_removed")
+        .or_else(|| idx("temperature"))
+        .ok_or_else(|| format!("{}: no temperature column", path.display()))?;
+    let s_col = idx("shear_energy");
+    let (mut c, mut lt, mut ls) = (vec![], vec![], vec![]);
+    for rec in rd.records() {
+        let rec = rec.map_err(err)?;
+        let num = |k: usize| -> Result<f64, String> {
+            rec[k]
+                .parse::<f64>()
+                .map_err(|e| format!("{}: `{}`: {e}", path.display(), &rec[k]))
+        };
+        c.push(num(c_col)?);
+        let t = num(t_col)?;
+        lt.push(t.ln());
+        if let Some(k) = s_col {
+            ls.push((num(k)? / t).ln());
+        }
+    }
+    let label = path
+        .parent()
+        .and_then(|p| p.file_name())
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.display().to_string());
+    Ok(granular_edmd::plots::SeriesCurve {
+        label,
+        c,
+        ln_t: lt,
+        ln_shear: s_col.map(|_| ls),
+    })
 }
 
 type Series = (String, Vec<ProfileRow>);
@@ -149,6 +212,31 @@ pub fn cmd_plot(a: PlotArgs) -> Result<(), ExitError> {
         if !z.is_finite() {
             return Err(usage(format!("--lines: {z} is not a position")));
         }
+    }
+    if a.files.iter().any(|f| is_timeseries(f)) {
+        let curves = a
+            .files
+            .iter()
+            .map(|f| read_timeseries(f))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(usage)?;
+        if let Some(d) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(d)
+                .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", d.display())))?;
+        }
+        let title = if a.title == "density and temperature profiles" {
+            "time series".to_string()
+        } else {
+            a.title.clone()
+        };
+        granular_edmd::plots::timeseries_figure(&curves, a.haff, &title, &a.out)
+            .map_err(|e| ExitError::Failure(anyhow::anyhow!("{}: {e}", a.out.display())))?;
+        println!(
+            "{} time series written to {}",
+            curves.len(),
+            a.out.display()
+        );
+        return Ok(());
     }
     let mut series: Vec<Series> = Vec::new();
     for f in &a.files {
