@@ -165,9 +165,7 @@ impl TimeSeries {
         ];
         row.extend(ke.iter().zip(&self.counts).map(|(e, c)| e / c));
         if self.rough {
-            row.extend(
-                (0..ns).map(|k| 2.0 * rot.get(k).copied().unwrap_or(0.0) / self.counts[k]),
-            );
+            row.extend((0..ns).map(|k| 2.0 * rot.get(k).copied().unwrap_or(0.0) / self.counts[k]));
         }
         let a2: Vec<f64> = (0..ns)
             .map(|k| {
