@@ -287,7 +287,7 @@ pub fn slice_study(
                 collisions: c,
                 time: None,
             };
-            let mut profs: Vec<crate::observe::Profiles> = self
+            let profiles: Vec<crate::observe::Profiles> = self
                 .counts
                 .iter()
                 .map(|&k| {
@@ -301,13 +301,28 @@ pub fn slice_study(
                     )
                 })
                 .collect();
-            let mut all = Many(&mut profs);
+            // The accuracy study's one observer type, carrying the profiles.
+            let ns = scene.species.len();
+            let mut obs = BlockObs {
+                next: e.now,
+                interval: scene.sample_interval,
+                ly: scene.box_l[1],
+                slices: 1,
+                mass: scene.species.iter().map(|s| s.mass).collect(),
+                largest: scene.largest_species() as u32,
+                ke: vec![0.0; ns],
+                count: vec![0.0; ns],
+                dens: vec![0.0; 1],
+                samples: 0,
+                profiles,
+            };
             e.run(
                 stop(scene.warmup_collisions + self.collisions),
-                &mut all,
+                &mut obs,
                 &mut Control::none(),
             )
             .map_err(|x| x.to_string())?;
+            let profs = obs.profiles;
             Ok(profs)
         }
     }
@@ -341,30 +356,6 @@ pub fn slice_study(
             }
         })
         .collect())
-}
-
-/// Several observers of one type side by side.
-struct Many<'a, O>(&'a mut [O]);
-
-impl<O: Observer> Observer for Many<'_, O> {
-    fn next_due(&self) -> f64 {
-        self.0
-            .iter()
-            .map(|o| o.next_due())
-            .fold(f64::INFINITY, f64::min)
-    }
-    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
-        for o in self.0.iter_mut() {
-            if o.next_due() <= t {
-                o.sample(p, flight, t);
-            }
-        }
-    }
-    fn rebase(&mut self, offset: f64) {
-        for o in self.0.iter_mut() {
-            o.rebase(offset);
-        }
-    }
 }
 
 /// The sampling interval against the standard error at a fixed run length.

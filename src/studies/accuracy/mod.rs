@@ -138,6 +138,10 @@ struct BlockObs {
     count: Vec<f64>,
     dens: Vec<f64>,
     samples: u64,
+    /// Profiles taken at the same instants (the slice study; empty otherwise). One
+    /// observer type for every study, so each effect combination compiles one more
+    /// engine loop for the accuracy study, not one per study.
+    profiles: Vec<crate::observe::Profiles>,
 }
 
 impl BlockObs {
@@ -169,9 +173,15 @@ impl Observer for BlockObs {
         }
         self.samples += 1;
         self.next = t + self.interval;
+        for pr in &mut self.profiles {
+            pr.sample(p, flight, t);
+        }
     }
     fn rebase(&mut self, offset: f64) {
         self.next -= offset;
+        for pr in &mut self.profiles {
+            pr.rebase(offset);
+        }
     }
 }
 
@@ -218,6 +228,7 @@ impl WithEffects for Measure {
             count: vec![0.0; ns],
             dens: vec![0.0; scene.slices],
             samples: 0,
+            profiles: vec![],
         };
         let elastic_closed = scene.restitution >= 1.0 && scene.lines.is_empty();
         let mut out = Blocks::default();
