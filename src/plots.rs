@@ -27,6 +27,26 @@ pub fn validation_plots(raw: &Raw, dir: &Path) -> Res<Vec<(String, String)>> {
         haff(&raw.haff, &dir.join(f))?;
         out.push((f.into(), "Free cooling: ⟨ln T⟩ against collisions per particle C (points) and Haff's law with the van Noije–Ernst a2 (lines)".into()));
     }
+    if !raw.hcs_scenes.is_empty() {
+        let f = "hcs-scenes.svg";
+        let curves: Vec<SeriesCurve> = raw
+            .hcs_scenes
+            .iter()
+            .map(|(label, [c, t, e])| SeriesCurve {
+                label: label.clone(),
+                c: c.clone(),
+                ln_t: t.clone(),
+                ln_shear: Some(e.clone()),
+            })
+            .collect();
+        timeseries_figure(
+            &curves,
+            Some(0.9),
+            "free cooling from a scene, r = 0.9",
+            &dir.join(f),
+        )?;
+        out.push((f.into(), "Free cooling from the scenes hcs-r0.90-stable and hcs-r0.90-unstable (timeseries.csv, mean over seeds): ln T relative to the flow against collisions per particle with Haff's law (left), and the energy of the two longest shear waves relative to T (right), flat below L_c and growing above it".into()));
+    }
     if !raw.gamma.is_empty() {
         let f = "temperature-ratio.svg";
         gamma(&raw.gamma, &dir.join(f))?;

@@ -187,3 +187,22 @@ fn collisions_switched_off_is_an_ideal_gas_that_ends_by_time() {
     assert!(e.iter().all(|x| x.to_bits() == e[0].to_bits()));
     assert_eq!(e.len(), 101);
 }
+
+/// The rdf of a few disks in a big box: far from contact `g` is 1 with the `N(N − 1)`
+/// normalisation of ordered pairs, and 5 % low with `N²` (the classic slip at small N).
+#[test]
+fn the_rdf_of_twenty_disks_is_one_far_from_contact_with_n_n_minus_one() {
+    let text = "version = 1\nseed = 9\n[box]\nlx = 35.4\nly = 35.4\n[[species]]\nname = \"d\"\nradius = 1.0\ncount = 20\n[run]\ncollisions = 200000\nsample_interval = 2.0\n[rdf]\nrange = 14.0\nbins = 28\n";
+    let o = run(&Scene::from_toml(text, "rdf").unwrap());
+    let far: Vec<&granular_edmd::observe::rdf::RdfRow> =
+        o.rdf.iter().filter(|r| r.r_minus_sigma > 6.0).collect();
+    let g = far.iter().map(|r| r.g).sum::<f64>() / far.len() as f64;
+    assert!((g - 1.0).abs() < 0.02, "g far from contact {g}");
+    let n = 20.0;
+    assert!(
+        (g * (n - 1.0) / n - 1.0).abs() > 0.03,
+        "N² would pass too: {g}"
+    );
+    assert_eq!(o.summary.rdf_contact.len(), 1);
+    assert!(o.summary.rdf_contact[0].contact.mean > 1.0);
+}

@@ -37,6 +37,7 @@ quick_groups!(
     quick_equilibrium = "equilibrium",
     quick_cooling = "cooling",
     quick_transients = "transients",
+    quick_structure = "structure",
     quick_baths = "baths",
     quick_long_run = "long-run",
     quick_walls = "walls",

@@ -132,6 +132,10 @@ pub struct RunSummary {
     pub timeseries_rows: usize,
     /// Wall seconds spent taking samples (profiles, pressure, rows, frames).
     pub sampling_seconds: f64,
+    /// With `[rdf]`: per species pair the contact value `g(σ⁺)` extrapolated from
+    /// `rdf.csv` (block SE, and the extrapolation's bias allowance).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rdf_contact: Vec<crate::observe::rdf::RdfContact>,
 }
 
 /// A finished run.
@@ -145,6 +149,8 @@ pub struct RunOutput {
     pub final_particles: Vec<Particle>,
     /// The rows of `timeseries.csv`.
     pub timeseries: crate::observe::series::TimeSeries,
+    /// The rows of `rdf.csv` (empty without `[rdf]`).
+    pub rdf: Vec<crate::observe::rdf::RdfRow>,
 }
 
 /// `timeseries.csv`: a provenance comment line (`#`), the column names, one row per
@@ -353,6 +359,17 @@ pub fn write_outputs(dir: &Path, scene: &Scene, out: &RunOutput) -> std::io::Res
     let json = serde_json::to_vec_pretty(&out.summary).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("profiles.csv"), &profiles_csv(&out.profiles))?;
     write_atomic(&dir.join("timeseries.csv"), &timeseries_csv(out))?;
+    if !out.rdf.is_empty() {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        for r in &out.rdf {
+            w.serialize(r).map_err(std::io::Error::other)?;
+        }
+        write_atomic(
+            &dir.join("rdf.csv"),
+            &w.into_inner()
+                .map_err(|e| std::io::Error::other(e.to_string()))?,
+        )?;
+    }
     write_atomic(&dir.join("profiles.json"), &profiles_json(out))?;
     write_atomic(&dir.join("species.csv"), &species_csv(scene, out))?;
     write_atomic(

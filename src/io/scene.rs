@@ -39,6 +39,23 @@ struct RawScene {
     gravity: Option<toml::Value>,
     rough: Option<toml::Value>,
     timeseries: Option<RawTimeseries>,
+    rdf: Option<RawRdf>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRdf {
+    range: Option<f64>,
+    bins: Option<usize>,
+}
+
+/// The radial distribution function a scene asks for (`[rdf]`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RdfSpec {
+    /// Separations up to this beyond contact.
+    pub range: f64,
+    /// Bins over the range.
+    pub bins: usize,
 }
 
 #[derive(Debug, Deserialize)]
@@ -174,9 +191,9 @@ pub struct Scene {
     pub collisions: u64,
     /// Time between samples of a time schedule, and of the studies that sample in time.
     pub sample_interval: f64,
-    /// When `edmd run` samples (profiles, pressure, `timeseries.csv`): in time, or in
-    /// collisions per particle (the default for a cooling scene: dissipative, with no
-    /// energy input).
+    /// When `edmd run` samples (profiles, pressure, `timeseries.csv`): in time (every
+    /// [`Scene::sample_interval`], whatever the interval stored here), or in collisions
+    /// per particle (the default for a cooling scene: dissipative, with no energy input).
     pub schedule: Schedule,
     /// End the run at this simulated time (from the start of the run).
     pub stop_time: Option<f64>,
@@ -189,6 +206,9 @@ pub struct Scene {
     /// Flow modes `|n| ≤ K` removed for the time series' `temperature_flow_removed`
     /// (periodic boxes); `None`: not computed.
     pub flow_modes: Option<u32>,
+    /// The radial distribution function per species pair (`rdf.csv`); `None`: not
+    /// observed.
+    pub rdf: Option<RdfSpec>,
     /// State checking.
     pub checker: Checker,
     /// Number of profile slices along z.
@@ -288,6 +308,7 @@ impl Scene {
             gravity: None,
             rough: None,
             timeseries: None,
+            rdf: None,
         };
         Scene::validate(raw, name)
     }
@@ -353,6 +374,10 @@ impl Scene {
             }),
             timeseries: self.flow_modes.map(|k| RawTimeseries {
                 flow_modes: Some(k),
+            }),
+            rdf: self.rdf.map(|r| RawRdf {
+                range: Some(r.range),
+                bins: Some(r.bins),
             }),
             profiles: Some(RawProfiles {
                 slices: Some(self.slices),
@@ -798,6 +823,45 @@ impl Scene {
             Some(z) => finite_positive("profiles.z_unit", z)?,
             None => 2.0 * rmin,
         };
+        let rdf = match raw.rdf {
+            None => None,
+            Some(r) => {
+                let range = match r.range {
+                    Some(x) => finite_positive("rdf.range", x)?,
+                    None => 5.0 * sigma_max,
+                };
+                let bins = r.bins.unwrap_or(100);
+                if !(1..=100_000).contains(&bins) {
+                    return Err(SceneError::field(
+                        "rdf.bins",
+                        format!("must be 1 to 100000, got {bins}"),
+                    ));
+                }
+                // The minimum image is unique only within half the box.
+                for (axis, k, l) in [("x", 0, lx), ("z", 1, ly)] {
+                    if walls[k].is_none() && range + sigma_max >= l / 2.0 {
+                        return Err(SceneError::field(
+                            "rdf.range",
+                            format!(
+                                "{range} beyond contact reaches {}, not less than half the periodic box along {axis} ({})",
+                                range + sigma_max,
+                                l / 2.0
+                            ),
+                        ));
+                    }
+                }
+                if schedule.in_collisions() {
+                    return Err(SceneError::field(
+                        "rdf",
+                        format!(
+                            "samples at collision instants ({}) hold the colliding pair at contact, a biased g(σ⁺): sample in time with run.sample_interval",
+                            schedule.key()
+                        ),
+                    ));
+                }
+                Some(RdfSpec { range, bins })
+            }
+        };
         Ok(Scene {
             name: raw.name.unwrap_or_else(|| default_name.to_string()),
             description: raw.description.unwrap_or_default(),
@@ -829,6 +893,7 @@ impl Scene {
             stop_collisions_per_particle,
             stop_temperature,
             flow_modes,
+            rdf,
             checker: run.checker.unwrap_or(Checker::Off),
             slices,
             z_unit,

@@ -3,6 +3,7 @@
 
 pub mod flow;
 pub mod pressure;
+pub mod rdf;
 pub mod schedule;
 pub mod series;
 pub mod stats;

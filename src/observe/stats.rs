@@ -175,3 +175,46 @@ impl crate::core::persist::Persist for BlockAccumulator {
         Ok(())
     }
 }
+
+/// Least-squares polynomial of degree `deg` through `(x, y)` evaluated at `x0`, as the
+/// weights `c` with value `Σ c_k y_k` (so its SE follows from the points' SEs).
+pub fn extrapolation_weights(x: &[f64], x0: f64, deg: usize) -> Vec<f64> {
+    // Normal equations in the shifted variable u = x − x0: the value at x0 is the
+    // constant coefficient, row 0 of (AᵀA)⁻¹Aᵀ.
+    let k = deg + 1;
+    let a: Vec<Vec<f64>> = x
+        .iter()
+        .map(|&xi| (0..k).map(|p| (xi - x0).powi(p as i32)).collect())
+        .collect();
+    let mut m = vec![vec![0.0; 2 * k]; k];
+    for r in 0..k {
+        for c in 0..k {
+            m[r][c] = a.iter().map(|row| row[r] * row[c]).sum();
+        }
+        m[r][k + r] = 1.0;
+    }
+    // Gauss–Jordan with partial pivoting (k ≤ 4).
+    for col in 0..k {
+        let piv = (col..k)
+            .max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))
+            .expect("rows");
+        m.swap(col, piv);
+        let d = m[col][col];
+        for v in m[col].iter_mut() {
+            *v /= d;
+        }
+        for r in 0..k {
+            if r != col {
+                let f = m[r][col];
+                let pivot_row = m[col].clone();
+                for (v, pv) in m[r].iter_mut().zip(pivot_row) {
+                    *v -= f * pv;
+                }
+            }
+        }
+    }
+    let inv0: Vec<f64> = m[0][k..].to_vec();
+    a.iter()
+        .map(|row| (0..k).map(|c| inv0[c] * row[c]).sum())
+        .collect()
+}

@@ -432,10 +432,27 @@ fn new_pressure(scene: &Scene, start: f64) -> Pressure {
     .with_walls([scene.walls[0].is_some(), scene.walls[1].is_some()])
 }
 
+/// The schedule a run samples on: the scene's, a time schedule at `sample_interval`
+/// (which code may change after reading the scene, as the accuracy study does).
+fn effective_schedule(scene: &Scene) -> crate::observe::schedule::Schedule {
+    use crate::observe::schedule::Schedule;
+    match scene.schedule {
+        Schedule::Time { .. } => Schedule::Time {
+            interval: scene.sample_interval,
+        },
+        s => s,
+    }
+}
+
 /// The production observer of a scene, sampling from time `start` with `collisions`
 /// done and the run's initial energy `e0`.
 fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64) -> Production {
-    let clock = crate::observe::schedule::Clock::new(scene.schedule, scene.n(), start, collisions);
+    let clock = crate::observe::schedule::Clock::new(
+        effective_schedule(scene),
+        scene.n(),
+        start,
+        collisions,
+    );
     let series = crate::observe::series::TimeSeries::new(
         scene.species.iter().map(|s| s.name.clone()).collect(),
         scene.species.iter().map(|s| s.count).collect(),
@@ -443,13 +460,24 @@ fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64) -> Produc
         scene.flow_modes,
         e0,
     );
-    Production::new(
+    let mut p = Production::new(
         clock,
         new_profiles(scene, start),
         new_pressure(scene, start),
         series,
         scene.stop_temperature,
-    )
+    );
+    p.rdf = scene.rdf.map(|r| {
+        crate::observe::rdf::Rdf::new(
+            r.range,
+            r.bins,
+            scene.box_l,
+            [scene.walls[0].is_none(), scene.walls[1].is_none()],
+            scene.species.iter().map(|s| s.count).collect(),
+            scene.species.iter().map(|s| s.radius).collect(),
+        )
+    });
+    p
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -795,9 +823,14 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         cells: eng.cell_grid(),
         bytes_per_particle: eng.bytes_per_particle(),
         stop_reason: reason,
-        schedule: scene.schedule,
+        schedule: effective_schedule(scene),
         timeseries_rows: prod.series.rows().len(),
         sampling_seconds: prod.sampling.as_secs_f64(),
+        rdf_contact: prod
+            .rdf
+            .as_ref()
+            .map(|g| g.contacts(&names))
+            .unwrap_or_default(),
     };
     let mut profiles = prod.prof.table(&names, scene.z_unit);
     crate::observe::attach_pzz(&mut profiles, &prod.press);
@@ -805,6 +838,11 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         profiles,
         summary,
         final_particles,
+        rdf: prod
+            .rdf
+            .as_ref()
+            .map(|g| g.table(&names))
+            .unwrap_or_default(),
         timeseries: prod.series,
     })
 }

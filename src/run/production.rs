@@ -9,6 +9,7 @@ use crate::core::engine::{Observer, Physical};
 use crate::core::persist::{CheckpointError, Reader, Writer};
 use crate::core::seams::{Baths, Boundary, Flight, PairRule};
 use crate::core::system::{Particle, System};
+use crate::observe::rdf::Rdf;
 use crate::observe::schedule::Clock;
 use crate::observe::series::{RowContext, TimeSeries};
 use crate::observe::{Pressure, Profiles, XyzFrames};
@@ -21,6 +22,8 @@ pub(crate) struct Production {
     pub press: Pressure,
     pub series: TimeSeries,
     pub xyz: Option<XyzFrames>,
+    /// The radial distribution function, where the scene asks for it.
+    pub rdf: Option<Rdf>,
     /// The earlier of the clock's and the frames' next instants.
     due: f64,
     /// End the run at the first row whose temperature is at or below this.
@@ -45,6 +48,7 @@ impl Production {
             press,
             series,
             xyz: None,
+            rdf: None,
             due,
             stop_temperature,
             stop: false,
@@ -70,6 +74,9 @@ impl Production {
         self.prof.save(w);
         self.press.save(w);
         self.series.save(w);
+        if let Some(g) = &self.rdf {
+            g.save(w);
+        }
     }
 
     /// Reads what [`Production::save`] wrote.
@@ -79,6 +86,9 @@ impl Production {
         self.prof.load(r)?;
         self.press.load(r)?;
         self.series.load(r)?;
+        if let Some(g) = self.rdf.as_mut() {
+            g.load(r)?;
+        }
         self.refresh();
         Ok(())
     }
@@ -102,6 +112,9 @@ impl Observer for Production {
             }
             self.prof.sample(&sys.p, &sys.flight, t);
             self.press.sample(&sys.p, &sys.flight, t);
+            if let Some(g) = self.rdf.as_mut() {
+                g.sample(&sys.p, &sys.flight, t);
+            }
             self.series.record(
                 sys,
                 t,

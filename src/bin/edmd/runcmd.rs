@@ -264,15 +264,15 @@ fn execute(
     );
     if s.wall_seconds > 1.0 && s.sampling_seconds > 0.5 * s.wall_seconds {
         eprintln!(
-            "warning: taking the {} samples cost {:.1} s of the run's {:.1} s, more than the collisions; sample less often ({}{})",
+            "warning: taking the {} samples cost {:.1} s of the run's {:.1} s, more than the collisions; sample less often: raise {}{}",
             s.timeseries_rows,
             s.sampling_seconds,
             s.wall_seconds,
             s.schedule.key(),
             if s.schedule.in_collisions() {
-                ""
+                " (more collisions per particle between samples)"
             } else {
-                ", or in collision units with run.sample_every_collisions"
+                ", or sample in collision units with run.sample_every_collisions"
             }
         );
     }

@@ -116,6 +116,8 @@ pub(crate) fn cmd_validate(
     body += "\n";
     body += granular_edmd::studies::validate::COOLING_ESTIMATOR_NOTE;
     body += "\n";
+    body += granular_edmd::studies::validate::TRANSIENTS_NOTE;
+    body += "\n";
     body += granular_edmd::studies::validate::ROUGH_DESIGN_NOTE;
     for (file, caption) in plots {
         body += &format!(

@@ -21,6 +21,7 @@ mod kinetic;
 mod long_runs;
 mod rough;
 mod sizes;
+mod structure;
 mod transients;
 mod wall_contacts;
 mod walls;
@@ -45,9 +46,10 @@ pub use rough::{
     rough_shear_length, settle,
 };
 pub use sizes::{EQUIPARTITION_SEED, POLY_SEED, equipartition_scene, poly_scene, size_checks};
+pub use structure::{STRUCTURE_SEED, contact_routes, rdf_scene};
 pub use transients::{
-    HCS_STABLE, HCS_UNSTABLE, KNUDSEN_SCENE, SHEAR_WINDOW, TRANSIENT_SEED, haff_from_scene,
-    shear_growth, shear_growth_theory,
+    HCS_STABLE, HCS_UNSTABLE, KNUDSEN_SCENE, SHEAR_WINDOW, TRANSIENT_SEED, TRANSIENTS_NOTE,
+    haff_from_scene, shear_growth, shear_growth_theory, shear_runs,
 };
 pub use wall_contacts::{
     CONTACT_SEED, VIBRATION_SEED, VIBRATION_SPEED, contact_theorem_checks,
@@ -160,6 +162,8 @@ pub struct Raw {
     pub gamma: Vec<(f64, f64, f64, f64)>,
     /// `(r, C, γ relative to the flow, SE, γ lab frame, SE)` of the same runs.
     pub gamma_curve: Vec<(f64, f64, f64, f64, f64, f64)>,
+    /// The cooling scenes of the transients group: label and `[C, ⟨ln T⟩, ⟨ln(E_shear/T)⟩]`.
+    pub hcs_scenes: Vec<(String, [Vec<f64>; 3])>,
     /// The thermal-diffusion run against the theory without its heat-flux terms (a
     /// deliberately incomplete theory: it must fail).
     pub thermal_diffusion_without_heat_flux: Option<Check>,
@@ -184,6 +188,8 @@ pub struct Size {
     pub knudsen_time: f64,
     /// Collisions of the thermal-diffusion run.
     pub kinetic_collisions: u64,
+    /// Collisions of each radial-distribution run.
+    pub structure_collisions: u64,
 }
 
 impl Size {
@@ -198,6 +204,7 @@ impl Size {
             wall_collisions: 20_000_000,
             knudsen_time: 40_000.0,
             kinetic_collisions: 40_000_000,
+            structure_collisions: 20_000_000,
         }
     }
     /// Shortened runs for `cargo test`: each tolerance follows from the run's own SE,
@@ -212,6 +219,7 @@ impl Size {
             wall_collisions: 1_500_000,
             knudsen_time: 2_000.0,
             kinetic_collisions: 6_000_000,
+            structure_collisions: 500_000,
         }
     }
 }
@@ -304,8 +312,9 @@ fn virial_block<P: PairRule, B: Baths>(
 }
 
 /// The check groups, in the order the suite runs and reports them.
-pub const GROUPS: [&str; 9] = [
+pub const GROUPS: [&str; 10] = [
     "equilibrium",
+    "structure",
     "cooling",
     "transients",
     "baths",
@@ -321,8 +330,9 @@ pub const GROUPS: [&str; 9] = [
 pub fn run_group(group: &str, size: Size, raw: &mut Raw) -> Option<Vec<Check>> {
     Some(match group {
         "equilibrium" => equilibrium_checks(size, raw),
+        "structure" => structure::structure_checks(size),
         "cooling" => cooling_checks(size, raw),
-        "transients" => transients::transient_checks(size),
+        "transients" => transients::transient_checks(size, raw),
         "baths" => bath_checks(size),
         "long-run" => {
             let mut v = long_run_checks(size);

@@ -91,16 +91,30 @@ pub fn haff_from_scene(
 /// Per replica, the growth rate `d ln(E_shear/T)/dC` over [`SHEAR_WINDOW`] in scene
 /// `text` (T relative to the flow).
 pub fn shear_growth(text: &str, replicas: usize) -> Vec<f64> {
-    (0..replicas)
-        .map(|k| {
-            let ts = series(text, TRANSIENT_SEED + 100 + k as u64, SHEAR_WINDOW.1);
-            let c = ts.column("collisions_per_particle").expect("column");
-            let t = ts.column("temperature_flow_removed").expect("column");
-            let e = ts.column("shear_energy").expect("column");
-            let y: Vec<f64> = e.iter().zip(&t).map(|(e, t)| (e / t).ln()).collect();
-            window_slope(&c, &y, SHEAR_WINDOW.0, SHEAR_WINDOW.1)
-        })
-        .collect()
+    shear_runs(text, replicas).0
+}
+
+/// [`shear_growth`] with the curves averaged over the replicas: `(C, ⟨ln T⟩,
+/// ⟨ln(E_shear/T)⟩)` at each row (the collision schedule gives every replica the same
+/// instants).
+pub fn shear_runs(text: &str, replicas: usize) -> (Vec<f64>, [Vec<f64>; 3]) {
+    let mut rates = vec![];
+    let mut sums: Option<[Vec<f64>; 3]> = None;
+    for k in 0..replicas {
+        let ts = series(text, TRANSIENT_SEED + 100 + k as u64, SHEAR_WINDOW.1);
+        let c = ts.column("collisions_per_particle").expect("column");
+        let t = ts.column("temperature_flow_removed").expect("column");
+        let e = ts.column("shear_energy").expect("column");
+        let y: Vec<f64> = e.iter().zip(&t).map(|(e, t)| (e / t).ln()).collect();
+        rates.push(window_slope(&c, &y, SHEAR_WINDOW.0, SHEAR_WINDOW.1));
+        let ln_t: Vec<f64> = t.iter().map(|x| x.ln()).collect();
+        let s = sums.get_or_insert_with(|| [c.clone(), vec![0.0; c.len()], vec![0.0; c.len()]]);
+        for (i, (a, b)) in ln_t.iter().zip(&y).enumerate().take(s[0].len()) {
+            s[1][i] += a / replicas as f64;
+            s[2][i] += b / replicas as f64;
+        }
+    }
+    (rates, sums.unwrap_or_default())
 }
 
 /// The linear growth rate of `E_shear/T` per collision per particle in a cooling box
@@ -114,7 +128,7 @@ pub fn shear_growth_theory(r: f64, nu: f64, l: f64) -> f64 {
 }
 
 /// The checks of the group.
-pub(super) fn transient_checks(size: Size) -> Vec<Check> {
+pub(super) fn transient_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     let mut out = vec![];
     // Haff and a2 on the cooling group's states (monodisperse, ν = 0.2) and windows.
     for (r, n, c0, c1) in [(0.95, 196usize, 5.0, 60.0), (0.9, 100, 5.0, 40.0)] {
@@ -158,7 +172,11 @@ pub(super) fn transient_checks(size: Size) -> Vec<Check> {
         let s = Scene::from_toml(text, "hcs").expect("committed scenes are valid");
         let l = s.box_l[0];
         let lc = theory::shear_critical_length(0.2, 2.0, s.restitution);
-        let rates = shear_growth(text, replicas);
+        let (rates, curves) = shear_runs(text, replicas);
+        raw.hcs_scenes.push((
+            format!("{} (l = {:.2} L_c), mean of {replicas}", s.name, l / lc),
+            curves,
+        ));
         let th = shear_growth_theory(s.restitution, 0.2, l);
         let note = format!(
             "`{}`: N = {}, l = {l} = {:.2} L_c, {replicas} seeds, fit of ln(E_shear/T) over C = {}…{}",
@@ -246,3 +264,29 @@ pub(super) fn transient_checks(size: Size) -> Vec<Check> {
     }
     out
 }
+
+/// What the validation section says about the transients group (with the commands).
+pub const TRANSIENTS_NOTE: &str = "### Homogeneous cooling from a scene
+
+The `transients` checks run `edmd run`'s own path on scene files and read `timeseries.csv`: what they test is \
+what a user gets. One run of each, with its figure:
+
+```sh
+edmd run scenes/hcs-r0.90-stable.toml --out out/hcs-stable      # 100 disks, l = 0.65 L_c, to C = 60
+edmd run scenes/hcs-r0.90-unstable.toml --out out/hcs-unstable  # 900 disks, l = 1.95 L_c, to C = 100
+edmd plot out/hcs-stable/timeseries.csv out/hcs-unstable/timeseries.csv --haff 0.9 --out out/plot/hcs.svg
+edmd run scenes/knudsen.toml --out out/knudsen                  # collisions off, thermal walls at 1 and 4
+```
+
+Samples are in collision units (every 0.5 collisions per particle; a cooling scene samples every collision per \
+particle by default), so a run costs the same per collision at every temperature: the stable scene cools from \
+T = 1 to 3.5·10⁻³ in 3000 collisions. Haff's slope and a2 come from the time series of 204 (r = 0.95) and 400 \
+(r = 0.9) seeds on the cooling group's states and windows, with its finite-N offset of a2 (the first run of \
+these checks left that offset out and gave a2 −0.0345 and −0.0239, both about 28 % beyond theory; with it, \
+re-run on fresh seeds 17000+, −0.0243 and −0.0189 against −0.0269 and −0.0186). Below L_c the energy of the \
+two longest shear waves stays at its noise level relative to the heat; above it it grows at the linear rate \
+((1 − r²)/2)(1 − (L_c/l)²) per collision per particle, 0.069 at l = 1.95 L_c (PHYSICS.md §3.4; measured 0.064 \
+over C = 25…55, a window fixed from the linear estimate before any run), and levels off near C = 90 as shear \
+flow and clusters take over. Not yet here: the radial distribution function, velocity distributions and \
+MSD/VACF observers, and their checks.
+";
