@@ -136,6 +136,10 @@ pub struct RunSummary {
     /// `rdf.csv` (block SE, and the extrapolation's bias allowance).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rdf_contact: Vec<crate::observe::rdf::RdfContact>,
+    /// With `[velocities]`: per species the Sonine coefficient `a2` averaged over the
+    /// samples, with its block SE.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub velocity_a2: std::collections::BTreeMap<String, MeanSe>,
 }
 
 /// A finished run.
@@ -151,6 +155,8 @@ pub struct RunOutput {
     pub timeseries: crate::observe::series::TimeSeries,
     /// The rows of `rdf.csv` (empty without `[rdf]`).
     pub rdf: Vec<crate::observe::rdf::RdfRow>,
+    /// The rows of `velocities.csv` (empty without `[velocities]`).
+    pub velocities: Vec<crate::observe::velocities::VelocityRow>,
 }
 
 /// `timeseries.csv`: a provenance comment line (`#`), the column names, one row per
@@ -359,6 +365,17 @@ pub fn write_outputs(dir: &Path, scene: &Scene, out: &RunOutput) -> std::io::Res
     let json = serde_json::to_vec_pretty(&out.summary).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("profiles.csv"), &profiles_csv(&out.profiles))?;
     write_atomic(&dir.join("timeseries.csv"), &timeseries_csv(out))?;
+    if !out.velocities.is_empty() {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        for r in &out.velocities {
+            w.serialize(r).map_err(std::io::Error::other)?;
+        }
+        write_atomic(
+            &dir.join("velocities.csv"),
+            &w.into_inner()
+                .map_err(|e| std::io::Error::other(e.to_string()))?,
+        )?;
+    }
     if !out.rdf.is_empty() {
         let mut w = csv::Writer::from_writer(Vec::new());
         for r in &out.rdf {

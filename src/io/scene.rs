@@ -40,6 +40,23 @@ struct RawScene {
     rough: Option<toml::Value>,
     timeseries: Option<RawTimeseries>,
     rdf: Option<RawRdf>,
+    velocities: Option<RawVelocities>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVelocities {
+    bins: Option<usize>,
+    c_max: Option<f64>,
+}
+
+/// The velocity distributions a scene asks for (`[velocities]`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct VelocitySpec {
+    /// Bins of the reduced speed.
+    pub bins: usize,
+    /// Upper end of the reduced speed `c = |v|/√(2T/m)`.
+    pub c_max: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -209,6 +226,8 @@ pub struct Scene {
     /// The radial distribution function per species pair (`rdf.csv`); `None`: not
     /// observed.
     pub rdf: Option<RdfSpec>,
+    /// Velocity distributions per species (`velocities.csv`); `None`: not observed.
+    pub velocities: Option<VelocitySpec>,
     /// State checking.
     pub checker: Checker,
     /// Number of profile slices along z.
@@ -309,6 +328,7 @@ impl Scene {
             rough: None,
             timeseries: None,
             rdf: None,
+            velocities: None,
         };
         Scene::validate(raw, name)
     }
@@ -378,6 +398,10 @@ impl Scene {
             rdf: self.rdf.map(|r| RawRdf {
                 range: Some(r.range),
                 bins: Some(r.bins),
+            }),
+            velocities: self.velocities.map(|v| RawVelocities {
+                bins: Some(v.bins),
+                c_max: Some(v.c_max),
             }),
             profiles: Some(RawProfiles {
                 slices: Some(self.slices),
@@ -862,6 +886,23 @@ impl Scene {
                 Some(RdfSpec { range, bins })
             }
         };
+        let velocities = match raw.velocities {
+            None => None,
+            Some(v) => {
+                let bins = v.bins.unwrap_or(60);
+                if !(1..=100_000).contains(&bins) {
+                    return Err(SceneError::field(
+                        "velocities.bins",
+                        format!("must be 1 to 100000, got {bins}"),
+                    ));
+                }
+                let c_max = match v.c_max {
+                    Some(c) => finite_positive("velocities.c_max", c)?,
+                    None => 4.0,
+                };
+                Some(VelocitySpec { bins, c_max })
+            }
+        };
         Ok(Scene {
             name: raw.name.unwrap_or_else(|| default_name.to_string()),
             description: raw.description.unwrap_or_default(),
@@ -894,6 +935,7 @@ impl Scene {
             stop_temperature,
             flow_modes,
             rdf,
+            velocities,
             checker: run.checker.unwrap_or(Checker::Off),
             slices,
             z_unit,

@@ -7,6 +7,7 @@ pub mod rdf;
 pub mod schedule;
 pub mod series;
 pub mod stats;
+pub mod velocities;
 
 pub use pressure::{Pressure, PressureSummary, WallPressure};
 

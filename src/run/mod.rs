@@ -446,7 +446,7 @@ fn effective_schedule(scene: &Scene) -> crate::observe::schedule::Schedule {
 
 /// The production observer of a scene, sampling from time `start` with `collisions`
 /// done and the run's initial energy `e0`.
-fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64) -> Production {
+pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64) -> Production {
     let clock = crate::observe::schedule::Clock::new(
         effective_schedule(scene),
         scene.n(),
@@ -475,6 +475,13 @@ fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64) -> Produc
             [scene.walls[0].is_none(), scene.walls[1].is_none()],
             scene.species.iter().map(|s| s.count).collect(),
             scene.species.iter().map(|s| s.radius).collect(),
+        )
+    });
+    p.velocities = scene.velocities.map(|v| {
+        crate::observe::velocities::Velocities::new(
+            v.bins,
+            v.c_max,
+            scene.species.iter().map(|s| s.count).collect(),
         )
     });
     p
@@ -831,6 +838,11 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             .as_ref()
             .map(|g| g.contacts(&names))
             .unwrap_or_default(),
+        velocity_a2: prod
+            .velocities
+            .as_ref()
+            .map(|v| names.iter().cloned().zip(v.a2()).collect())
+            .unwrap_or_default(),
     };
     let mut profiles = prod.prof.table(&names, scene.z_unit);
     crate::observe::attach_pzz(&mut profiles, &prod.press);
@@ -842,6 +854,11 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             .rdf
             .as_ref()
             .map(|g| g.table(&names))
+            .unwrap_or_default(),
+        velocities: prod
+            .velocities
+            .as_ref()
+            .map(|v| v.table(&names))
             .unwrap_or_default(),
         timeseries: prod.series,
     })

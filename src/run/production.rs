@@ -12,6 +12,7 @@ use crate::core::system::{Particle, System};
 use crate::observe::rdf::Rdf;
 use crate::observe::schedule::Clock;
 use crate::observe::series::{RowContext, TimeSeries};
+use crate::observe::velocities::Velocities;
 use crate::observe::{Pressure, Profiles, XyzFrames};
 use std::time::{Duration, Instant};
 
@@ -24,6 +25,8 @@ pub(crate) struct Production {
     pub xyz: Option<XyzFrames>,
     /// The radial distribution function, where the scene asks for it.
     pub rdf: Option<Rdf>,
+    /// The velocity distributions, where the scene asks for them.
+    pub velocities: Option<Velocities>,
     /// The earlier of the clock's and the frames' next instants.
     due: f64,
     /// End the run at the first row whose temperature is at or below this.
@@ -49,6 +52,7 @@ impl Production {
             series,
             xyz: None,
             rdf: None,
+            velocities: None,
             due,
             stop_temperature,
             stop: false,
@@ -77,6 +81,9 @@ impl Production {
         if let Some(g) = &self.rdf {
             g.save(w);
         }
+        if let Some(v) = &self.velocities {
+            v.save(w);
+        }
     }
 
     /// Reads what [`Production::save`] wrote.
@@ -88,6 +95,9 @@ impl Production {
         self.series.load(r)?;
         if let Some(g) = self.rdf.as_mut() {
             g.load(r)?;
+        }
+        if let Some(v) = self.velocities.as_mut() {
+            v.load(r)?;
         }
         self.refresh();
         Ok(())
@@ -114,6 +124,9 @@ impl Observer for Production {
             self.press.sample(&sys.p, &sys.flight, t);
             if let Some(g) = self.rdf.as_mut() {
                 g.sample(&sys.p, &sys.flight, t);
+            }
+            if let Some(v) = self.velocities.as_mut() {
+                v.sample(&sys.p, &sys.flight, t);
             }
             self.series.record(
                 sys,

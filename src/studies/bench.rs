@@ -369,6 +369,33 @@ fn effects_once(scale: f64) -> Vec<BenchResult> {
         out.push(r);
     }
     let _ = std::fs::remove_dir_all(&dir);
+    // The production observer of `edmd run` (profiles, pressure and a time-series row
+    // every 1 τ0), then the same with the radial distribution function.
+    for rdf in [false, true] {
+        let mut s = Scene::from_toml(&t, "bench").expect("valid");
+        s.rdf = rdf.then_some(crate::io::scene::RdfSpec {
+            range: 2.0,
+            bins: 50,
+        });
+        let mut e = engine(&t, Elastic, NoBaths);
+        e.run(
+            Stop {
+                collisions: warm,
+                time: None,
+            },
+            &mut NoObserver,
+            &mut Control::none(),
+        )
+        .expect("bench warm-up");
+        let e0 = e.sys.kinetic_energy();
+        let mut prod = crate::run::new_production(&s, e.now, e.sys.tally.collisions, e0);
+        let name = if rdf {
+            "+ the same with [rdf] (50 bins over 2 small radii beyond contact, every 1 τ0)"
+        } else {
+            "+ edmd run's production observer: profiles, pressure, a timeseries.csv row (every 1 τ0)"
+        };
+        out.push(time_engine(name, &mut e, warm, k, &mut prod));
+    }
     out.push(time_engine(
         "general build: every effect compiled in, chosen at run time (enum dispatch), all off",
         &mut engine(&t, DynRule::Elastic, DynBaths(None)),
