@@ -343,6 +343,16 @@ pub fn species_csv(scene: &Scene, out: &RunOutput) -> Vec<u8> {
     w.into_inner().expect("in-memory CSV writer")
 }
 
+/// Rows as CSV, one column per field.
+fn rows_csv<T: Serialize>(rows: &[T]) -> std::io::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(std::io::Error::other)?;
+    }
+    w.into_inner()
+        .map_err(|e| std::io::Error::other(e.to_string()))
+}
+
 /// `profiles.json`: the profile rows with the run's provenance.
 pub fn profiles_json(out: &RunOutput) -> Vec<u8> {
     let s = &out.summary;
@@ -366,26 +376,10 @@ pub fn write_outputs(dir: &Path, scene: &Scene, out: &RunOutput) -> std::io::Res
     write_atomic(&dir.join("profiles.csv"), &profiles_csv(&out.profiles))?;
     write_atomic(&dir.join("timeseries.csv"), &timeseries_csv(out))?;
     if !out.velocities.is_empty() {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        for r in &out.velocities {
-            w.serialize(r).map_err(std::io::Error::other)?;
-        }
-        write_atomic(
-            &dir.join("velocities.csv"),
-            &w.into_inner()
-                .map_err(|e| std::io::Error::other(e.to_string()))?,
-        )?;
+        write_atomic(&dir.join("velocities.csv"), &rows_csv(&out.velocities)?)?;
     }
     if !out.rdf.is_empty() {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        for r in &out.rdf {
-            w.serialize(r).map_err(std::io::Error::other)?;
-        }
-        write_atomic(
-            &dir.join("rdf.csv"),
-            &w.into_inner()
-                .map_err(|e| std::io::Error::other(e.to_string()))?,
-        )?;
+        write_atomic(&dir.join("rdf.csv"), &rows_csv(&out.rdf)?)?;
     }
     write_atomic(&dir.join("profiles.json"), &profiles_json(out))?;
     write_atomic(&dir.join("species.csv"), &species_csv(scene, out))?;

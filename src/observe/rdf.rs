@@ -339,8 +339,9 @@ mod tests {
 
     #[test]
     fn two_disks_at_a_known_distance_across_the_boundary() {
-        // Centres 1.3 apart through the periodic edge: r − σ = 0.3, bin 3 of width 0.1.
-        let p = vec![disk([0.2, 5.0], 0), disk([8.9, 5.0], 0)];
+        // Centres 1.35 apart through the periodic edge: r − σ = 0.35, the middle of bin 3
+        // of width 0.1.
+        let p = vec![disk([0.2, 5.0], 0), disk([8.85, 5.0], 0)];
         let mut g = Rdf::new(1.0, 10, [10.0, 10.0], [true, true], vec![2], vec![0.5]);
         for _ in 0..16 {
             g.sample(&p, &Ballistic, 0.0);
@@ -355,7 +356,7 @@ mod tests {
             "{} vs {want}",
             rows[3].g
         );
-        // Without the periodic image along x they are 8.7 apart: no pair in range.
+        // Without the periodic image along x they are 8.65 apart: no pair in range.
         let mut h = Rdf::new(1.0, 10, [10.0, 10.0], [false, true], vec![2], vec![0.5]);
         h.sample(&p, &Ballistic, 0.0);
         assert!(h.buf.iter().all(|&c| c == 0.0));

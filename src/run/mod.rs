@@ -314,13 +314,7 @@ fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
         return if scene.lines.is_empty() {
             v.with(scene, fx(Ghost, NoBaths, f, w))
         } else {
-            let lines = Lines::new(
-                scene.lines.clone(),
-                scene.box_l[1],
-                scene.reset_distance,
-                dynamics_rng(scene.seed),
-            );
-            v.with(scene, fx(Ghost, lines, f, w))
+            v.with(scene, fx(Ghost, scene_lines(scene), f, w))
         };
     }
     if scene.lines.is_empty() {
@@ -330,18 +324,23 @@ fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
             (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, n), NoBaths, f, w)),
         }
     } else {
-        let lines = Lines::new(
-            scene.lines.clone(),
-            scene.box_l[1],
-            scene.reset_distance,
-            dynamics_rng(scene.seed),
-        );
+        let lines = scene_lines(scene);
         match (r < 1.0, scene.tc) {
             (false, _) => with_rule(scene, v, fx(Elastic, lines, f, w)),
             (true, None) => with_rule(scene, v, fx(Constant(r), lines, f, w)),
             (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, n), lines, f, w)),
         }
     }
+}
+
+/// The bath lines of a scene, on the dynamics stream of its seed.
+fn scene_lines(scene: &Scene) -> Lines {
+    Lines::new(
+        scene.lines.clone(),
+        scene.box_l[1],
+        scene.reset_distance,
+        dynamics_rng(scene.seed),
+    )
 }
 
 /// Smooth disks, or the same normal rule with rough disks on top.

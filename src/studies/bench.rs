@@ -100,6 +100,22 @@ pub fn time_engine<P: PairRule, B: Baths, F: Flight, W: Boundary, O: Observer>(
     }
 }
 
+/// The elastic engine of scene text `t` after `warm` collisions (for observers that
+/// start with the timed part).
+fn warmed(t: &str, warm: u64) -> Engine<Elastic, NoBaths> {
+    let mut e = engine(t, Elastic, NoBaths);
+    e.run(
+        Stop {
+            collisions: warm,
+            time: None,
+        },
+        &mut NoObserver,
+        &mut Control::none(),
+    )
+    .expect("bench warm-up");
+    e
+}
+
 /// Builds an engine for a scene text with explicit effects.
 pub fn engine<P: PairRule, B: Baths>(text: &str, rule: P, baths: B) -> Engine<P, B> {
     let s = Scene::from_toml(text, "bench").expect("bench scenes are valid");
@@ -338,17 +354,8 @@ fn effects_once(scale: f64) -> Vec<BenchResult> {
     let dir = std::env::temp_dir().join(format!("edmd-bench-{}", std::process::id()));
     let _ = std::fs::create_dir_all(&dir);
     let path = dir.join("frames.xyz");
-    let mut e = engine(&t, Elastic, NoBaths);
     // Frames from the start of the timed part (the warm-up moves the clock).
-    e.run(
-        Stop {
-            collisions: warm,
-            time: None,
-        },
-        &mut NoObserver,
-        &mut Control::none(),
-    )
-    .expect("bench warm-up");
+    let mut e = warmed(&t, warm);
     if let Ok(mut x) = crate::observe::XyzFrames::create(
         &path,
         100.0,
@@ -377,16 +384,7 @@ fn effects_once(scale: f64) -> Vec<BenchResult> {
             range: 2.0,
             bins: 50,
         });
-        let mut e = engine(&t, Elastic, NoBaths);
-        e.run(
-            Stop {
-                collisions: warm,
-                time: None,
-            },
-            &mut NoObserver,
-            &mut Control::none(),
-        )
-        .expect("bench warm-up");
+        let mut e = warmed(&t, warm);
         let e0 = e.sys.kinetic_energy();
         let mut prod = crate::run::new_production(&s, e.now, e.sys.tally.collisions, e0);
         let name = if rdf {
