@@ -1,5 +1,6 @@
 //! Input and output: scenes, checkpoints, output files.
 pub mod checkpoint;
+mod observe_keys;
 pub mod output;
 pub mod rough;
 pub mod scene;

@@ -8,6 +8,10 @@ pub use crate::core::engine::Checker;
 pub use crate::effects::lines::{BathLine, SignMode};
 pub use crate::effects::walls::{Wall, WallPair};
 use crate::error::SceneError;
+use crate::io::observe_keys::{
+    RawRdf, RawTimeseries, RawVelocities, flow_modes_key, rdf_key, velocities_key,
+};
+pub use crate::io::observe_keys::{RdfSpec, VelocitySpec};
 pub use crate::io::rough::RoughSpec;
 use crate::io::sizes::RawSpecies;
 pub use crate::io::species::Species;
@@ -41,44 +45,6 @@ struct RawScene {
     timeseries: Option<RawTimeseries>,
     rdf: Option<RawRdf>,
     velocities: Option<RawVelocities>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawVelocities {
-    bins: Option<usize>,
-    c_max: Option<f64>,
-}
-
-/// The velocity distributions a scene asks for (`[velocities]`).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct VelocitySpec {
-    /// Bins of the reduced speed.
-    pub bins: usize,
-    /// Upper end of the reduced speed `c = |v|/√(2T/m)`.
-    pub c_max: f64,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawRdf {
-    range: Option<f64>,
-    bins: Option<usize>,
-}
-
-/// The radial distribution function a scene asks for (`[rdf]`).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct RdfSpec {
-    /// Separations up to this beyond contact.
-    pub range: f64,
-    /// Bins over the range.
-    pub bins: usize,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawTimeseries {
-    flow_modes: Option<u32>,
 }
 
 #[derive(Debug, Deserialize, Clone, Copy)]
@@ -817,24 +783,7 @@ impl Scene {
         let other_stop = stop_time.is_some()
             || stop_collisions_per_particle.is_some()
             || stop_temperature.is_some();
-        let flow_modes = match raw.timeseries.and_then(|t| t.flow_modes) {
-            None => None,
-            Some(k) => {
-                if walls.iter().any(Option::is_some) {
-                    return Err(SceneError::field(
-                        "timeseries.flow_modes",
-                        "the flow modes are the waves of a periodic box, and this scene has walls",
-                    ));
-                }
-                if !(1..=8).contains(&k) {
-                    return Err(SceneError::field(
-                        "timeseries.flow_modes",
-                        format!("must be 1 to 8 (waves |n| ≤ K per axis), got {k}"),
-                    ));
-                }
-                Some(k)
-            }
-        };
+        let flow_modes = flow_modes_key(raw.timeseries, &walls)?;
         let prof = raw.profiles.unwrap_or(RawProfiles {
             slices: None,
             z_unit: None,
@@ -847,62 +796,8 @@ impl Scene {
             Some(z) => finite_positive("profiles.z_unit", z)?,
             None => 2.0 * rmin,
         };
-        let rdf = match raw.rdf {
-            None => None,
-            Some(r) => {
-                let range = match r.range {
-                    Some(x) => finite_positive("rdf.range", x)?,
-                    None => 5.0 * sigma_max,
-                };
-                let bins = r.bins.unwrap_or(100);
-                if !(1..=100_000).contains(&bins) {
-                    return Err(SceneError::field(
-                        "rdf.bins",
-                        format!("must be 1 to 100000, got {bins}"),
-                    ));
-                }
-                // The minimum image is unique only within half the box.
-                for (axis, k, l) in [("x", 0, lx), ("z", 1, ly)] {
-                    if walls[k].is_none() && range + sigma_max >= l / 2.0 {
-                        return Err(SceneError::field(
-                            "rdf.range",
-                            format!(
-                                "{range} beyond contact reaches {}, not less than half the periodic box along {axis} ({})",
-                                range + sigma_max,
-                                l / 2.0
-                            ),
-                        ));
-                    }
-                }
-                if schedule.in_collisions() {
-                    return Err(SceneError::field(
-                        "rdf",
-                        format!(
-                            "samples at collision instants ({}) hold the colliding pair at contact, a biased g(σ⁺): sample in time with run.sample_interval",
-                            schedule.key()
-                        ),
-                    ));
-                }
-                Some(RdfSpec { range, bins })
-            }
-        };
-        let velocities = match raw.velocities {
-            None => None,
-            Some(v) => {
-                let bins = v.bins.unwrap_or(60);
-                if !(1..=100_000).contains(&bins) {
-                    return Err(SceneError::field(
-                        "velocities.bins",
-                        format!("must be 1 to 100000, got {bins}"),
-                    ));
-                }
-                let c_max = match v.c_max {
-                    Some(c) => finite_positive("velocities.c_max", c)?,
-                    None => 4.0,
-                };
-                Some(VelocitySpec { bins, c_max })
-            }
-        };
+        let rdf = rdf_key(raw.rdf, sigma_max, [lx, ly], &walls, schedule)?;
+        let velocities = velocities_key(raw.velocities)?;
         Ok(Scene {
             name: raw.name.unwrap_or_else(|| default_name.to_string()),
             description: raw.description.unwrap_or_default(),

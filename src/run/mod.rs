@@ -13,9 +13,10 @@ use crate::effects::{
 use crate::error::RunError;
 use crate::io::checkpoint::CheckpointHeader;
 use crate::io::scene::Scene;
-use crate::observe::{Pressure, Profiles, XyzFrames};
+use crate::observe::XyzFrames;
 use crate::run::init::initial_particles;
-use production::Production;
+pub(crate) use production::new_production;
+use production::{Production, effective_schedule};
 use std::time::Instant;
 
 /// The crate version.
@@ -401,90 +402,6 @@ fn apply_options(scene: &Scene, opts: RunOptions) -> Scene {
 
 const PHASE_WARMUP: u64 = 0;
 const PHASE_PRODUCTION: u64 = 1;
-
-fn new_profiles(scene: &Scene, start: f64) -> Profiles {
-    let p = Profiles::new(
-        scene.slices,
-        scene.box_l[1],
-        scene.species.iter().map(|s| s.mass).collect(),
-        scene.species.iter().map(|s| s.count).collect(),
-        start,
-        scene.sample_interval,
-    )
-    .with_geometry(scene.box_l[0], 16);
-    if scene.rough.is_some() {
-        p.with_rotation()
-    } else {
-        p
-    }
-}
-
-fn new_pressure(scene: &Scene, start: f64) -> Pressure {
-    Pressure::new(
-        scene.box_l,
-        scene.slices,
-        scene.species.iter().map(|s| s.mass).collect(),
-        scene.species.iter().map(|s| s.count).collect(),
-        start,
-        scene.sample_interval,
-    )
-    .with_walls([scene.walls[0].is_some(), scene.walls[1].is_some()])
-}
-
-/// The schedule a run samples on: the scene's, a time schedule at `sample_interval`
-/// (which code may change after reading the scene, as the accuracy study does).
-fn effective_schedule(scene: &Scene) -> crate::observe::schedule::Schedule {
-    use crate::observe::schedule::Schedule;
-    match scene.schedule {
-        Schedule::Time { .. } => Schedule::Time {
-            interval: scene.sample_interval,
-        },
-        s => s,
-    }
-}
-
-/// The production observer of a scene, sampling from time `start` with `collisions`
-/// done and the run's initial energy `e0`.
-pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64) -> Production {
-    let clock = crate::observe::schedule::Clock::new(
-        effective_schedule(scene),
-        scene.n(),
-        start,
-        collisions,
-    );
-    let series = crate::observe::series::TimeSeries::new(
-        scene.species.iter().map(|s| s.name.clone()).collect(),
-        scene.species.iter().map(|s| s.count).collect(),
-        scene.rough.is_some(),
-        scene.flow_modes,
-        e0,
-    );
-    let mut p = Production::new(
-        clock,
-        new_profiles(scene, start),
-        new_pressure(scene, start),
-        series,
-        scene.stop_temperature,
-    );
-    p.rdf = scene.rdf.map(|r| {
-        crate::observe::rdf::Rdf::new(
-            r.range,
-            r.bins,
-            scene.box_l,
-            [scene.walls[0].is_none(), scene.walls[1].is_none()],
-            scene.species.iter().map(|s| s.count).collect(),
-            scene.species.iter().map(|s| s.radius).collect(),
-        )
-    });
-    p.velocities = scene.velocities.map(|v| {
-        crate::observe::velocities::Velocities::new(
-            v.bins,
-            v.c_max,
-            scene.species.iter().map(|s| s.count).collect(),
-        )
-    });
-    p
-}
 
 #[allow(clippy::too_many_arguments)]
 fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(

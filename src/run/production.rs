@@ -9,6 +9,7 @@ use crate::core::engine::{Observer, Physical};
 use crate::core::persist::{CheckpointError, Reader, Writer};
 use crate::core::seams::{Baths, Boundary, Flight, PairRule};
 use crate::core::system::{Particle, System};
+use crate::io::scene::Scene;
 use crate::observe::rdf::Rdf;
 use crate::observe::schedule::Clock;
 use crate::observe::series::{RowContext, TimeSeries};
@@ -182,4 +183,88 @@ impl Observer for Production {
         }
         self.due -= offset;
     }
+}
+
+fn new_profiles(scene: &Scene, start: f64) -> Profiles {
+    let p = Profiles::new(
+        scene.slices,
+        scene.box_l[1],
+        scene.species.iter().map(|s| s.mass).collect(),
+        scene.species.iter().map(|s| s.count).collect(),
+        start,
+        scene.sample_interval,
+    )
+    .with_geometry(scene.box_l[0], 16);
+    if scene.rough.is_some() {
+        p.with_rotation()
+    } else {
+        p
+    }
+}
+
+fn new_pressure(scene: &Scene, start: f64) -> Pressure {
+    Pressure::new(
+        scene.box_l,
+        scene.slices,
+        scene.species.iter().map(|s| s.mass).collect(),
+        scene.species.iter().map(|s| s.count).collect(),
+        start,
+        scene.sample_interval,
+    )
+    .with_walls([scene.walls[0].is_some(), scene.walls[1].is_some()])
+}
+
+/// The schedule a run samples on: the scene's, a time schedule at `sample_interval`
+/// (which code may change after reading the scene, as the accuracy study does).
+pub(crate) fn effective_schedule(scene: &Scene) -> crate::observe::schedule::Schedule {
+    use crate::observe::schedule::Schedule;
+    match scene.schedule {
+        Schedule::Time { .. } => Schedule::Time {
+            interval: scene.sample_interval,
+        },
+        s => s,
+    }
+}
+
+/// The production observer of a scene, sampling from time `start` with `collisions`
+/// done and the run's initial energy `e0`.
+pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64) -> Production {
+    let clock = crate::observe::schedule::Clock::new(
+        effective_schedule(scene),
+        scene.n(),
+        start,
+        collisions,
+    );
+    let series = crate::observe::series::TimeSeries::new(
+        scene.species.iter().map(|s| s.name.clone()).collect(),
+        scene.species.iter().map(|s| s.count).collect(),
+        scene.rough.is_some(),
+        scene.flow_modes,
+        e0,
+    );
+    let mut p = Production::new(
+        clock,
+        new_profiles(scene, start),
+        new_pressure(scene, start),
+        series,
+        scene.stop_temperature,
+    );
+    p.rdf = scene.rdf.map(|r| {
+        crate::observe::rdf::Rdf::new(
+            r.range,
+            r.bins,
+            scene.box_l,
+            [scene.walls[0].is_none(), scene.walls[1].is_none()],
+            scene.species.iter().map(|s| s.count).collect(),
+            scene.species.iter().map(|s| s.radius).collect(),
+        )
+    });
+    p.velocities = scene.velocities.map(|v| {
+        crate::observe::velocities::Velocities::new(
+            v.bins,
+            v.c_max,
+            scene.species.iter().map(|s| s.count).collect(),
+        )
+    });
+    p
 }
