@@ -206,3 +206,87 @@ fn the_rdf_of_twenty_disks_is_one_far_from_contact_with_n_n_minus_one() {
     assert_eq!(o.summary.rdf_contact.len(), 1);
     assert!(o.summary.rdf_contact[0].contact.mean > 1.0);
 }
+
+/// The MSD/VACF checks of the validation pass on a short equilibrium run of 100 disks,
+/// and the same run with wrapped positions (every boundary crossing missed) fails the
+/// ballistic limit and the MSD–VACF identity. False alarms: each check within 4.5 SE and
+/// its allowance, 7e-6 per check (fixed seed).
+#[test]
+fn the_msd_checks_pass_and_catch_wrapped_positions() {
+    use granular_edmd::studies::validate::{msd_checks, rdf_scene, table};
+    let mut s = rdf_scene(&[(1.0, 1.0, 100)], 0.2, 200_000);
+    let good = msd_checks(&s, &run(&s), "100 disks");
+    assert_eq!(good.len(), 4);
+    assert!(good.iter().all(|c| c.pass), "{}", table(&good));
+    s.msd.as_mut().unwrap().wrapped = true;
+    let bad = msd_checks(&s, &run(&s), "100 disks, wrapped");
+    let failed: Vec<&str> = bad
+        .iter()
+        .filter(|c| !c.pass)
+        .map(|c| c.name.as_str())
+        .collect();
+    assert!(
+        failed.iter().any(|n| n.contains("ballistic"))
+            && failed.iter().any(|n| n.contains("identity at τ = 10")),
+        "{}",
+        table(&bad)
+    );
+}
+
+/// A resumed run with the MSD and per-slice velocity histograms gives the same rows to
+/// the last bit (origins open across the checkpoint, image counts carried).
+#[test]
+fn a_resumed_run_gives_the_same_msd_and_velocity_rows_bit_for_bit() {
+    let text = "version = 1\nseed = 4\n[box]\nlx = 30.0\nly = 30.0\n[[species]]\nname = \"d\"\nradius = 1.0\ncount = 60\n[run]\ncollisions = 6000\nsample_interval = 0.5\n[profiles]\nslices = 3\n[velocities]\nper_slice = true\n[msd]\nlag_max = 8.0\norigin_interval = 0.7\n";
+    let s = Scene::from_toml(text, "msd").unwrap();
+    let straight = run(&s);
+    let dir = std::env::temp_dir().join(format!("edmd-msd-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ck.edmd");
+    let ck = Checkpointing {
+        write: Some(path.clone()),
+        every_seconds: f64::INFINITY,
+        scene_text: String::new(),
+        resume: None,
+    };
+    run_scene_checkpointed(
+        &s,
+        RunOptions {
+            collisions: Some(2345),
+            ..RunOptions::default()
+        },
+        &mut Control::none(),
+        &ck,
+    )
+    .unwrap();
+    let (header, body) = read_file(&path).unwrap();
+    let resumed = run_scene_checkpointed(
+        &s,
+        RunOptions::default(),
+        &mut Control::none(),
+        &Checkpointing {
+            resume: Some((header, body)),
+            ..Checkpointing::default()
+        },
+    )
+    .unwrap();
+    assert!(straight.msd.len() > 30 && straight.velocities.len() > 60);
+    assert!(straight.summary.msd["d"].origins > 100);
+    let msd_bits = |o: &RunOutput| -> Vec<u64> {
+        o.msd
+            .iter()
+            .flat_map(|r| [r.msd, r.vacf, r.msd_se, r.identity_se])
+            .map(f64::to_bits)
+            .collect()
+    };
+    assert_eq!(msd_bits(&straight), msd_bits(&resumed));
+    let vel_bits = |o: &RunOutput| -> Vec<u64> {
+        o.velocities
+            .iter()
+            .flat_map(|r| [r.c, r.f, r.f_se])
+            .map(f64::to_bits)
+            .collect()
+    };
+    assert_eq!(vel_bits(&straight), vel_bits(&resumed));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -116,12 +116,13 @@ pub trait Observer {
     fn stop_requested(&self) -> bool {
         false
     }
-    /// Called just before a physical event moves particle `q` to time `t` and changes its
+    /// Called just before a physical event moves particle `i` (state `q`) to time `t` and changes its
     /// state: the flight from `q.t` (the stored state) to `t` is then complete. An
     /// observer of what happens along flights (plane crossings) counts it here.
     #[inline(always)]
     fn before_event<F: Flight>(
         &mut self,
+        _i: usize,
         _q: &crate::core::system::Particle,
         _flight: &F,
         _t: f64,
@@ -601,8 +602,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     let cj = self.ev[j].cell as usize;
                     self.cells.prefetch(&self.cells.nine(cj));
                 }
-                obs.before_event(&self.sys.p[i], &self.sys.flight, t);
-                obs.before_event(&self.sys.p[j], &self.sys.flight, t);
+                obs.before_event(i, &self.sys.p[i], &self.sys.flight, t);
+                obs.before_event(j, &self.sys.p[j], &self.sys.flight, t);
                 let (impulse, separation) = self.sys.collide(i, j, t);
                 self.counts.collisions += 1;
                 self.since_collision = 0;
@@ -620,7 +621,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 Ok(Some(e))
             }
             KIND_LINE => {
-                obs.before_event(&self.sys.p[i], &self.sys.flight, t);
+                obs.before_event(i, &self.sys.p[i], &self.sys.flight, t);
                 self.sys.line_cross(i, t);
                 self.counts.line_crossings += 1;
                 self.predict_full(i);
@@ -629,7 +630,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 Ok(Some(e))
             }
             KIND_BOUNDARY if W::CONTACTS => {
-                obs.before_event(&self.sys.p[i], &self.sys.flight, t);
+                obs.before_event(i, &self.sys.p[i], &self.sys.flight, t);
                 let hit = self.sys.boundary_contact(i, t);
                 // Rechecks count too: a search that cannot move on is a stall.
                 self.watchdog

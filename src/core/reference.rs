@@ -125,7 +125,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
         self.now = t;
         self.events += 1;
         let e = if let Some((i, wall)) = one {
-            obs.before_event(&self.sys.p[i], &self.sys.flight, t);
+            obs.before_event(i, &self.sys.p[i], &self.sys.flight, t);
             if wall {
                 let Some(hit) = self.sys.boundary_contact(i, t) else {
                     // A moving wall's search bound, not a contact: predict afresh.
@@ -142,8 +142,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
                 Physical::Line { i, t }
             }
         } else {
-            obs.before_event(&self.sys.p[i], &self.sys.flight, t);
-            obs.before_event(&self.sys.p[j], &self.sys.flight, t);
+            obs.before_event(i, &self.sys.p[i], &self.sys.flight, t);
+            obs.before_event(j, &self.sys.p[j], &self.sys.flight, t);
             let (impulse, separation) = self.sys.collide(i, j, t);
             self.watchdog
                 .collision(i, j, self.sys.time_offset + t, self.events)?;

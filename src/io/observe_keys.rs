@@ -1,5 +1,5 @@
-//! The scene keys of the optional observers: `[timeseries]`, `[rdf]`, `[velocities]`
-//! (a leaf of [`crate::io::scene`]).
+//! The scene keys of the optional observers: `[timeseries]`, `[rdf]`, `[velocities]`,
+//! `[msd]` (a leaf of [`crate::io::scene`]).
 
 use crate::effects::walls::WallPair;
 use crate::error::SceneError;
@@ -12,6 +12,7 @@ use serde::Deserialize;
 pub(crate) struct RawVelocities {
     pub(crate) bins: Option<usize>,
     pub(crate) c_max: Option<f64>,
+    pub(crate) per_slice: Option<bool>,
 }
 
 /// The velocity distributions a scene asks for (`[velocities]`).
@@ -21,6 +22,36 @@ pub struct VelocitySpec {
     pub bins: usize,
     /// Upper end of the reduced speed `c = |v|/√(2T/m)`.
     pub c_max: f64,
+    /// Also per profile slice, each in its own slice's temperature.
+    pub per_slice: bool,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawMsd {
+    pub(crate) lag_max: Option<f64>,
+    pub(crate) lag_min: Option<f64>,
+    pub(crate) per_decade: Option<u32>,
+    pub(crate) origin_interval: Option<f64>,
+}
+
+/// The mean squared displacement and velocity autocorrelation a scene asks for
+/// (`[msd]`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct MsdSpec {
+    /// Shortest nonzero lag.
+    pub lag_min: f64,
+    /// Longest lag.
+    pub lag_max: f64,
+    /// Lags per factor ten.
+    pub per_decade: u32,
+    /// Time between origins.
+    pub origin_interval: f64,
+    /// Deliberately broken estimator (wrapped positions), for the tests that show the
+    /// checks catch it; never from a scene file.
+    #[doc(hidden)]
+    #[serde(skip)]
+    pub wrapped: bool,
 }
 
 #[derive(Debug, Deserialize)]
@@ -137,7 +168,76 @@ pub(crate) fn velocities_key(
                 Some(c) => finite_positive("velocities.c_max", c)?,
                 None => 4.0,
             };
-            Some(VelocitySpec { bins, c_max })
+            Some(VelocitySpec {
+                bins,
+                c_max,
+                per_slice: v.per_slice.unwrap_or(false),
+            })
         }
     })
+}
+
+/// `[msd]`: the lag grid and the origins, with the memory of the open origins bounded.
+pub(crate) fn msd_key(raw: Option<RawMsd>, n: usize) -> Result<Option<MsdSpec>, SceneError> {
+    let Some(m) = raw else {
+        return Ok(None);
+    };
+    let lag_max = match m.lag_max {
+        Some(x) => finite_positive("msd.lag_max", x)?,
+        None => {
+            return Err(SceneError::field(
+                "msd.lag_max",
+                "required: the longest lag, in time units (for example 20 mean free times)",
+            ));
+        }
+    };
+    let lag_min = match m.lag_min {
+        Some(x) => finite_positive("msd.lag_min", x)?,
+        None => lag_max / 1000.0,
+    };
+    if lag_min >= lag_max {
+        return Err(SceneError::field(
+            "msd.lag_min",
+            format!("must be below msd.lag_max ({lag_max}), got {lag_min}"),
+        ));
+    }
+    let per_decade = m.per_decade.unwrap_or(10);
+    if !(1..=100).contains(&per_decade) {
+        return Err(SceneError::field(
+            "msd.per_decade",
+            format!("must be 1 to 100, got {per_decade}"),
+        ));
+    }
+    let lags = (lag_max / lag_min).log10() * f64::from(per_decade);
+    if lags > 2000.0 {
+        return Err(SceneError::field(
+            "msd.lag_min",
+            format!(
+                "{lags:.0} lags from {lag_min} to {lag_max} at {per_decade} per decade: at most 2000"
+            ),
+        ));
+    }
+    let origin_interval = match m.origin_interval {
+        Some(x) => finite_positive("msd.origin_interval", x)?,
+        None => lag_max / 10.0,
+    };
+    // Each open origin keeps four numbers per disk.
+    let open = (lag_max / origin_interval).ceil() + 1.0;
+    let bytes = open * n as f64 * 32.0;
+    if bytes > 2e9 {
+        return Err(SceneError::field(
+            "msd.origin_interval",
+            format!(
+                "{origin_interval} keeps {open:.0} origins open for lags up to {lag_max}, {:.1} GB for {n} disks: make it longer",
+                bytes / 1e9
+            ),
+        ));
+    }
+    Ok(Some(MsdSpec {
+        lag_min,
+        lag_max,
+        per_decade,
+        origin_interval,
+        wrapped: false,
+    }))
 }

@@ -140,6 +140,34 @@ pub struct RunSummary {
     /// samples, with its block SE.
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub velocity_a2: std::collections::BTreeMap<String, MeanSe>,
+    /// With `[velocities] per_slice`: per slice and species the pooled `a2`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub velocity_a2_by_slice: Vec<crate::observe::velocities::SliceA2>,
+    /// With `[msd]`: per species the diffusion summary (see [`MsdSummary`]).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub msd: std::collections::BTreeMap<String, MsdSummary>,
+}
+
+/// Self-diffusion of one species from `msd.csv`'s observer (PHYSICS.md §10.4).
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct MsdSummary {
+    /// Origins whose lags were all taken.
+    pub origins: u64,
+    /// `m⟨v²⟩/2` at the origins, with its block SE.
+    pub temperature: MeanSe,
+    /// The initial slope `ψ'(0)` of `ψ = C(t)/C(0)`: a line through `(ψ − 1)/t` over the
+    /// first decade of lags, with its block SE.
+    pub vacf_slope: MeanSe,
+    /// The quadratic's value minus the line's (bias allowance of `vacf_slope`).
+    pub vacf_slope_bias: f64,
+    /// `−Σ_j ω_ij (2μ_ij/m_i)(1 + r)/2` from the run's measured collision rates and the
+    /// scene's restitution (smooth disks of constant `r`; exact in elastic
+    /// equilibrium), with its SE; absent otherwise.
+    pub vacf_slope_from_collisions: Option<MeanSe>,
+    /// Enskog's `D_E` (first Sonine approximation, box-mean density, `temperature`).
+    pub diffusion_enskog: f64,
+    /// `D(t)/D_E` at the longest lag, with its block SE.
+    pub d_over_enskog_at_lag_max: MeanSe,
 }
 
 /// A finished run.
@@ -157,17 +185,14 @@ pub struct RunOutput {
     pub rdf: Vec<crate::observe::rdf::RdfRow>,
     /// The rows of `velocities.csv` (empty without `[velocities]`).
     pub velocities: Vec<crate::observe::velocities::VelocityRow>,
+    /// The rows of `msd.csv` (empty without `[msd]`).
+    pub msd: Vec<crate::observe::msd::MsdRow>,
 }
 
 /// `timeseries.csv`: a provenance comment line (`#`), the column names, one row per
 /// scheduled instant (columns as [`crate::observe::series`] documents them).
 pub fn timeseries_csv(out: &RunOutput) -> Vec<u8> {
-    let s = &out.summary;
-    let mut buf = format!(
-        "# granular-edmd {} commit {} scene {:?} seed {}\n",
-        s.version, s.commit, s.scene, s.seed
-    )
-    .into_bytes();
+    let mut buf = provenance_line(&out.summary);
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(out.timeseries.columns())
         .expect("writing to memory cannot fail");
@@ -343,9 +368,19 @@ pub fn species_csv(scene: &Scene, out: &RunOutput) -> Vec<u8> {
     w.into_inner().expect("in-memory CSV writer")
 }
 
-/// Rows as CSV, one column per field.
-fn rows_csv<T: Serialize>(rows: &[T]) -> std::io::Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
+/// The `#` comment line that opens the observers' CSV files: version, commit, scene and
+/// seed (CSV readers skip it with `comment = '#'`; `edmd plot` does).
+fn provenance_line(s: &RunSummary) -> Vec<u8> {
+    format!(
+        "# granular-edmd {} commit {} scene {:?} seed {}\n",
+        s.version, s.commit, s.scene, s.seed
+    )
+    .into_bytes()
+}
+
+/// Rows as CSV after the provenance line, one column per field.
+fn rows_csv<T: Serialize>(s: &RunSummary, rows: &[T]) -> std::io::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(provenance_line(s));
     for r in rows {
         w.serialize(r).map_err(std::io::Error::other)?;
     }
@@ -366,7 +401,8 @@ pub fn profiles_json(out: &RunOutput) -> Vec<u8> {
 }
 
 /// Writes `summary.json`, `profiles.csv`, `timeseries.csv`, `profiles.json`,
-/// `species.csv` and `snapshot.svg` into `dir`, each atomically; `summary.json` last, so its presence
+/// `species.csv`, `snapshot.svg` and the named observers' `rdf.csv`, `velocities.csv`,
+/// `msd.csv` into `dir`, each atomically; `summary.json` last, so its presence
 /// means the set is complete.
 ///
 /// # Errors
@@ -375,11 +411,15 @@ pub fn write_outputs(dir: &Path, scene: &Scene, out: &RunOutput) -> std::io::Res
     let json = serde_json::to_vec_pretty(&out.summary).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("profiles.csv"), &profiles_csv(&out.profiles))?;
     write_atomic(&dir.join("timeseries.csv"), &timeseries_csv(out))?;
+    let s = &out.summary;
     if !out.velocities.is_empty() {
-        write_atomic(&dir.join("velocities.csv"), &rows_csv(&out.velocities)?)?;
+        write_atomic(&dir.join("velocities.csv"), &rows_csv(s, &out.velocities)?)?;
     }
     if !out.rdf.is_empty() {
-        write_atomic(&dir.join("rdf.csv"), &rows_csv(&out.rdf)?)?;
+        write_atomic(&dir.join("rdf.csv"), &rows_csv(s, &out.rdf)?)?;
+    }
+    if !out.msd.is_empty() {
+        write_atomic(&dir.join("msd.csv"), &rows_csv(s, &out.msd)?)?;
     }
     write_atomic(&dir.join("profiles.json"), &profiles_json(out))?;
     write_atomic(&dir.join("species.csv"), &species_csv(scene, out))?;

@@ -8,10 +8,10 @@ pub use crate::core::engine::Checker;
 pub use crate::effects::lines::{BathLine, SignMode};
 pub use crate::effects::walls::{Wall, WallPair};
 use crate::error::SceneError;
+pub use crate::io::observe_keys::{MsdSpec, RdfSpec, VelocitySpec};
 use crate::io::observe_keys::{
-    RawRdf, RawTimeseries, RawVelocities, flow_modes_key, rdf_key, velocities_key,
+    RawMsd, RawRdf, RawTimeseries, RawVelocities, flow_modes_key, msd_key, rdf_key, velocities_key,
 };
-pub use crate::io::observe_keys::{RdfSpec, VelocitySpec};
 pub use crate::io::rough::RoughSpec;
 use crate::io::sizes::RawSpecies;
 pub use crate::io::species::Species;
@@ -45,6 +45,7 @@ struct RawScene {
     timeseries: Option<RawTimeseries>,
     rdf: Option<RawRdf>,
     velocities: Option<RawVelocities>,
+    msd: Option<RawMsd>,
 }
 
 #[derive(Debug, Deserialize, Clone, Copy)]
@@ -194,6 +195,9 @@ pub struct Scene {
     pub rdf: Option<RdfSpec>,
     /// Velocity distributions per species (`velocities.csv`); `None`: not observed.
     pub velocities: Option<VelocitySpec>,
+    /// Mean squared displacement and velocity autocorrelation (`msd.csv`); `None`: not
+    /// observed.
+    pub msd: Option<MsdSpec>,
     /// State checking.
     pub checker: Checker,
     /// Number of profile slices along z.
@@ -295,6 +299,7 @@ impl Scene {
             timeseries: None,
             rdf: None,
             velocities: None,
+            msd: None,
         };
         Scene::validate(raw, name)
     }
@@ -368,6 +373,13 @@ impl Scene {
             velocities: self.velocities.map(|v| RawVelocities {
                 bins: Some(v.bins),
                 c_max: Some(v.c_max),
+                per_slice: Some(v.per_slice),
+            }),
+            msd: self.msd.map(|m| RawMsd {
+                lag_max: Some(m.lag_max),
+                lag_min: Some(m.lag_min),
+                per_decade: Some(m.per_decade),
+                origin_interval: Some(m.origin_interval),
             }),
             profiles: Some(RawProfiles {
                 slices: Some(self.slices),
@@ -798,6 +810,7 @@ impl Scene {
         };
         let rdf = rdf_key(raw.rdf, sigma_max, [lx, ly], &walls, schedule)?;
         let velocities = velocities_key(raw.velocities)?;
+        let msd = msd_key(raw.msd, species.iter().map(|s| s.count).sum())?;
         Ok(Scene {
             name: raw.name.unwrap_or_else(|| default_name.to_string()),
             description: raw.description.unwrap_or_default(),
@@ -831,6 +844,7 @@ impl Scene {
             flow_modes,
             rdf,
             velocities,
+            msd,
             checker: run.checker.unwrap_or(Checker::Off),
             slices,
             z_unit,

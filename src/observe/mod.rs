@@ -2,6 +2,7 @@
 //! and an event log for tests.
 
 pub mod flow;
+pub mod msd;
 pub mod pressure;
 pub mod rdf;
 pub mod schedule;
@@ -446,9 +447,9 @@ impl<A: Observer, C: Observer> Observer for Both<'_, A, C> {
         self.0.stop_requested() || self.1.stop_requested()
     }
     #[inline(always)]
-    fn before_event<F: Flight>(&mut self, q: &Particle, flight: &F, t: f64) {
-        self.0.before_event(q, flight, t);
-        self.1.before_event(q, flight, t);
+    fn before_event<F: Flight>(&mut self, i: usize, q: &Particle, flight: &F, t: f64) {
+        self.0.before_event(i, q, flight, t);
+        self.1.before_event(i, q, flight, t);
     }
     #[inline(always)]
     fn on_physical(&mut self, e: Physical, p: &[Particle]) {

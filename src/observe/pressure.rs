@@ -245,6 +245,14 @@ impl Pressure {
 }
 
 impl Pressure {
+    /// `Σ_b w_b ω_ab`, a weighted sum of one `a`-disk's collision frequencies, with its
+    /// block SE.
+    pub fn frequency_weighted(&self, a: usize, w: &[f64]) -> MeanSe {
+        let ns = self.mass.len();
+        let base = SLICES + 2 * self.slices + a * ns;
+        self.component(|x| x[base..base + ns].iter().zip(w).map(|(f, w)| f * w).sum())
+    }
+
     /// How often one `a`-disk meets any disk, per unit time, with its block SE.
     pub fn frequency_with_all(&self, a: usize) -> MeanSe {
         let ns = self.mass.len();
@@ -441,7 +449,7 @@ impl Observer for Pressure {
     }
 
     #[inline]
-    fn before_event<F: Flight>(&mut self, q: &Particle, flight: &F, t: f64) {
+    fn before_event<F: Flight>(&mut self, _i: usize, q: &Particle, flight: &F, t: f64) {
         // The flight since the later of its start and the previous sample; nothing
         // before the first sample opens the window.
         if self.last.is_nan() {

@@ -127,6 +127,10 @@ impl BlockAccumulator {
     pub fn block_size(&self) -> usize {
         self.block_size
     }
+    /// Length of the sample vectors.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
     /// Samples in complete blocks.
     pub fn samples(&self) -> usize {
         self.blocks.len() * self.block_size

@@ -5,6 +5,14 @@
 //! distribution). For a 2D Maxwellian the density of `c` is `2c e^{−c²}`
 //! (`velocities.csv` gives it beside the measured one). The Sonine coefficient
 //! `a2 = ⟨v⁴⟩/(2⟨v²⟩²) − 1` of each sample is averaged with its block SE.
+//!
+//! **Per slice** (`per_slice`): each disk's `c_g = |v|/√(2T_s(t)/m)` in the species'
+//! instantaneous temperature is also binned by the profile slice of its height, over
+//! `[0, 2 c_max)`. At the end each slice's histogram is rescaled to its own temperature:
+//! `c = c_g √(T̄_s/T̄_slice)`, `f(c) = f_g(c_g) √(T̄_slice/T̄_s)`, with `T̄` the time
+//! averages of the same samples (exact while the ratio `T_slice/T_s` is steady, as in a
+//! driven steady state or a homogeneous cooling one). The slice's `a2` is
+//! `⟨c_g⁴⟩/(2⟨c_g²⟩²) − 1` pooled over each block's samples.
 
 use crate::core::engine::Observer;
 use crate::core::persist::{CheckpointError, Persist, Reader, Writer};
@@ -18,6 +26,10 @@ use serde::Serialize;
 pub struct VelocityRow {
     /// Species name.
     pub species: String,
+    /// Profile slice (empty: the whole box).
+    pub slice: Option<usize>,
+    /// The slice's centre in the profiles' units `Z = z/z_unit` (empty: the whole box).
+    pub z_paper: Option<f64>,
     /// Bin centre of the reduced speed `c = |v|/√(2T/m)`.
     pub c: f64,
     /// Density of `c` (integrates to 1 over all bins and beyond).
@@ -39,6 +51,36 @@ pub struct Velocities {
     a2: BlockAccumulator,
     /// Disks per species.
     counts: Vec<f64>,
+    slices: Option<Slices>,
+}
+
+/// The per-slice histograms and moments.
+#[derive(Clone, Debug)]
+struct Slices {
+    n: usize,
+    ly: f64,
+    z_unit: f64,
+    /// Per slice and species: `2·bins` bins of `c_g` over `[0, 2 c_max)`, then the count,
+    /// `Σ c_g²`, `Σ c_g⁴` and `Σ m v²/2`, and per species `Σ m v²/2` over all disks.
+    acc: BlockAccumulator,
+    buf: Vec<f64>,
+}
+
+impl Slices {
+    fn width(&self, bins: usize) -> usize {
+        2 * bins + 4
+    }
+}
+
+/// One slice's `a2` (`summary.json`'s `velocity_a2_by_slice`).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct SliceA2 {
+    /// Species name.
+    pub species: String,
+    /// Profile slice.
+    pub slice: usize,
+    /// `⟨c⁴⟩/(2⟨c²⟩²) − 1` with its block SE.
+    pub a2: MeanSe,
 }
 
 impl Velocities {
@@ -53,7 +95,116 @@ impl Velocities {
             buf: vec![0.0; ns * bins],
             a2: BlockAccumulator::new(ns, 16),
             counts: counts.iter().map(|&c| c as f64).collect(),
+            slices: None,
         }
+    }
+
+    /// Also per slice: `slices` slices over the height `ly`, centres reported in units of
+    /// `z_unit`.
+    pub fn with_slices(mut self, slices: usize, ly: f64, z_unit: f64) -> Self {
+        let mut sl = Slices {
+            n: slices,
+            ly,
+            z_unit,
+            acc: BlockAccumulator::new(1, 16),
+            buf: vec![],
+        };
+        let dim = slices * self.ns * sl.width(self.bins) + self.ns;
+        sl.acc = BlockAccumulator::new(dim, 16);
+        sl.buf = vec![0.0; dim];
+        self.slices = Some(sl);
+        self
+    }
+
+    /// The per-slice rows (empty without slices), slice by slice, species by species.
+    fn slice_rows(&self, names: &[String]) -> Vec<VelocityRow> {
+        let Some(sl) = &self.slices else {
+            return vec![];
+        };
+        let (bins, ns) = (self.bins, self.ns);
+        let wd = sl.width(bins);
+        let blocks = sl.acc.blocks();
+        let total: Vec<f64> = (0..sl.acc.dim())
+            .map(|k| blocks.iter().map(|b| b[k]).sum::<f64>())
+            .collect();
+        let dc = self.c_max / bins as f64;
+        let mut rows = vec![];
+        for z in 0..sl.n {
+            for (s, name) in names.iter().enumerate().take(ns) {
+                let base = (z * ns + s) * wd;
+                let count = total[base + 2 * bins];
+                if count <= 0.0 {
+                    continue;
+                }
+                // T̄_slice/T̄_s from the same samples: ⟨m v²/2⟩ per disk in the slice over
+                // ⟨m v²/2⟩ per disk of the species.
+                let ke_slice = total[base + 2 * bins + 3] / count;
+                let samples = sl.acc.samples().max(1) as f64;
+                let ke_all = total[sl.n * ns * wd + s] / (samples * self.counts[s]);
+                let ratio = ke_slice / ke_all;
+                let scale = ratio.sqrt();
+                for k in 0..2 * bins {
+                    let cg = (k as f64 + 0.5) * dc;
+                    let c = cg / scale;
+                    if c > self.c_max {
+                        break;
+                    }
+                    let per_block: Vec<f64> = blocks
+                        .iter()
+                        .map(|b| {
+                            let n = b[base + 2 * bins];
+                            if n > 0.0 {
+                                b[base + k] / (n * dc) * scale
+                            } else {
+                                0.0
+                            }
+                        })
+                        .collect();
+                    let m = mean_se(&per_block);
+                    rows.push(VelocityRow {
+                        species: name.clone(),
+                        slice: Some(z),
+                        z_paper: Some((z as f64 + 0.5) * sl.ly / sl.n as f64 / sl.z_unit),
+                        c,
+                        f: m.mean,
+                        f_se: m.se,
+                        maxwell: 2.0 * c * (-c * c).exp(),
+                    });
+                }
+            }
+        }
+        rows
+    }
+
+    /// Per slice and species the pooled `a2` (see the module docs); empty without slices.
+    pub fn slice_a2(&self, names: &[String]) -> Vec<SliceA2> {
+        let Some(sl) = &self.slices else {
+            return vec![];
+        };
+        let (bins, ns) = (self.bins, self.ns);
+        let wd = sl.width(bins);
+        let mut out = vec![];
+        for z in 0..sl.n {
+            for (s, name) in names.iter().enumerate().take(ns) {
+                let base = (z * ns + s) * wd + 2 * bins;
+                let v: Vec<f64> = sl
+                    .acc
+                    .blocks()
+                    .iter()
+                    .filter(|b| b[base] > 0.0)
+                    .map(|b| {
+                        let (m2, m4) = (b[base + 1] / b[base], b[base + 2] / b[base]);
+                        m4 / (2.0 * m2 * m2) - 1.0
+                    })
+                    .collect();
+                out.push(SliceA2 {
+                    species: name.clone(),
+                    slice: z,
+                    a2: mean_se(&v),
+                });
+            }
+        }
+        out
     }
 
     /// The table, species by species (names in species order).
@@ -70,6 +221,8 @@ impl Velocities {
                 let c = (k as f64 + 0.5) * dc;
                 rows.push(VelocityRow {
                     species: name.clone(),
+                    slice: None,
+                    z_paper: None,
                     c,
                     f: m.mean,
                     f_se: m.se,
@@ -77,6 +230,7 @@ impl Velocities {
                 });
             }
         }
+        rows.extend(self.slice_rows(names));
         rows
     }
 
@@ -95,6 +249,9 @@ impl Velocities {
         w.u64(self.bins as u64);
         self.acc.save(w);
         self.a2.save(w);
+        if let Some(sl) = &self.slices {
+            sl.acc.save(w);
+        }
     }
 
     /// Reads what [`Velocities::save`] wrote.
@@ -111,7 +268,11 @@ impl Velocities {
             )));
         }
         self.acc.load(r)?;
-        self.a2.load(r)
+        self.a2.load(r)?;
+        if let Some(sl) = self.slices.as_mut() {
+            sl.acc.load(r)?;
+        }
+        Ok(())
     }
 }
 
@@ -145,6 +306,33 @@ impl Observer for Velocities {
             }
         }
         self.acc.push(&self.buf);
+        if let Some(sl) = self.slices.as_mut() {
+            let wd = sl.width(self.bins);
+            let bins = self.bins;
+            sl.buf.iter_mut().for_each(|x| *x = 0.0);
+            for q in p {
+                let s = q.species as usize;
+                let ts = ke[s] / cnt[s];
+                let v = velocity_at(flight, q, t);
+                let e = 0.5 * q.mass * (v[0] * v[0] + v[1] * v[1]);
+                let c2 = e / ts;
+                let y = crate::core::seams::position_at(flight, q, t)[1];
+                let z = ((crate::core::system::wrap(y, sl.ly) / sl.ly * sl.n as f64) as usize)
+                    .min(sl.n - 1);
+                let base = (z * ns + s) * wd;
+                let k = (c2.sqrt() / dc) as usize;
+                if k < 2 * bins {
+                    sl.buf[base + k] += 1.0;
+                }
+                sl.buf[base + 2 * bins] += 1.0;
+                sl.buf[base + 2 * bins + 1] += c2;
+                sl.buf[base + 2 * bins + 2] += c2 * c2;
+                sl.buf[base + 2 * bins + 3] += e;
+            }
+            let tail = sl.n * ns * wd;
+            sl.buf[tail..tail + ns].copy_from_slice(&ke);
+            sl.acc.push(&sl.buf);
+        }
         let a2: Vec<f64> = (0..ns)
             .map(|s| {
                 let (a, b) = (m2[s] / cnt[s], m4[s] / cnt[s]);
@@ -191,5 +379,47 @@ mod tests {
         assert!((at(3.0 / 3f64.sqrt()) - 0.25).abs() < 1e-12);
         let a2 = h.a2()[0];
         assert!((a2.mean - 1.0 / 6.0).abs() < 1e-12, "{a2:?}");
+    }
+
+    #[test]
+    fn each_slice_is_scaled_to_its_own_temperature() {
+        // Two disks at speed 1 in the lower slice (T = 1/2), two at speed 3 in the upper
+        // (T = 9/2): in its own temperature every disk has c = |v|/√(2T_slice) = 1, so
+        // each slice's density is one bin of mass 1 around c = 1, and its a2 is that of
+        // a single speed, ⟨c⁴⟩/(2⟨c²⟩²) − 1 = −1/2.
+        let mk = |y: f64, v: [f64; 2]| Particle {
+            x: [1.0, y],
+            v,
+            t: 0.0,
+            radius: 0.5,
+            count: 0,
+            species: 0,
+            mass: 1.0,
+        };
+        let p = vec![
+            mk(1.0, [1.0, 0.0]),
+            mk(2.0, [0.0, -1.0]),
+            mk(7.0, [3.0, 0.0]),
+            mk(9.0, [0.0, 3.0]),
+        ];
+        let mut h = Velocities::new(20, 2.0, vec![4]).with_slices(2, 10.0, 1.0);
+        for _ in 0..32 {
+            h.sample(&p, &Ballistic, 0.0);
+        }
+        let names = ["d".to_string()];
+        let rows = h.table(&names);
+        for z in 0..2 {
+            let sl: Vec<&VelocityRow> = rows.iter().filter(|r| r.slice == Some(z)).collect();
+            assert_eq!(sl[0].z_paper, Some(2.5 + 5.0 * z as f64));
+            let width = sl[1].c - sl[0].c;
+            let peak = sl.iter().max_by(|a, b| a.f.total_cmp(&b.f)).unwrap();
+            assert!((peak.c - 1.0).abs() < width, "slice {z}: {peak:?}");
+            assert!((peak.f * width - 1.0).abs() < 1e-9, "slice {z}: {peak:?}");
+            let total: f64 = sl.iter().map(|r| r.f * width).sum();
+            assert!((total - 1.0).abs() < 1e-9);
+        }
+        for a in h.slice_a2(&names) {
+            assert!((a.a2.mean + 0.5).abs() < 1e-12, "{a:?}");
+        }
     }
 }

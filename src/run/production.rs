@@ -1,15 +1,19 @@
 //! The production observer of `edmd run`: profiles, pressure and time series on the
-//! scene's schedule, XYZ frames on their own interval, and the temperature stop.
+//! scene's schedule, XYZ frames and the MSD's origins and lags on their own instants,
+//! and the temperature stop.
 //!
 //! One type for every run, so each combination of effects compiles the production loop
-//! once; what a scene does not ask for (frames) is an empty slot looked at only at
-//! sample times, never per event.
+//! once; what a scene does not ask for (frames, rdf, velocity histograms) is an empty
+//! slot looked at only at sample times. The one per-event look is the MSD's image count
+//! ([`Observer::before_event`]: an `Option` test on a field already in cache, which the
+//! bench's effect table measures).
 
 use crate::core::engine::{Observer, Physical};
 use crate::core::persist::{CheckpointError, Reader, Writer};
 use crate::core::seams::{Baths, Boundary, Flight, PairRule};
 use crate::core::system::{Particle, System};
 use crate::io::scene::Scene;
+use crate::observe::msd::Msd;
 use crate::observe::rdf::Rdf;
 use crate::observe::schedule::Clock;
 use crate::observe::series::{RowContext, TimeSeries};
@@ -28,6 +32,8 @@ pub(crate) struct Production {
     pub rdf: Option<Rdf>,
     /// The velocity distributions, where the scene asks for them.
     pub velocities: Option<Velocities>,
+    /// The mean squared displacement and velocity autocorrelation, where the scene asks.
+    pub msd: Option<Msd>,
     /// The earlier of the clock's and the frames' next instants.
     due: f64,
     /// End the run at the first row whose temperature is at or below this.
@@ -54,6 +60,7 @@ impl Production {
             xyz: None,
             rdf: None,
             velocities: None,
+            msd: None,
             due,
             stop_temperature,
             stop: false,
@@ -67,9 +74,16 @@ impl Production {
         self.refresh();
     }
 
+    /// Sets (or clears) the MSD observer and recomputes the next instant.
+    pub fn set_msd(&mut self, msd: Option<Msd>) {
+        self.msd = msd;
+        self.refresh();
+    }
+
     fn refresh(&mut self) {
         let x = self.xyz.as_ref().map_or(f64::INFINITY, Observer::next_due);
-        self.due = self.clock.next_due().min(x);
+        let m = self.msd.as_ref().map_or(f64::INFINITY, Observer::next_due);
+        self.due = self.clock.next_due().min(x).min(m);
     }
 
     /// Writes the state a resumed run needs (the frames are saved by the caller).
@@ -85,6 +99,9 @@ impl Production {
         if let Some(v) = &self.velocities {
             v.save(w);
         }
+        if let Some(m) = &self.msd {
+            m.save(w);
+        }
     }
 
     /// Reads what [`Production::save`] wrote.
@@ -99,6 +116,9 @@ impl Production {
         }
         if let Some(v) = self.velocities.as_mut() {
             v.load(r)?;
+        }
+        if let Some(m) = self.msd.as_mut() {
+            m.load(r)?;
         }
         self.refresh();
         Ok(())
@@ -151,13 +171,21 @@ impl Observer for Production {
         {
             x.sample_system(sys, t);
         }
+        if let Some(m) = self.msd.as_mut()
+            && m.next_due() <= t
+        {
+            m.sample(&sys.p, &sys.flight, t);
+        }
         self.refresh();
         self.sampling += start.elapsed();
     }
 
     #[inline(always)]
-    fn before_event<F: Flight>(&mut self, q: &Particle, flight: &F, t: f64) {
-        self.press.before_event(q, flight, t);
+    fn before_event<F: Flight>(&mut self, i: usize, q: &Particle, flight: &F, t: f64) {
+        self.press.before_event(i, q, flight, t);
+        if let Some(m) = self.msd.as_mut() {
+            m.before_event(i, q, flight, t);
+        }
     }
 
     #[inline(always)]
@@ -180,6 +208,9 @@ impl Observer for Production {
         self.press.rebase(offset);
         if let Some(x) = self.xyz.as_mut() {
             x.rebase(offset);
+        }
+        if let Some(m) = self.msd.as_mut() {
+            m.rebase(offset);
         }
         self.due -= offset;
     }
@@ -260,11 +291,29 @@ pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64
         )
     });
     p.velocities = scene.velocities.map(|v| {
-        crate::observe::velocities::Velocities::new(
+        let h = crate::observe::velocities::Velocities::new(
             v.bins,
             v.c_max,
             scene.species.iter().map(|s| s.count).collect(),
-        )
+        );
+        if v.per_slice {
+            h.with_slices(scene.slices, scene.box_l[1], scene.z_unit)
+        } else {
+            h
+        }
     });
+    p.set_msd(scene.msd.map(|m| {
+        Msd::new(
+            m.lag_min,
+            m.lag_max,
+            m.per_decade,
+            m.origin_interval,
+            start,
+            scene.box_l,
+            [scene.walls[0].is_none(), scene.walls[1].is_none()],
+            scene.species.iter().map(|s| s.count).collect(),
+            m.wrapped,
+        )
+    }));
     p
 }

@@ -14,6 +14,7 @@ pub mod sizes;
 pub mod steady;
 pub mod thermophoresis;
 pub mod tracer;
+pub mod transients;
 
 use std::f64::consts::PI;
 

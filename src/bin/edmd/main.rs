@@ -118,9 +118,9 @@ enum Cmd {
         /// Shortened runs (as in `cargo test`).
         #[arg(long)]
         quick: bool,
-        /// Run only these check groups (comma-separated: equilibrium, cooling, baths,
-        /// long-run, walls, rough, sizes, kinetic); not with --report, whose section
-        /// holds every group.
+        /// Run only these check groups (comma-separated: equilibrium, structure,
+        /// cooling, transients, baths, long-run, walls, rough, sizes, kinetic); not with
+        /// --report, whose section holds every group.
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
         /// Folder for the raw results and plots (default out/validate; with --report, validation).

@@ -46,7 +46,7 @@ pub use rough::{
     rough_shear_length, settle,
 };
 pub use sizes::{EQUIPARTITION_SEED, POLY_SEED, equipartition_scene, poly_scene, size_checks};
-pub use structure::{STRUCTURE_SEED, contact_routes, rdf_scene};
+pub use structure::{STRUCTURE_SEED, contact_routes, msd_checks, rdf_scene};
 pub use transients::{
     HCS_STABLE, HCS_UNSTABLE, KNUDSEN_SCENE, SHEAR_WINDOW, TRANSIENT_SEED, TRANSIENTS_NOTE,
     haff_from_scene, shear_growth, shear_growth_theory, shear_runs,

@@ -2,10 +2,14 @@
 //! §10.2), exact in equilibrium: `g(σ⁺)` extrapolated from the histogram of a scene's
 //! `[rdf]` observer, from the measured collision rate
 //! `χ_ij = ω_ij / (n_j σ_ij √(2π T/μ_ij))` (§2.4), and from the measured pressure,
-//! `Z − 1 = (π/2)(1/n) Σ_ij n_i n_j σ_ij² g_ij(σ⁺)` (§2.5). Runs go through `edmd run`'s
-//! path ([`crate::run::run_scene`]).
+//! `Z − 1 = (π/2)(1/n) Σ_ij n_i n_j σ_ij² g_ij(σ⁺)` (§2.5). The same runs observe the
+//! mean squared displacement and the velocity autocorrelation (§10.4): the ballistic
+//! limit, the MSD–VACF identity and the initial VACF slope against the measured
+//! collision rates, exact in elastic equilibrium. Runs go through `edmd run`'s path
+//! ([`crate::run::run_scene`]).
 
 use super::*;
+use crate::io::output::RunOutput;
 use crate::run::{RunOptions, run_scene};
 
 const G: &str = "structure";
@@ -14,27 +18,131 @@ const G: &str = "structure";
 pub const STRUCTURE_SEED: u64 = 61;
 
 /// An elastic periodic scene of `species` at area fraction `nu` observing the rdf up to
-/// one small radius beyond contact in 50 bins, `collisions` after a warm-up of 50 per
-/// particle.
+/// one small radius beyond contact in 50 bins and the MSD/VACF at 20 lags per decade from
+/// 0.01 to 20 Enskog mean free times `τ_E = 1/ω_E` of the first species (origins every
+/// 2 `τ_E`), `collisions` after a warm-up of 25 per particle.
 pub fn rdf_scene(species: &[(f64, f64, usize)], nu: f64, collisions: u64) -> Scene {
     let l = box_for(species, nu);
     let n: usize = species.iter().map(|s| s.2).sum();
+    let sp: Vec<crate::theory::Sp> = species
+        .iter()
+        .map(|&(a, m, c)| crate::theory::Sp {
+            a,
+            m,
+            n: c as f64 / (l * l),
+            t: 1.0,
+        })
+        .collect();
+    let tau = 1.0
+        / (0..sp.len())
+            .map(|j| crate::theory::enskog_omega(&sp, 0, j))
+            .sum::<f64>();
     let text = scene_text(
         species,
         l,
         STRUCTURE_SEED,
         &format!(
-            "[run]\nwarmup_collisions = {}\ncollisions = {collisions}\nsample_interval = 0.5\n[rdf]\nrange = 1.0\nbins = 50\n[profiles]\nslices = 4\n",
-            25 * n
+            "[run]\nwarmup_collisions = {}\ncollisions = {collisions}\nsample_interval = 0.5\n[rdf]\nrange = 1.0\nbins = 50\n[msd]\nlag_min = {}\nlag_max = {}\nper_decade = 20\norigin_interval = {}\n[profiles]\nslices = 4\n",
+            25 * n,
+            0.01 * tau,
+            20.0 * tau,
+            2.0 * tau
         ),
     );
     Scene::from_toml(&text, "rdf").expect("valid")
 }
 
+/// The MSD/VACF checks of one run, per species: the ballistic limit at the first lag,
+/// the MSD–VACF identity at the lags nearest `τ_E` and `10 τ_E` (the scene's `lag_max`
+/// is `20 τ_E`), and the initial VACF slope against the measured collision rates.
+pub fn msd_checks(s: &Scene, o: &RunOutput, label: &str) -> Vec<Check> {
+    let Some(spec) = s.msd else {
+        return vec![];
+    };
+    let tau = spec.lag_max / 20.0;
+    let mut out = vec![];
+    for sp in &s.species {
+        let Some(m) = o.summary.msd.get(&sp.name) else {
+            continue;
+        };
+        let rows: Vec<_> = o.msd.iter().filter(|r| r.species == sp.name).collect();
+        let Some(lambda) = m.vacf_slope_from_collisions else {
+            continue;
+        };
+        // Ballistic: MSD/(C(0)τ²) = 1 + ψ'(0) τ/3 + O((λτ)²), the next term's
+        // coefficient that of an exponential, doubled, as the allowance.
+        let r1 = rows[1];
+        let lt = -lambda.mean * r1.t;
+        out.push(check(
+            G,
+            &format!("MSD {label}, {}: ballistic limit at λτ = {lt:.3}", sp.name),
+            MeanSe {
+                mean: r1.msd / r1.ballistic,
+                se: (r1.msd_se / r1.ballistic).hypot(lambda.se * r1.t / 3.0),
+            },
+            1.0 + lambda.mean * r1.t / 3.0,
+            lt * lt / 6.0,
+            "exact: ⟨Δr²⟩ = C(0)τ² + C'(0)τ³/3 + O(τ⁴), C'(0) = ψ'(0)C(0), PHYSICS.md §10.4",
+            format!(
+                "`[msd]` of {} disks at ν = {:.2}, {} origins; ψ'(0) = {:.4} from the measured rates",
+                s.n(),
+                s.area_fraction(),
+                m.origins,
+                lambda.mean
+            ),
+        ));
+        for at in [1.0, 10.0] {
+            let r = rows
+                .iter()
+                .skip(1)
+                .min_by(|a, b| {
+                    ((a.t / (at * tau)).ln().abs()).total_cmp(&(b.t / (at * tau)).ln().abs())
+                })
+                .expect("lags");
+            out.push(check(
+                G,
+                &format!(
+                    "MSD {label}, {}: MSD–VACF identity at τ = {at} τ_E",
+                    sp.name
+                ),
+                MeanSe {
+                    mean: r.msd / r.msd_from_vacf,
+                    se: r.identity_se / r.msd_from_vacf,
+                },
+                1.0,
+                (r.quadrature_bias / r.msd_from_vacf).abs(),
+                "exact for a stationary process: ⟨Δr²(τ)⟩ = 2∫₀^τ (τ − s) C(s) ds, PHYSICS.md §10.4",
+                format!(
+                    "ratio MSD / (2∫(τ − s)C ds) at τ = {:.3}; SE of the difference per block (both estimators from the same origins); allowance: cubic − quadratic interpolation of C between lags",
+                    r.t
+                ),
+            ));
+        }
+        out.push(check(
+            G,
+            &format!("VACF {label}, {}: initial slope ψ'(0)", sp.name),
+            MeanSe {
+                mean: m.vacf_slope.mean,
+                se: m.vacf_slope.se.hypot(lambda.se),
+            },
+            lambda.mean,
+            m.vacf_slope_bias.abs(),
+            "exact in elastic equilibrium: ψ'(0) = −Σ_j ω_ij (2μ_ij/m_i)(1 + r)/2 with the measured ω_ij, PHYSICS.md §10.4",
+            format!(
+                "line through (ψ − 1)/τ over the first decade of lags ({} lags from {:.4}); allowance: quadratic − line; rates route {:.4} ± {:.4}",
+                rows.len().min(21) - 1,
+                rows[1].t,
+                lambda.mean,
+                lambda.se
+            ),
+        ));
+    }
+    out
+}
+
 /// The checks of one scene: per pair rdf against the collision rate, and the pressure
 /// against the virial sum of the rdf contact values.
-pub fn contact_routes(s: &Scene, label: &str) -> Vec<Check> {
-    let o = run_scene(s, RunOptions::default(), &mut Control::none()).expect("runs");
+pub fn contact_routes(s: &Scene, o: &RunOutput, label: &str) -> Vec<Check> {
     let sum = &o.summary;
     let area = s.box_l[0] * s.box_l[1];
     let n = s.n() as f64;
@@ -112,11 +220,24 @@ pub fn contact_routes(s: &Scene, label: &str) -> Vec<Check> {
 pub(super) fn structure_checks(size: Size) -> Vec<Check> {
     let c = size.structure_collisions;
     let mut out = vec![];
-    for nu in [0.1, 0.3] {
-        let s = rdf_scene(&[(1.0, 1.0, 1296)], nu, c);
-        out.extend(contact_routes(&s, &format!("equal disks, ν = {nu}")));
+    let scenes = [
+        (
+            rdf_scene(&[(1.0, 1.0, 1296)], 0.1, c),
+            "equal disks, ν = 0.1",
+        ),
+        (
+            rdf_scene(&[(1.0, 1.0, 1296)], 0.3, c),
+            "equal disks, ν = 0.3",
+        ),
+        (
+            rdf_scene(&[(1.0, 1.0, 1176), (2.0, 8.0, 120)], 0.2032, c),
+            "paper mixture",
+        ),
+    ];
+    for (s, label) in &scenes {
+        let o = run_scene(s, RunOptions::default(), &mut Control::none()).expect("runs");
+        out.extend(contact_routes(s, &o, label));
+        out.extend(msd_checks(s, &o, label));
     }
-    let s = rdf_scene(&[(1.0, 1.0, 1176), (2.0, 8.0, 120)], 0.2032, c);
-    out.extend(contact_routes(&s, "paper mixture"));
     out
 }
