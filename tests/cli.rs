@@ -420,3 +420,70 @@ fn a_cooling_scene_runs_and_its_time_series_plots() {
     assert!(text.contains("ln(E_shear / T)") && text.matches("<circle").count() > 100);
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// An equilibrium scene naming the three observers: each file opens with the
+/// provenance line and plots (g(r), f(c) of the box and of a slice, the MSD); a flag
+/// that does not apply is a usage error.
+#[test]
+fn the_observers_files_plot() {
+    let d = tmp("observers");
+    std::fs::create_dir_all(&d).unwrap();
+    let scene = d.join("eq.toml");
+    std::fs::write(
+        &scene,
+        "version = 1\nname = \"observers\"\nseed = 2\n[box]\nlx = 40.0\nly = 40.0\n[[species]]\nname = \"d\"\nradius = 1.0\ncount = 100\n[run]\ncollisions = 30000\n[profiles]\nslices = 4\n[rdf]\nrange = 4.0\nbins = 20\n[velocities]\nper_slice = true\n[msd]\nlag_max = 20.0\n",
+    )
+    .unwrap();
+    let out = d.join("run");
+    let o = edmd(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for (file, extra, want) in [
+        ("rdf.csv", vec![], "g_ij(r)"),
+        ("velocities.csv", vec![], "2c e^(−c²)"),
+        ("velocities.csv", vec!["--slice", "3"], "slice 3"),
+        ("msd.csv", vec![], "D(t)/D_E"),
+    ] {
+        let csv = out.join(file);
+        let text = std::fs::read_to_string(&csv).unwrap();
+        assert!(text.starts_with("# granular-edmd "), "{file}: {text:.80}");
+        let svg = d.join(format!("{file}-{}.svg", extra.len()));
+        let mut args = vec![
+            "plot",
+            csv.to_str().unwrap(),
+            "--out",
+            svg.to_str().unwrap(),
+        ];
+        args.extend(extra.iter().copied());
+        let o = edmd(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let s = std::fs::read_to_string(&svg).unwrap();
+        assert!(s.contains(want), "{file}: no `{want}`");
+        assert!(s.matches("<polyline").count() > 10, "{file}: too few lines");
+    }
+    let o = edmd(&[
+        "plot",
+        out.join("msd.csv").to_str().unwrap(),
+        "--slice",
+        "1",
+        "--out",
+        d.join("x.svg").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--slice applies to velocities.csv"));
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// `edmd validate --help` names every check group.
+#[test]
+fn validate_help_names_every_group() {
+    let o = edmd(&["validate", "--help"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    for g in granular_edmd::studies::validate::GROUPS {
+        assert!(text.contains(g), "--only help does not name {g}");
+    }
+}

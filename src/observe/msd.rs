@@ -28,7 +28,7 @@ use serde::Serialize;
 use std::collections::VecDeque;
 
 /// One row of `msd.csv`.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct MsdRow {
     /// Species name.
     pub species: String,

@@ -19,7 +19,7 @@ use crate::observe::stats::{BlockAccumulator, MeanSe, extrapolation_weights, mea
 use serde::Serialize;
 
 /// One row of `rdf.csv`.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct RdfRow {
     /// Species pair `a-b`.
     pub pair: String,

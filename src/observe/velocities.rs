@@ -22,7 +22,7 @@ use crate::observe::stats::{BlockAccumulator, MeanSe, mean_se};
 use serde::Serialize;
 
 /// One row of `velocities.csv`.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct VelocityRow {
     /// Species name.
     pub species: String,

@@ -1,6 +1,7 @@
 //! `edmd plot`: profiles.csv files (single runs, or a sweep's merged profiles.csv) into a
 //! figure like the paper's Figs. 2–3; timeseries.csv files into `ln T` (and the shear-wave
-//! energy) against collisions per particle.
+//! energy) against collisions per particle; one rdf.csv, velocities.csv or msd.csv into
+//! g(r), f(c) or the MSD with D(t)/D_E.
 
 use crate::ExitError;
 use granular_edmd::observe::ProfileRow;
@@ -32,16 +33,104 @@ pub struct PlotArgs {
     /// through each curve's first row.
     #[arg(long)]
     pub haff: Option<f64>,
+    /// velocities.csv: the histograms of this profile slice (with `[velocities]
+    /// per_slice`) instead of the whole box.
+    #[arg(long)]
+    pub slice: Option<usize>,
 }
 
-/// Whether `path` is a timeseries.csv (its header, after the provenance comment, names
-/// `collisions_per_particle`).
-fn is_timeseries(path: &Path) -> bool {
-    csv::ReaderBuilder::new()
+/// What an observer's CSV file holds, from its header (after the provenance comment).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Kind {
+    Timeseries,
+    Rdf,
+    Velocities,
+    Msd,
+    Profiles,
+}
+
+fn kind(path: &Path) -> Kind {
+    let head = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .from_path(path)
-        .and_then(|mut r| r.headers().cloned())
-        .is_ok_and(|h| h.iter().any(|c| c == "collisions_per_particle"))
+        .and_then(|mut r| r.headers().cloned());
+    let Ok(h) = head else {
+        return Kind::Profiles;
+    };
+    let has = |n: &str| h.iter().any(|c| c == n);
+    if has("collisions_per_particle") {
+        Kind::Timeseries
+    } else if has("r_minus_sigma") {
+        Kind::Rdf
+    } else if has("maxwell") {
+        Kind::Velocities
+    } else if has("d_over_enskog") {
+        Kind::Msd
+    } else {
+        Kind::Profiles
+    }
+}
+
+fn read_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
+    let mut rd = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(path)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    rd.deserialize()
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// One observer file (rdf, velocities, msd) into its figure.
+fn plot_observer(a: &PlotArgs, k: Kind) -> Result<(), ExitError> {
+    let usage = |m: String| ExitError::Usage(m);
+    if a.files.len() != 1 {
+        return Err(usage(format!(
+            "an rdf.csv, velocities.csv or msd.csv is plotted alone: {} files given",
+            a.files.len()
+        )));
+    }
+    if a.slice.is_some() && k != Kind::Velocities {
+        return Err(usage("--slice applies to velocities.csv only".into()));
+    }
+    let f = &a.files[0];
+    let default_title = a.title == "density and temperature profiles";
+    let title = |t: &str| {
+        if default_title {
+            t.to_string()
+        } else {
+            a.title.clone()
+        }
+    };
+    if let Some(d) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(d)
+            .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", d.display())))?;
+    }
+    use granular_edmd::plots::observers as ob;
+    let res = match k {
+        Kind::Rdf => ob::rdf_figure(
+            &read_rows(f).map_err(usage)?,
+            &title("radial distribution function"),
+            &a.out,
+        ),
+        Kind::Velocities => ob::velocity_figure(
+            &read_rows(f).map_err(usage)?,
+            a.slice,
+            &title(&match a.slice {
+                Some(s) => format!("velocity distribution, slice {s}"),
+                None => "velocity distribution".into(),
+            }),
+            &a.out,
+        ),
+        _ => ob::msd_figure(
+            &read_rows(f).map_err(usage)?,
+            &title("mean squared displacement"),
+            &a.out,
+        ),
+    };
+    res.map_err(|e| ExitError::Failure(anyhow::anyhow!("{}: {e}", a.out.display())))?;
+    println!("{} written to {}", f.display(), a.out.display());
+    Ok(())
 }
 
 /// One timeseries.csv as a curve: `ln T` (relative to the flow where present) and
@@ -213,7 +302,17 @@ pub fn cmd_plot(a: PlotArgs) -> Result<(), ExitError> {
             return Err(usage(format!("--lines: {z} is not a position")));
         }
     }
-    if a.files.iter().any(|f| is_timeseries(f)) {
+    let kinds: Vec<Kind> = a.files.iter().map(|f| kind(f)).collect();
+    if let Some(&k) = kinds
+        .iter()
+        .find(|k| matches!(k, Kind::Rdf | Kind::Velocities | Kind::Msd))
+    {
+        return plot_observer(&a, k);
+    }
+    if a.slice.is_some() {
+        return Err(usage("--slice applies to velocities.csv only".into()));
+    }
+    if kinds.contains(&Kind::Timeseries) {
         let curves = a
             .files
             .iter()

@@ -1,5 +1,7 @@
 //! Figures for REPORT.md, as SVG drawn with plotters (text as SVG text: no system fonts).
 
+pub mod observers;
+
 use crate::studies::validate::Raw;
 use plotters::prelude::*;
 use std::path::Path;
