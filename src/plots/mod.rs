@@ -49,6 +49,40 @@ pub fn validation_plots(raw: &Raw, dir: &Path) -> Res<Vec<(String, String)>> {
         )?;
         out.push((f.into(), "Free cooling from the scenes hcs-r0.90-stable and hcs-r0.90-unstable (timeseries.csv, mean over seeds): ln T relative to the flow against collisions per particle with Haff's law (left), and the energy of the two longest shear waves relative to T (right), flat below L_c and growing above it".into()));
     }
+    if !raw.hcs_a2.is_empty() || raw.hcs_ratio.is_some() {
+        let f = "hcs-a2-ratio.svg";
+        cooling_observables(&raw.hcs_a2, raw.hcs_ratio.as_ref(), &dir.join(f))?;
+        out.push((f.into(), "Cooling states from scenes (timeseries.csv, mean over seeds, ±2 SE): a2 against C for hcs-r0.90-stable and -unstable with van Noije–Ernst plus each box's finite-N offset (left, dashed levels); T_L/T_S relative to the flow for hcs-mixture-r0.90 with Garzó–Dufty (right)".into()));
+    }
+    if !raw.structure_rdf.is_empty() {
+        let f = "rdf-mixture.svg";
+        observers::rdf_figure(
+            &raw.structure_rdf,
+            &raw.structure_rate_contacts,
+            "paper mixture in equilibrium, ν = 0.2: g(r)",
+            &dir.join(f),
+        )?;
+        out.push((f.into(), "Radial distribution functions of the paper's mixture in elastic equilibrium (structure group, rdf.csv: lines, ±2 SE bars) against the distance beyond each pair's contact, and the contact values from the measured collision rates (squares at r = σ)".into()));
+    }
+    if !raw.velocities.is_empty() {
+        let f = "velocities.svg";
+        observers::velocity_figure(
+            &raw.velocities,
+            None,
+            "reduced-speed distributions",
+            &dir.join(f),
+        )?;
+        out.push((f.into(), "f(c), c = |v|/√(2T/m), on a log scale against the 2D Maxwellian (line): the paper's mixture in equilibrium (structure group) and the stable cooling scene in its cooling state (after C = 5, mean over seeds); velocities.csv".into()));
+    }
+    if !raw.msd.is_empty() {
+        let f = "msd.svg";
+        observers::msd_figure(
+            &raw.msd,
+            "mean squared displacement in equilibrium",
+            &dir.join(f),
+        )?;
+        out.push((f.into(), "MSD against lag (log–log) with the ballistic line C(0)t² and the Enskog line 4D_E t (left), and D(t)/D_E (right), for equal disks at ν = 0.3 and the paper's mixture (structure group, msd.csv)".into()));
+    }
     if !raw.gamma.is_empty() {
         let f = "temperature-ratio.svg";
         gamma(&raw.gamma, &dir.join(f))?;
@@ -184,6 +218,123 @@ fn haff(p: &[(f64, f64, f64, f64)], path: &Path) -> Res<()> {
         .border_style(BLACK)
         .background_style(WHITE)
         .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// a2 against C of cooling scenes with their theory levels (left), and `T_L/T_S`
+/// against C with Garzó–Dufty (right).
+fn cooling_observables(
+    a2: &[crate::studies::validate::SeedCurve],
+    ratio: Option<&crate::studies::validate::SeedCurve>,
+    path: &Path,
+) -> Res<()> {
+    let root = SVGBackend::new(path, (1100, 440)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((1, 2));
+    let colors = [BLUE, RED, GREEN, MAGENTA];
+    let cmax = a2
+        .iter()
+        .flat_map(|x| x.c.iter().copied())
+        .fold(1.0, f64::max);
+    let (lo, hi) = a2
+        .iter()
+        .flat_map(|x| {
+            x.mean
+                .iter()
+                .zip(&x.se)
+                .skip(4)
+                .flat_map(|(m, s)| [m - 2.0 * s, m + 2.0 * s])
+        })
+        .filter(|v| v.is_finite())
+        .fold((-0.05f64, 0.02f64), |(a, b), v| (a.min(v), b.max(v)));
+    let mut c = ChartBuilder::on(&panels[0])
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .caption(
+            "Sonine a2 in the cooling state, r = 0.9",
+            ("sans-serif", 16),
+        )
+        .build_cartesian_2d(0.0..cmax, lo..hi)?;
+    c.configure_mesh()
+        .x_desc("collisions per particle C")
+        .y_desc("a2")
+        .draw()?;
+    for (k, curve) in a2.iter().enumerate() {
+        let (label, cs, m, se, th) = (
+            &curve.label,
+            &curve.c,
+            &curve.mean,
+            &curve.se,
+            &curve.theory,
+        );
+        let col = colors[k % colors.len()];
+        c.draw_series(LineSeries::new(
+            cs.iter().zip(m).map(|(&a, &b)| (a, b)),
+            col,
+        ))?
+        .label(label.clone())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+        c.draw_series(cs.iter().zip(m).zip(se).step_by(8).map(|((&a, &b), &s)| {
+            PathElement::new(vec![(a, b - 2.0 * s), (a, b + 2.0 * s)], col)
+        }))?;
+        c.draw_series((0..40).filter(|i| i % 2 == 0).map(|i| {
+            let x0 = cmax * i as f64 / 40.0;
+            PathElement::new(vec![(x0, *th), (x0 + cmax / 40.0, *th)], col)
+        }))?;
+    }
+    c.configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .draw()?;
+    if let Some(curve) = ratio {
+        let (cs, m, se, gd) = (&curve.c, &curve.mean, &curve.se, &curve.theory);
+        let (lo, hi) = m
+            .iter()
+            .zip(se)
+            .skip(2)
+            .flat_map(|(m, s)| [m - 2.0 * s, m + 2.0 * s])
+            .filter(|v| v.is_finite())
+            .fold((*gd - 0.05, *gd + 0.05), |(a, b), v| (a.min(v), b.max(v)));
+        let xmax = cs.iter().copied().fold(1.0, f64::max);
+        let mut d = ChartBuilder::on(&panels[1])
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .caption("T_L/T_S, paper mixture, r = 0.9", ("sans-serif", 16))
+            .build_cartesian_2d(0.0..xmax, lo..hi)?;
+        d.configure_mesh()
+            .x_desc("collisions per particle C")
+            .y_desc("T_L/T_S relative to the flow")
+            .draw()?;
+        d.draw_series(LineSeries::new([(0.0, *gd), (xmax, *gd)], RED))?
+            .label("Garzó–Dufty")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        d.draw_series(
+            cs.iter()
+                .zip(m)
+                .skip(1)
+                .map(|(&a, &b)| Circle::new((a, b), 2, BLUE.filled())),
+        )?
+        .label("hcs-mixture-r0.90")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE.filled()));
+        d.draw_series(
+            cs.iter()
+                .zip(m)
+                .zip(se)
+                .skip(1)
+                .step_by(4)
+                .map(|((&a, &b), &s)| {
+                    PathElement::new(vec![(a, b - 2.0 * s), (a, b + 2.0 * s)], BLUE)
+                }),
+        )?;
+        d.configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .border_style(BLACK)
+            .background_style(WHITE)
+            .draw()?;
+    }
     root.present()?;
     Ok(())
 }

@@ -32,29 +32,43 @@ fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// `g` against `r − σ` per species pair (each pair's own contact distance at 0), with
-/// ±2 SE bars and the line `g = 1`.
+/// ±2 SE bars and the line `g = 1`; `marks` (pair, value, SE) are contact values from
+/// another route, drawn at `r = σ` as open squares with ±2 SE bars.
 ///
 /// # Errors
 /// Drawing or I/O errors, or no rows.
-pub fn rdf_figure(rows: &[RdfRow], title: &str, path: &Path) -> Res<()> {
+pub fn rdf_figure(
+    rows: &[RdfRow],
+    marks: &[(String, f64, f64)],
+    title: &str,
+    path: &Path,
+) -> Res<()> {
     if rows.is_empty() {
         return Err("rdf.csv has no rows".into());
     }
     let root = SVGBackend::new(path, (680, 440)).into_drawing_area();
     root.fill(&WHITE)?;
     let (_, xmax) = range(rows.iter().map(|r| r.r_minus_sigma));
-    let (_, ymax) = range(rows.iter().map(|r| r.g + 2.0 * r.g_se));
+    let (ymin, ymax) = range(
+        rows.iter()
+            .flat_map(|r| [r.g - 2.0 * r.g_se, r.g + 2.0 * r.g_se])
+            .chain(marks.iter().map(|m| m.1 + 2.0 * m.2)),
+    );
+    let ylo = (ymin.min(1.0) - 0.1).max(0.0);
     let mut c = ChartBuilder::on(&root)
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(60)
         .caption(title, ("sans-serif", 18))
-        .build_cartesian_2d(0.0..xmax * 1.02, 0.0..ymax * 1.08)?;
+        .build_cartesian_2d(-0.03 * xmax..xmax * 1.02, ylo..ymax * 1.05)?;
     c.configure_mesh()
         .x_desc("r − σ_ij (small radii)")
         .y_desc("g_ij(r)")
         .draw()?;
-    c.draw_series(LineSeries::new([(0.0, 1.0), (xmax * 1.02, 1.0)], BLACK))?;
+    c.draw_series(LineSeries::new(
+        [(-0.03 * xmax, 1.0), (xmax * 1.02, 1.0)],
+        BLACK,
+    ))?;
     for (k, pair) in groups(rows, |r| r.pair.clone()).iter().enumerate() {
         let col = COLORS[k % COLORS.len()];
         let pts: Vec<&RdfRow> = rows.iter().filter(|r| &r.pair == pair).collect();
@@ -73,6 +87,18 @@ pub fn rdf_figure(rows: &[RdfRow], title: &str, path: &Path) -> Res<()> {
                 col,
             )
         }))?;
+        for m in marks.iter().filter(|m| &m.0 == pair) {
+            let dx = xmax * 0.01;
+            c.draw_series([
+                Rectangle::new([(-dx, m.1 - 0.03), (dx, m.1 + 0.03)], col),
+                Rectangle::new(
+                    [(-dx / 4.0, m.1 - 2.0 * m.2), (dx / 4.0, m.1 + 2.0 * m.2)],
+                    col,
+                ),
+            ])?
+            .label(format!("{pair}: from the collision rate"))
+            .legend(move |(x, y)| Rectangle::new([(x + 6, y - 4), (x + 14, y + 4)], col));
+        }
     }
     c.configure_series_labels()
         .border_style(BLACK)
@@ -149,6 +175,7 @@ pub fn velocity_figure(
         }))?;
     }
     c.configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
         .border_style(BLACK)
         .background_style(WHITE)
         .draw()?;

@@ -377,21 +377,42 @@ fn effects_once(scale: f64) -> Vec<BenchResult> {
     }
     let _ = std::fs::remove_dir_all(&dir);
     // The production observer of `edmd run` (profiles, pressure and a time-series row
-    // every 1 τ0), then the same with the radial distribution function.
-    for rdf in [false, true] {
+    // every 1 τ0), then the same with each optional observer named.
+    for extra in 0..4 {
         let mut s = Scene::from_toml(&t, "bench").expect("valid");
-        s.rdf = rdf.then_some(crate::io::scene::RdfSpec {
-            range: 2.0,
-            bins: 50,
-        });
+        let name = match extra {
+            0 => {
+                "+ edmd run's production observer: profiles, pressure, a timeseries.csv row (every 1 τ0)"
+            }
+            1 => {
+                s.rdf = Some(crate::io::scene::RdfSpec {
+                    range: 2.0,
+                    bins: 50,
+                });
+                "+ the same with [rdf] (50 bins over 2 small radii beyond contact, every 1 τ0)"
+            }
+            2 => {
+                s.velocities = Some(crate::io::scene::VelocitySpec {
+                    bins: 60,
+                    c_max: 4.0,
+                    per_slice: true,
+                });
+                "+ the same with [velocities] per_slice (60 bins, every 1 τ0)"
+            }
+            _ => {
+                s.msd = Some(crate::io::scene::MsdSpec {
+                    lag_min: 0.04,
+                    lag_max: 40.0,
+                    per_decade: 10,
+                    origin_interval: 4.0,
+                    wrapped: false,
+                });
+                "+ the same with [msd] (lags 0.04…40 τ0, 10 per decade, an origin every 4 τ0)"
+            }
+        };
         let mut e = warmed(&t, warm);
         let e0 = e.sys.kinetic_energy();
         let mut prod = crate::run::new_production(&s, e.now, e.sys.tally.collisions, e0);
-        let name = if rdf {
-            "+ the same with [rdf] (50 bins over 2 small radii beyond contact, every 1 τ0)"
-        } else {
-            "+ edmd run's production observer: profiles, pressure, a timeseries.csv row (every 1 τ0)"
-        };
         out.push(time_engine(name, &mut e, warm, k, &mut prod));
     }
     out.push(time_engine(

@@ -110,6 +110,7 @@ fn plot_observer(a: &PlotArgs, k: Kind) -> Result<(), ExitError> {
     let res = match k {
         Kind::Rdf => ob::rdf_figure(
             &read_rows(f).map_err(usage)?,
+            &[],
             &title("radial distribution function"),
             &a.out,
         ),

@@ -147,6 +147,22 @@ fn bound(
     }
 }
 
+/// A quantity against collisions per particle, its mean over seeds with SE, and the
+/// theory's value.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct SeedCurve {
+    /// Legend label.
+    pub label: String,
+    /// Collisions per particle.
+    pub c: Vec<f64>,
+    /// Mean over the seeds.
+    pub mean: Vec<f64>,
+    /// Its SE.
+    pub se: Vec<f64>,
+    /// The theory's value.
+    pub theory: f64,
+}
+
 /// Raw data kept for plots.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Raw {
@@ -164,6 +180,23 @@ pub struct Raw {
     pub gamma_curve: Vec<(f64, f64, f64, f64, f64, f64)>,
     /// The cooling scenes of the transients group: label and `[C, ⟨ln T⟩, ⟨ln(E_shear/T)⟩]`.
     pub hcs_scenes: Vec<(String, [Vec<f64>; 3])>,
+    /// The paper mixture's rdf in equilibrium (structure group; species renamed small,
+    /// large) and the contact values from its collision rates, `(pair, g, SE)`.
+    pub structure_rdf: Vec<crate::observe::rdf::RdfRow>,
+    /// Contact values from the collision rates of the same run, `(pair, g, SE)`.
+    pub structure_rate_contacts: Vec<(String, f64, f64)>,
+    /// Velocity distributions: the paper mixture in equilibrium (structure group) and
+    /// the stable cooling scene in its cooling state (transients group), species
+    /// labelled with the state.
+    pub velocities: Vec<crate::observe::velocities::VelocityRow>,
+    /// MSD tables of the structure runs, species labelled with the state.
+    pub msd: Vec<crate::observe::msd::MsdRow>,
+    /// `a2` against C of the cooling scenes (mean over seeds), theory: the van
+    /// Noije–Ernst value plus the scene's finite-N offset.
+    pub hcs_a2: Vec<SeedCurve>,
+    /// `T_L/T_S` against C of the mixture cooling scene (relative to the flow), theory:
+    /// Garzó–Dufty.
+    pub hcs_ratio: Option<SeedCurve>,
     /// The thermal-diffusion run against the theory without its heat-flux terms (a
     /// deliberately incomplete theory: it must fail).
     pub thermal_diffusion_without_heat_flux: Option<Check>,
@@ -330,7 +363,7 @@ pub const GROUPS: [&str; 10] = [
 pub fn run_group(group: &str, size: Size, raw: &mut Raw) -> Option<Vec<Check>> {
     Some(match group {
         "equilibrium" => equilibrium_checks(size, raw),
-        "structure" => structure::structure_checks(size),
+        "structure" => structure::structure_checks(size, raw),
         "cooling" => cooling_checks(size, raw),
         "transients" => transients::transient_checks(size, raw),
         "baths" => bath_checks(size),

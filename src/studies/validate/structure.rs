@@ -18,7 +18,8 @@ const G: &str = "structure";
 pub const STRUCTURE_SEED: u64 = 61;
 
 /// An elastic periodic scene of `species` at area fraction `nu` observing the rdf up to
-/// one small radius beyond contact in 50 bins and the MSD/VACF at 20 lags per decade from
+/// one small radius beyond contact in 50 bins, the velocity distributions (40 bins) and
+/// the MSD/VACF at 20 lags per decade from
 /// 0.01 to 20 Enskog mean free times `τ_E = 1/ω_E` of the first species (origins every
 /// 2 `τ_E`), `collisions` after a warm-up of 25 per particle.
 pub fn rdf_scene(species: &[(f64, f64, usize)], nu: f64, collisions: u64) -> Scene {
@@ -42,7 +43,7 @@ pub fn rdf_scene(species: &[(f64, f64, usize)], nu: f64, collisions: u64) -> Sce
         l,
         STRUCTURE_SEED,
         &format!(
-            "[run]\nwarmup_collisions = {}\ncollisions = {collisions}\nsample_interval = 0.5\n[rdf]\nrange = 1.0\nbins = 50\n[msd]\nlag_min = {}\nlag_max = {}\nper_decade = 20\norigin_interval = {}\n[profiles]\nslices = 4\n",
+            "[run]\nwarmup_collisions = {}\ncollisions = {collisions}\nsample_interval = 0.5\n[rdf]\nrange = 1.0\nbins = 50\n[velocities]\nbins = 40\n[msd]\nlag_min = {}\nlag_max = {}\nper_decade = 20\norigin_interval = {}\n[profiles]\nslices = 4\n",
             25 * n,
             0.01 * tau,
             20.0 * tau,
@@ -217,7 +218,7 @@ pub fn contact_routes(s: &Scene, o: &RunOutput, label: &str) -> Vec<Check> {
 }
 
 /// The group: equal disks at ν = 0.1 and 0.3, and the paper's mixture at ν = 0.2.
-pub(super) fn structure_checks(size: Size) -> Vec<Check> {
+pub(super) fn structure_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     let c = size.structure_collisions;
     let mut out = vec![];
     let scenes = [
@@ -238,6 +239,63 @@ pub(super) fn structure_checks(size: Size) -> Vec<Check> {
         let o = run_scene(s, RunOptions::default(), &mut Control::none()).expect("runs");
         out.extend(contact_routes(s, &o, label));
         out.extend(msd_checks(s, &o, label));
+        keep_raw(s, &o, raw);
     }
     out
+}
+
+/// The figures' data: the mixture's g(r) with its rate-route contact values and f(c);
+/// the MSD of the mixture and of the dense equal disks.
+fn keep_raw(s: &Scene, o: &RunOutput, raw: &mut Raw) {
+    let mixture = s.species.len() == 2;
+    let name = |x: &str| match (mixture, x) {
+        (true, "s0") => "small".to_string(),
+        (true, "s1") => "large".to_string(),
+        (_, x) => x.to_string(),
+    };
+    if mixture {
+        raw.structure_rdf = o
+            .rdf
+            .iter()
+            .map(|r| {
+                let mut r = r.clone();
+                r.pair = r.pair.split('-').map(name).collect::<Vec<_>>().join("-");
+                r
+            })
+            .collect();
+        let n = s.n() as f64;
+        let t = o.summary.energy.r#final / (n - 1.0);
+        let area = s.box_l[0] * s.box_l[1];
+        for a in &s.species {
+            for b in &s.species {
+                if a.name > b.name {
+                    continue;
+                }
+                let w = o.summary.collision_frequency[&format!("{}-{}", a.name, b.name)];
+                let mu = a.mass * b.mass / (a.mass + b.mass);
+                let scale = 1.0
+                    / (b.count as f64 / area
+                        * (a.radius + b.radius)
+                        * (2.0 * std::f64::consts::PI * t / mu).sqrt());
+                raw.structure_rate_contacts.push((
+                    format!("{}-{}", name(&a.name), name(&b.name)),
+                    w.mean * scale,
+                    w.se * scale,
+                ));
+            }
+        }
+        raw.velocities.extend(o.velocities.iter().map(|r| {
+            let mut r = r.clone();
+            r.species = format!("equilibrium, {}", name(&r.species));
+            r
+        }));
+    }
+    if mixture || s.area_fraction() > 0.25 {
+        let tag = if mixture { "mixture" } else { "ν = 0.3" };
+        raw.msd.extend(o.msd.iter().map(|r| {
+            let mut r = r.clone();
+            r.species = format!("{tag}, {}", name(&r.species));
+            r
+        }));
+    }
 }

@@ -6,6 +6,8 @@
 //!   states and windows of the `cooling` group's checks (same tolerance policy).
 //! - The shear instability: the longest shear waves' energy relative to the heat grows in
 //!   a box above `L_c` at the linear rate and does not grow below it (§3.4, §10.6).
+//! - `T_L/T_S` of the paper's mixture from its cooling scene, on the `cooling` group's
+//!   state, window and tolerance (Garzó–Dufty, §3.3).
 //! - A Knudsen gas (collisions off) between thermal walls: `⟨E⟩ = √(T1 T2)` (§6.1).
 //! - The energy budget closes row by row.
 
@@ -18,6 +20,8 @@ const G: &str = "transients";
 pub const HCS_STABLE: &str = include_str!("../../../scenes/hcs-r0.90-stable.toml");
 /// The unstable cooling scene (`scenes/hcs-r0.90-unstable.toml`).
 pub const HCS_UNSTABLE: &str = include_str!("../../../scenes/hcs-r0.90-unstable.toml");
+/// The mixture cooling scene (`scenes/hcs-mixture-r0.90.toml`).
+pub const HCS_MIXTURE_SCENE: &str = include_str!("../../../scenes/hcs-mixture-r0.90.toml");
 /// The Knudsen scene (`scenes/knudsen.toml`).
 pub const KNUDSEN_SCENE: &str = include_str!("../../../scenes/knudsen.toml");
 
@@ -98,13 +102,21 @@ pub fn shear_growth(text: &str, replicas: usize) -> Vec<f64> {
 /// ⟨ln(E_shear/T)⟩)` at each row (the collision schedule gives every replica the same
 /// instants).
 pub fn shear_runs(text: &str, replicas: usize) -> (Vec<f64>, [Vec<f64>; 3]) {
+    let (rates, curves, _) = shear_runs_a2(text, replicas);
+    (rates, curves)
+}
+
+/// [`shear_runs`] with `a2` at each row: its mean over the replicas and SE.
+fn shear_runs_a2(text: &str, replicas: usize) -> (Vec<f64>, [Vec<f64>; 3], Vec<MeanSe>) {
     let mut rates = vec![];
     let mut sums: Option<[Vec<f64>; 3]> = None;
+    let mut a2s: Vec<Vec<f64>> = vec![];
     for k in 0..replicas {
         let ts = series(text, TRANSIENT_SEED + 100 + k as u64, SHEAR_WINDOW.1);
         let c = ts.column("collisions_per_particle").expect("column");
         let t = ts.column("temperature_flow_removed").expect("column");
         let e = ts.column("shear_energy").expect("column");
+        a2s.push(ts.column("a2").expect("column"));
         let y: Vec<f64> = e.iter().zip(&t).map(|(e, t)| (e / t).ln()).collect();
         rates.push(window_slope(&c, &y, SHEAR_WINDOW.0, SHEAR_WINDOW.1));
         let ln_t: Vec<f64> = t.iter().map(|x| x.ln()).collect();
@@ -114,7 +126,74 @@ pub fn shear_runs(text: &str, replicas: usize) -> (Vec<f64>, [Vec<f64>; 3]) {
             s[2][i] += b / replicas as f64;
         }
     }
-    (rates, sums.unwrap_or_default())
+    let rows = a2s.iter().map(Vec::len).min().unwrap_or(0);
+    let a2 = (0..rows)
+        .map(|i| mean_se(&a2s.iter().map(|a| a[i]).collect::<Vec<_>>()))
+        .collect();
+    (rates, sums.unwrap_or_default(), a2)
+}
+
+/// `T_L/T_S` relative to the flow from `replicas` runs of the mixture cooling scene:
+/// per replica the mean over rows with `C ≥ c0`, and per row its mean over the replicas
+/// with SE.
+fn mixture_ratio(replicas: usize, c0: f64) -> (Vec<f64>, Vec<f64>, Vec<MeanSe>) {
+    let mut late = vec![];
+    let mut per_row: Vec<Vec<f64>> = vec![];
+    let mut cs = vec![];
+    for k in 0..replicas {
+        let ts = series(HCS_MIXTURE_SCENE, TRANSIENT_SEED + 1000 + k as u64, 40.0);
+        let c = ts.column("collisions_per_particle").expect("column");
+        let ts_s = ts.column("temperature_flow_removed_small").expect("column");
+        let ts_l = ts.column("temperature_flow_removed_large").expect("column");
+        let g: Vec<f64> = ts_l.iter().zip(&ts_s).map(|(l, s)| l / s).collect();
+        let w: Vec<f64> = c
+            .iter()
+            .zip(&g)
+            .filter(|(c, _)| **c >= c0)
+            .map(|(_, &x)| x)
+            .collect();
+        late.push(w.iter().sum::<f64>() / w.len() as f64);
+        per_row.push(g);
+        cs = c;
+    }
+    let rows = per_row.iter().map(Vec::len).min().unwrap_or(0);
+    cs.truncate(rows);
+    let curve = (0..rows)
+        .map(|i| mean_se(&per_row.iter().map(|a| a[i]).collect::<Vec<_>>()))
+        .collect();
+    (late, cs, curve)
+}
+
+/// Reduced-speed densities of the stable cooling scene in its cooling state (after a
+/// warm-up of 5 collisions per particle), averaged over `replicas` seeds (SE over seeds).
+fn hcs_velocities(replicas: usize) -> Vec<crate::observe::velocities::VelocityRow> {
+    let mut tables = vec![];
+    for k in 0..replicas {
+        let mut s = Scene::from_toml(HCS_STABLE, "hcs").expect("committed scenes are valid");
+        s.seed = TRANSIENT_SEED + 2000 + k as u64;
+        s.warmup_collisions = 5 * s.n() as u64 / 2;
+        s.velocities = Some(crate::io::scene::VelocitySpec {
+            bins: 40,
+            c_max: 4.0,
+            per_slice: false,
+        });
+        let o = run_scene(&s, RunOptions::default(), &mut Control::none())
+            .expect("cooling runs do not fail");
+        tables.push(o.velocities);
+    }
+    let Some(first) = tables.first() else {
+        return vec![];
+    };
+    (0..first.len())
+        .map(|i| {
+            let m = mean_se(&tables.iter().map(|t| t[i].f).collect::<Vec<_>>());
+            let mut r = first[i].clone();
+            r.species = "cooling state, r = 0.9".into();
+            r.f = m.mean;
+            r.f_se = m.se;
+            r
+        })
+        .collect()
 }
 
 /// The linear growth rate of `E_shear/T` per collision per particle in a cooling box
@@ -172,7 +251,15 @@ pub(super) fn transient_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
         let s = Scene::from_toml(text, "hcs").expect("committed scenes are valid");
         let l = s.box_l[0];
         let lc = theory::shear_critical_length(0.2, 2.0, s.restitution);
-        let (rates, curves) = shear_runs(text, replicas);
+        let (rates, curves, a2) = shear_runs_a2(text, replicas);
+        let off = theory::nve_a2_offset(2.0 * s.n() as f64 - 2.0);
+        raw.hcs_a2.push(SeedCurve {
+            label: s.name.clone(),
+            c: curves[0][..a2.len()].to_vec(),
+            mean: a2.iter().map(|m| m.mean).collect(),
+            se: a2.iter().map(|m| m.se).collect(),
+            theory: theory::a2_van_noije_ernst(s.restitution) + off,
+        });
         raw.hcs_scenes.push((
             format!("{} (l = {:.2} L_c), mean of {replicas}", s.name, l / lc),
             curves,
@@ -217,6 +304,47 @@ pub(super) fn transient_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
             out.push(c);
         }
     }
+    // T_L/T_S of the mixture from its scene: the cooling group's state (74 S + 8 L,
+    // l = 40), window (C ≥ 15 to 40), estimator and tolerance (2 % at r = 0.9), fresh seeds.
+    let ms = Scene::from_toml(HCS_MIXTURE_SCENE, "hcs").expect("committed scenes are valid");
+    let area = ms.box_l[0] * ms.box_l[1];
+    let sp: Vec<theory::Sp> = ms
+        .species
+        .iter()
+        .map(|x| theory::Sp {
+            a: x.radius,
+            m: x.mass,
+            n: x.count as f64 / area,
+            t: 1.0,
+        })
+        .collect();
+    let gd = theory::gd_temperature_ratio(&[sp[0], sp[1]], ms.restitution);
+    let (late, cs, curve) = mixture_ratio(size.replicas, 15.0);
+    raw.hcs_ratio = Some(SeedCurve {
+        label: ms.name.clone(),
+        c: cs,
+        mean: curve.iter().map(|m| m.mean).collect(),
+        se: curve.iter().map(|m| m.se).collect(),
+        theory: gd,
+    });
+    out.push(check(
+        G,
+        &format!("T_L/T_S from a scene, r = {}", ms.restitution),
+        mean_se(&late),
+        gd,
+        0.02 * gd,
+        "Garzó & Dufty (1999), JM χ, PHYSICS.md §3.3",
+        format!(
+            "`edmd run scenes/{}.toml`: {} S + {} L, l = {}, {} seeds, mean over rows C = 15…40 of T_L/T_S relative to the flow (flow_modes = 1)",
+            ms.name,
+            ms.species[0].count,
+            ms.species[1].count,
+            ms.box_l[0],
+            size.replicas
+        ),
+    ));
+    raw.velocities
+        .extend(hcs_velocities((size.replicas / 3).max(16)));
     // The Knudsen gas from its scene.
     let mut s = Scene::from_toml(KNUDSEN_SCENE, "knudsen").expect("committed scenes are valid");
     s.stop_time = Some(size.knudsen_time);
@@ -265,7 +393,8 @@ pub(super) fn transient_checks(size: Size, raw: &mut Raw) -> Vec<Check> {
     out
 }
 
-/// What the validation section says about the transients group (with the commands).
+/// What the validation section says about the transients group and the structure
+/// group's observers (with the commands).
 pub const TRANSIENTS_NOTE: &str = "### Homogeneous cooling from a scene
 
 The `transients` checks run `edmd run`'s own path on scene files and read `timeseries.csv`: what they test is \
@@ -275,6 +404,7 @@ what a user gets. One run of each, with its figure:
 edmd run scenes/hcs-r0.90-stable.toml --out out/hcs-stable      # 100 disks, l = 0.65 L_c, to C = 60
 edmd run scenes/hcs-r0.90-unstable.toml --out out/hcs-unstable  # 900 disks, l = 1.95 L_c, to C = 100
 edmd plot out/hcs-stable/timeseries.csv out/hcs-unstable/timeseries.csv --haff 0.9 --out out/plot/hcs.svg
+edmd run scenes/hcs-mixture-r0.90.toml --out out/hcs-mixture    # 74 S + 8 L, l = 40, to C = 40
 edmd run scenes/knudsen.toml --out out/knudsen                  # collisions off, thermal walls at 1 and 4
 ```
 
@@ -287,6 +417,24 @@ re-run on fresh seeds 17000+, −0.0243 and −0.0189 against −0.0269 and −0
 two longest shear waves stays at its noise level relative to the heat; above it it grows at the linear rate \
 ((1 − r²)/2)(1 − (L_c/l)²) per collision per particle, 0.069 at l = 1.95 L_c (PHYSICS.md §3.4; measured 0.064 \
 over C = 25…55, a window fixed from the linear estimate before any run), and levels off near C = 90 as shear \
-flow and clusters take over. Not yet here: the radial distribution function, velocity distributions and \
-MSD/VACF observers, and their checks.
+flow and clusters take over. T_L/T_S of the paper's mixture comes from its own scene, `hcs-mixture-r0.90` (the \
+cooling group's state, window C = 15…40, estimator and 2 % tolerance, other seeds: 8000+), so the \
+non-equipartition a user measures is the one the cooling group checks.
+
+The radial distribution function, the velocity distributions and the MSD/VACF are checked in the `structure` \
+group on three elastic equilibrium runs (1296 equal disks at ν = 0.1 and 0.3, the paper's mixture at \
+ν = 0.2032; seed 61), each with `[rdf]`, `[velocities]` and `[msd]` (20 lags per decade from 0.01 to 20 \
+Enskog mean free times τ_E, an origin every 2 τ_E). The contact value g(σ⁺) comes three ways: extrapolated \
+from `rdf.csv`, from the measured collision rate per pair, and (one equation for all pairs) from the measured \
+virial pressure. The MSD is checked three ways, each exact in elastic equilibrium: the ballistic limit at the \
+first lag (MSD/(C(0)t²) = 1 + ψ'(0)t/3), the MSD–VACF identity MSD(t) = 2∫(t − s)C(s)ds at τ_E and 10 τ_E \
+(both estimators from the same origins, the SE of their difference over blocks of origins; allowance: the \
+quadrature's cubic − quadratic interpolation), and the initial slope ψ'(0) of the VACF against \
+−Σ_j ω_ij (2μ_ij/m_i) from the measured pair rates (PHYSICS.md §10.4). With wrapped positions (every boundary \
+crossing missed) the ballistic limit and the identity fail (`tests/transients.rs`). The windows, lags and \
+tolerances were fixed before the first run; the quick run's z of the mixture's small-disk slope was −2.9 and \
+the full run's 0.6. D(t)/D_E is reported in the figure, not asserted: in 2D D(t) grows like ln t (the \
+long-time tail). The figures below (g(r) with the rate-route contact values, f(c) in equilibrium and in the \
+cooling state, the MSD with D(t)/D_E, a2(C) and T_L/T_S(C) from the scenes) are drawn from these runs; for one \
+run of a scene, `edmd plot RUN/rdf.csv`, `RUN/velocities.csv` and `RUN/msd.csv` draw the same figures.
 ";
