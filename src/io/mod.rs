@@ -3,6 +3,7 @@ pub mod checkpoint;
 mod observe_keys;
 pub mod output;
 pub mod rough;
+mod run_keys;
 pub mod scene;
 pub mod sizes;
 pub mod species;

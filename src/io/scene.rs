@@ -13,6 +13,7 @@ use crate::io::observe_keys::{
     RawMsd, RawRdf, RawTimeseries, RawVelocities, flow_modes_key, msd_key, rdf_key, velocities_key,
 };
 pub use crate::io::rough::RoughSpec;
+use crate::io::run_keys::{RawLog, RawRun, RunKeys, run_keys};
 use crate::io::sizes::RawSpecies;
 pub use crate::io::species::Species;
 pub(crate) use crate::io::species::finite_positive;
@@ -46,13 +47,6 @@ struct RawScene {
     rdf: Option<RawRdf>,
     velocities: Option<RawVelocities>,
     msd: Option<RawMsd>,
-}
-
-#[derive(Debug, Deserialize, Clone, Copy)]
-#[serde(deny_unknown_fields)]
-struct RawLog {
-    first: f64,
-    factor: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -98,20 +92,6 @@ struct RawInit {
     temperature: Option<f64>,
     placement: Option<Placement>,
     zero_momentum: Option<bool>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawRun {
-    warmup_collisions: Option<u64>,
-    collisions: Option<u64>,
-    sample_interval: Option<f64>,
-    sample_every_collisions: Option<f64>,
-    sample_log_collisions: Option<RawLog>,
-    stop_time: Option<f64>,
-    stop_collisions_per_particle: Option<f64>,
-    stop_temperature: Option<f64>,
-    checker: Option<Checker>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -695,32 +675,6 @@ impl Scene {
             Some(t) => finite_positive("init.temperature", t)?,
             None => lines.first().map(|l| l.temperature).unwrap_or(1.0),
         };
-        let run = raw.run.unwrap_or(RawRun {
-            warmup_collisions: None,
-            collisions: None,
-            sample_interval: None,
-            sample_every_collisions: None,
-            sample_log_collisions: None,
-            stop_time: None,
-            stop_collisions_per_particle: None,
-            stop_temperature: None,
-            checker: None,
-        });
-        let given = [
-            run.sample_interval.is_some(),
-            run.sample_every_collisions.is_some(),
-            run.sample_log_collisions.is_some(),
-        ];
-        if given.iter().filter(|&&g| g).count() > 1 {
-            return Err(SceneError::field(
-                "run",
-                "give one schedule: run.sample_interval (time), run.sample_every_collisions or run.sample_log_collisions (collisions per particle)",
-            ));
-        }
-        let sample_interval = match run.sample_interval {
-            Some(s) => finite_positive("run.sample_interval", s)?,
-            None => 1.0,
-        };
         // A cooling scene (dissipative, nothing puts energy in) samples in collision
         // units by default: in time, its samples per collision grow as it cools.
         let input = !lines.is_empty()
@@ -730,68 +684,14 @@ impl Scene {
                     .any(|w| !matches!(w, Wall::Hard { .. }))
             });
         let cooling = collisions_enabled && !input && (restitution < 1.0 || rough.is_some());
-        let schedule = if let Some(e) = run.sample_every_collisions {
-            Schedule::Collisions {
-                every: finite_positive("run.sample_every_collisions", e)?,
-            }
-        } else if let Some(l) = run.sample_log_collisions {
-            let first = finite_positive("run.sample_log_collisions.first", l.first)?;
-            if !l.factor.is_finite() || l.factor <= 1.0 {
-                return Err(SceneError::field(
-                    "run.sample_log_collisions.factor",
-                    format!("must be a finite number > 1, got {}", l.factor),
-                ));
-            }
-            Schedule::LogCollisions {
-                first,
-                factor: l.factor,
-            }
-        } else if run.sample_interval.is_none() && cooling {
-            Schedule::Collisions { every: 1.0 }
-        } else {
-            Schedule::Time {
-                interval: sample_interval,
-            }
-        };
-        if !collisions_enabled {
-            for (bad, key) in [
-                (schedule.in_collisions(), schedule.key()),
-                (run.collisions.is_some(), "run.collisions"),
-                (
-                    run.warmup_collisions.is_some_and(|w| w > 0),
-                    "run.warmup_collisions",
-                ),
-                (
-                    run.stop_collisions_per_particle.is_some(),
-                    "run.stop_collisions_per_particle",
-                ),
-            ] {
-                if bad {
-                    return Err(SceneError::field(
-                        key,
-                        "counts collisions, and collisions.enabled = false: use run.stop_time and run.sample_interval",
-                    ));
-                }
-            }
-            if run.stop_time.is_none() {
-                return Err(SceneError::field(
-                    "run.stop_time",
-                    "missing: a scene without collisions (collisions.enabled = false) ends at a simulated time",
-                ));
-            }
-        }
-        let stop_time = match run.stop_time {
-            Some(t) => Some(finite_positive("run.stop_time", t)?),
-            None => None,
-        };
-        let stop_collisions_per_particle = match run.stop_collisions_per_particle {
-            Some(c) => Some(finite_positive("run.stop_collisions_per_particle", c)?),
-            None => None,
-        };
-        let stop_temperature = match run.stop_temperature {
-            Some(t) => Some(finite_positive("run.stop_temperature", t)?),
-            None => None,
-        };
+        let RunKeys {
+            run,
+            sample_interval,
+            schedule,
+            stop_time,
+            stop_collisions_per_particle,
+            stop_temperature,
+        } = run_keys(raw.run, cooling, collisions_enabled)?;
         let other_stop = stop_time.is_some()
             || stop_collisions_per_particle.is_some()
             || stop_temperature.is_some();

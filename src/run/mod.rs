@@ -766,7 +766,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             .unwrap_or_default(),
         msd: std::collections::BTreeMap::new(),
     };
-    let (msd_rows, msd_summary) = msd_outputs(scene, &prod, &names);
+    let (msd_rows, msd_summary) = production::msd_outputs(scene, &prod, &names);
     let mut summary = summary;
     summary.msd = msd_summary;
     let mut profiles = prod.prof.table(&names, scene.z_unit);
@@ -788,74 +788,4 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         msd: msd_rows,
         timeseries: prod.series,
     })
-}
-
-/// `msd.csv` and the summary's `msd` entries: Enskog's `D_E` at the box-mean density
-/// and the measured temperatures, the VACF slope against the measured collision rates.
-fn msd_outputs(
-    scene: &Scene,
-    prod: &Production,
-    names: &[String],
-) -> (
-    Vec<crate::observe::msd::MsdRow>,
-    std::collections::BTreeMap<String, crate::io::output::MsdSummary>,
-) {
-    use crate::observe::stats::MeanSe;
-    let Some(m) = prod.msd.as_ref() else {
-        return (vec![], Default::default());
-    };
-    let area = scene.box_l[0] * scene.box_l[1];
-    let v2 = m.mean_square_velocity();
-    let temps: Vec<MeanSe> = scene
-        .species
-        .iter()
-        .zip(&v2)
-        .map(|(s, c)| MeanSe {
-            mean: 0.5 * s.mass * c.mean,
-            se: 0.5 * s.mass * c.se,
-        })
-        .collect();
-    let sp: Vec<crate::theory::Sp> = scene
-        .species
-        .iter()
-        .zip(&temps)
-        .map(|(s, t)| crate::theory::Sp {
-            a: s.radius,
-            m: s.mass,
-            n: s.count as f64 / area,
-            t: t.mean,
-        })
-        .collect();
-    let d_e: Vec<f64> = (0..sp.len())
-        .map(|i| crate::theory::transients::enskog_self_diffusion(&sp, i))
-        .collect();
-    let rows = m.table(names, &d_e);
-    let slopes = m.vacf_slopes();
-    let masses: Vec<f64> = scene.species.iter().map(|s| s.mass).collect();
-    let smooth_constant = scene.rough.is_none() && scene.tc.is_none();
-    let nl = m.lags().len();
-    let mut out = std::collections::BTreeMap::new();
-    for (i, name) in names.iter().enumerate() {
-        let from = smooth_constant.then(|| {
-            let w = crate::theory::transients::vacf_slope_weights(&masses, i, scene.restitution);
-            prod.press.frequency_weighted(i, &w)
-        });
-        let last = &rows[i * nl + nl - 1];
-        out.insert(
-            name.clone(),
-            crate::io::output::MsdSummary {
-                origins: m.origins(),
-                temperature: temps[i],
-                vacf_slope: slopes[i].slope,
-                vacf_slope_bias: slopes[i].bias,
-                vacf_slope_from_collisions: from,
-                diffusion_enskog: d_e[i],
-                d_over_enskog_at_lag_max: MeanSe {
-                    mean: last.d_over_enskog,
-                    se: last.d_over_enskog_se,
-                },
-            },
-        );
-    }
-    (rows, out)
 }
