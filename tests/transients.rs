@@ -24,6 +24,43 @@ fn col(o: &RunOutput, name: &str) -> Vec<f64> {
         .unwrap_or_else(|| panic!("no column {name}"))
 }
 
+/// `s` run to `first` collisions with a checkpoint, then resumed from it to the end.
+fn stopped_and_resumed(s: &Scene, first: u64, tag: &str) -> RunOutput {
+    let dir = std::env::temp_dir().join(format!("edmd-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ck.edmd");
+    let ck = Checkpointing {
+        write: Some(path.clone()),
+        every_seconds: f64::INFINITY,
+        scene_text: String::new(),
+        resume: None,
+    };
+    let part = run_scene_checkpointed(
+        s,
+        RunOptions {
+            collisions: Some(first),
+            ..RunOptions::default()
+        },
+        &mut Control::none(),
+        &ck,
+    )
+    .unwrap();
+    assert_eq!(part.summary.collisions, first);
+    let (header, body) = read_file(&path).unwrap();
+    let resumed = run_scene_checkpointed(
+        s,
+        RunOptions::default(),
+        &mut Control::none(),
+        &Checkpointing {
+            resume: Some((header, body)),
+            ..Checkpointing::default()
+        },
+    )
+    .unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    resumed
+}
+
 #[test]
 fn a_cooling_scene_samples_in_collision_units_by_default_a_driven_one_in_time() {
     assert_eq!(
@@ -124,38 +161,8 @@ fn the_energy_budget_closes_on_every_row_and_the_temperature_follows_the_energy(
 fn a_resumed_cooling_run_gives_the_same_rows_bit_for_bit() {
     let s = cooling("sample_every_collisions = 0.5\nstop_collisions_per_particle = 40");
     let straight = run(&s);
-    let dir = std::env::temp_dir().join(format!("edmd-transients-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("ck.edmd");
-    let ck = Checkpointing {
-        write: Some(path.clone()),
-        every_seconds: f64::INFINITY,
-        scene_text: String::new(),
-        resume: None,
-    };
     // Stop between two scheduled instants (C = 13.37), then resume to the end.
-    let first = run_scene_checkpointed(
-        &s,
-        RunOptions {
-            collisions: Some(668),
-            ..RunOptions::default()
-        },
-        &mut Control::none(),
-        &ck,
-    )
-    .unwrap();
-    assert_eq!(first.summary.collisions, 668);
-    let (header, body) = read_file(&path).unwrap();
-    let resumed = run_scene_checkpointed(
-        &s,
-        RunOptions::default(),
-        &mut Control::none(),
-        &Checkpointing {
-            resume: Some((header, body)),
-            ..Checkpointing::default()
-        },
-    )
-    .unwrap();
+    let resumed = stopped_and_resumed(&s, 668, "transients");
     let bits = |o: &RunOutput| {
         o.timeseries
             .rows()
@@ -165,7 +172,6 @@ fn a_resumed_cooling_run_gives_the_same_rows_bit_for_bit() {
     };
     assert_eq!(bits(&straight), bits(&resumed));
     assert_eq!(straight.timeseries.rows().len(), 81);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -240,36 +246,7 @@ fn a_resumed_run_gives_the_same_msd_and_velocity_rows_bit_for_bit() {
     let text = "version = 1\nseed = 4\n[box]\nlx = 30.0\nly = 30.0\n[[species]]\nname = \"d\"\nradius = 1.0\ncount = 60\n[run]\ncollisions = 6000\nsample_interval = 0.5\n[profiles]\nslices = 3\n[velocities]\nper_slice = true\n[msd]\nlag_max = 8.0\norigin_interval = 0.7\n";
     let s = Scene::from_toml(text, "msd").unwrap();
     let straight = run(&s);
-    let dir = std::env::temp_dir().join(format!("edmd-msd-resume-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("ck.edmd");
-    let ck = Checkpointing {
-        write: Some(path.clone()),
-        every_seconds: f64::INFINITY,
-        scene_text: String::new(),
-        resume: None,
-    };
-    run_scene_checkpointed(
-        &s,
-        RunOptions {
-            collisions: Some(2345),
-            ..RunOptions::default()
-        },
-        &mut Control::none(),
-        &ck,
-    )
-    .unwrap();
-    let (header, body) = read_file(&path).unwrap();
-    let resumed = run_scene_checkpointed(
-        &s,
-        RunOptions::default(),
-        &mut Control::none(),
-        &Checkpointing {
-            resume: Some((header, body)),
-            ..Checkpointing::default()
-        },
-    )
-    .unwrap();
+    let resumed = stopped_and_resumed(&s, 2345, "msd-resume");
     assert!(straight.msd.len() > 30 && straight.velocities.len() > 60);
     assert!(straight.summary.msd["d"].origins > 100);
     let msd_bits = |o: &RunOutput| -> Vec<u64> {
@@ -288,5 +265,4 @@ fn a_resumed_run_gives_the_same_msd_and_velocity_rows_bit_for_bit() {
             .collect()
     };
     assert_eq!(vel_bits(&straight), vel_bits(&resumed));
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -348,20 +348,25 @@ mod tests {
     use super::*;
     use crate::core::seams::Ballistic;
 
-    #[test]
-    fn known_speeds_land_in_their_bins_and_a2_is_exact() {
-        // Four disks of speeds 1, 1, 1, 3 (m = 1): T = (3·½ + 9/2)/4 = 1.5, so
-        // c = |v|/√(2T) = |v|/√3: 0.577 (three) and 1.732 (one); a2 = ⟨v⁴⟩/(2⟨v²⟩²) − 1 =
-        // (84/4)/(2·3²) − 1 = 1/6.
-        let mk = |v: [f64; 2]| Particle {
-            x: [0.0, 0.0],
+    /// A unit-mass disk of species 0 at height `y` with velocity `v`.
+    fn disk(y: f64, v: [f64; 2]) -> Particle {
+        Particle {
+            x: [1.0, y],
             v,
             t: 0.0,
             radius: 0.5,
             count: 0,
             species: 0,
             mass: 1.0,
-        };
+        }
+    }
+
+    #[test]
+    fn known_speeds_land_in_their_bins_and_a2_is_exact() {
+        // Four disks of speeds 1, 1, 1, 3 (m = 1): T = (3·½ + 9/2)/4 = 1.5, so
+        // c = |v|/√(2T) = |v|/√3: 0.577 (three) and 1.732 (one); a2 = ⟨v⁴⟩/(2⟨v²⟩²) − 1 =
+        // (84/4)/(2·3²) − 1 = 1/6.
+        let mk = |v: [f64; 2]| disk(0.0, v);
         let p = vec![
             mk([1.0, 0.0]),
             mk([0.0, 1.0]),
@@ -387,15 +392,7 @@ mod tests {
         // (T = 9/2): in its own temperature every disk has c = |v|/√(2T_slice) = 1, so
         // each slice's density is one bin of mass 1 around c = 1, and its a2 is that of
         // a single speed, ⟨c⁴⟩/(2⟨c²⟩²) − 1 = −1/2.
-        let mk = |y: f64, v: [f64; 2]| Particle {
-            x: [1.0, y],
-            v,
-            t: 0.0,
-            radius: 0.5,
-            count: 0,
-            species: 0,
-            mass: 1.0,
-        };
+        let mk = disk;
         let p = vec![
             mk(1.0, [1.0, 0.0]),
             mk(2.0, [0.0, -1.0]),
