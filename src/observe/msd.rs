@@ -151,18 +151,15 @@ impl Msd {
     /// The unwrapped position of `q` (disk `i`) at `t`.
     #[inline]
     fn unwrapped<F: Flight>(&self, i: usize, q: &Particle, flight: &F, t: f64) -> [f64; 2] {
-        let d = flight.displacement(q.v, t - q.t);
-        let mut x = [q.x[0] + d[0], q.x[1] + d[1]];
-        for (a, xa) in x.iter_mut().enumerate() {
-            if self.periodic[a] {
-                if self.wrapped {
-                    *xa = wrap(*xa, self.l[a]);
-                } else {
-                    *xa += f64::from(self.images[i][a]) * self.l[a];
-                }
-            }
-        }
-        x
+        unwrapped_at(
+            q,
+            flight,
+            t,
+            self.images[i],
+            self.l,
+            self.periodic,
+            self.wrapped,
+        )
     }
 
     fn open(&mut self, p: &[Particle], flight: &impl Flight, t: f64) {
@@ -186,23 +183,33 @@ impl Msd {
 
     fn take(&mut self, k: usize, p: &[Particle], flight: &impl Flight) {
         let nl = self.lags.len();
-        let (t, lag) = {
-            let o = &self.live[k];
-            (o.t0 + self.lags[o.next], o.next)
-        };
-        let mut sums = std::mem::take(&mut self.live[k].sums);
-        for (i, q) in p.iter().enumerate() {
-            let x = self.unwrapped(i, q, flight, t);
+        let Msd {
+            live,
+            lags,
+            images,
+            l,
+            periodic,
+            wrapped,
+            ns,
+            ..
+        } = self;
+        let o = &mut live[k];
+        let (t, lag) = (o.t0 + lags[o.next], o.next);
+        // Per species Σ|Δr|² and Σ v(0)·v(τ), in disk order (each lag's slot starts at 0,
+        // so adding the totals at the end gives the same bits as adding disk by disk).
+        let mut acc = vec![0.0; 2 * *ns];
+        for (((q, x0), v0), &im) in p.iter().zip(&o.x).zip(&o.v).zip(images.iter()) {
+            let x = unwrapped_at(q, flight, t, im, *l, *periodic, *wrapped);
             let v = velocity_at(flight, q, t);
-            let o = &self.live[k];
-            let (x0, v0) = (o.x[i], o.v[i]);
             let s = q.species as usize;
             let (dx, dy) = (x[0] - x0[0], x[1] - x0[1]);
-            sums[(s * nl + lag) * 2] += dx * dx + dy * dy;
-            sums[(s * nl + lag) * 2 + 1] += v[0] * v0[0] + v[1] * v0[1];
+            acc[2 * s] += dx * dx + dy * dy;
+            acc[2 * s + 1] += v[0] * v0[0] + v[1] * v0[1];
         }
-        let o = &mut self.live[k];
-        o.sums = sums;
+        for s in 0..*ns {
+            o.sums[(s * nl + lag) * 2] += acc[2 * s];
+            o.sums[(s * nl + lag) * 2 + 1] += acc[2 * s + 1];
+        }
         o.next += 1;
     }
 
@@ -359,6 +366,32 @@ impl Msd {
         let o = &self.live[k];
         o.t0 + self.lags[o.next]
     }
+}
+
+/// The unwrapped position of `q` at `t`: its virtual position plus `images` box sides
+/// along the periodic axes (or wrapped into the box: the deliberately broken estimator).
+#[inline(always)]
+fn unwrapped_at<F: Flight>(
+    q: &Particle,
+    flight: &F,
+    t: f64,
+    images: [i32; 2],
+    l: [f64; 2],
+    periodic: [bool; 2],
+    wrapped: bool,
+) -> [f64; 2] {
+    let d = flight.displacement(q.v, t - q.t);
+    let mut x = [q.x[0] + d[0], q.x[1] + d[1]];
+    for (a, xa) in x.iter_mut().enumerate() {
+        if periodic[a] {
+            if wrapped {
+                *xa = wrap(*xa, l[a]);
+            } else {
+                *xa += f64::from(images[a]) * l[a];
+            }
+        }
+    }
+    x
 }
 
 /// `0`, then `lag_min·q^j` for `j = 0, 1, …` while at most `lag_max` (`q =
