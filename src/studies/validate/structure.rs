@@ -141,14 +141,28 @@ pub fn msd_checks(s: &Scene, o: &RunOutput, label: &str) -> Vec<Check> {
     out
 }
 
+/// The contact value of species pair `(a, b)` from the run's measured collision rate,
+/// `χ_ab = ω_ab / (n_b σ_ab √(2π T/μ_ab))` with `T = E/(N − 1)` (elastic, zero momentum;
+/// PHYSICS.md §2.1, §2.4), with its SE.
+fn rate_contact(s: &Scene, o: &RunOutput, a: usize, b: usize) -> MeanSe {
+    let t = o.summary.energy.r#final / (s.n() as f64 - 1.0);
+    let (sa, sb) = (&s.species[a], &s.species[b]);
+    let mu = sa.mass * sb.mass / (sa.mass + sb.mass);
+    let nb = sb.count as f64 / (s.box_l[0] * s.box_l[1]);
+    let w = o.summary.collision_frequency[&format!("{}-{}", sa.name, sb.name)];
+    let scale = 1.0 / (nb * (sa.radius + sb.radius) * (2.0 * std::f64::consts::PI * t / mu).sqrt());
+    MeanSe {
+        mean: w.mean * scale,
+        se: w.se * scale,
+    }
+}
+
 /// The checks of one scene: per pair rdf against the collision rate, and the pressure
 /// against the virial sum of the rdf contact values.
 pub fn contact_routes(s: &Scene, o: &RunOutput, label: &str) -> Vec<Check> {
     let sum = &o.summary;
     let area = s.box_l[0] * s.box_l[1];
     let n = s.n() as f64;
-    // Elastic, zero momentum: T = E/(N − 1) exactly (PHYSICS.md §2.1).
-    let t = sum.energy.r#final / (n - 1.0);
     let names: Vec<String> = s.species.iter().map(|x| x.name.clone()).collect();
     let mut out = vec![];
     let mut virial = 0.0;
@@ -164,14 +178,8 @@ pub fn contact_routes(s: &Scene, o: &RunOutput, label: &str) -> Vec<Check> {
         };
         let (sa, sb) = (&s.species[a], &s.species[b]);
         let sigma = sa.radius + sb.radius;
-        let mu = sa.mass * sb.mass / (sa.mass + sb.mass);
         let nb = sb.count as f64 / area;
-        let w = sum.collision_frequency[&format!("{}-{}", sa.name, sb.name)];
-        let scale = 1.0 / (nb * sigma * (2.0 * std::f64::consts::PI * t / mu).sqrt());
-        let rate = MeanSe {
-            mean: w.mean * scale,
-            se: w.se * scale,
-        };
+        let rate = rate_contact(s, o, a, b);
         out.push(check(
             G,
             &format!("g(σ⁺) {label}, {}: rdf against the collision rate", c.pair),
@@ -263,24 +271,16 @@ fn keep_raw(s: &Scene, o: &RunOutput, raw: &mut Raw) {
                 r
             })
             .collect();
-        let n = s.n() as f64;
-        let t = o.summary.energy.r#final / (n - 1.0);
-        let area = s.box_l[0] * s.box_l[1];
-        for a in &s.species {
-            for b in &s.species {
+        for (ia, a) in s.species.iter().enumerate() {
+            for (ib, b) in s.species.iter().enumerate() {
                 if a.name > b.name {
                     continue;
                 }
-                let w = o.summary.collision_frequency[&format!("{}-{}", a.name, b.name)];
-                let mu = a.mass * b.mass / (a.mass + b.mass);
-                let scale = 1.0
-                    / (b.count as f64 / area
-                        * (a.radius + b.radius)
-                        * (2.0 * std::f64::consts::PI * t / mu).sqrt());
+                let g = rate_contact(s, o, ia, ib);
                 raw.structure_rate_contacts.push((
                     format!("{}-{}", name(&a.name), name(&b.name)),
-                    w.mean * scale,
-                    w.se * scale,
+                    g.mean,
+                    g.se,
                 ));
             }
         }
