@@ -283,10 +283,6 @@ pub fn slice_study(
             fx: Effects<P, B, F, W>,
         ) -> Self::Output {
             let (mut e, _) = warmed_up(scene, fx)?;
-            let stop = |c| Stop {
-                collisions: c,
-                time: None,
-            };
             let profiles: Vec<crate::observe::Profiles> = self
                 .counts
                 .iter()
@@ -301,10 +297,10 @@ pub fn slice_study(
                     )
                 })
                 .collect();
-            // The accuracy study's one observer type, carrying the profiles.
+            // The accuracy study's one sampler, carrying the profiles.
             let ns = scene.species.len();
             let mut obs = BlockObs {
-                next: e.now,
+                next: e.time(),
                 interval: scene.sample_interval,
                 ly: scene.box_l[1],
                 slices: 1,
@@ -316,12 +312,7 @@ pub fn slice_study(
                 samples: 0,
                 profiles,
             };
-            e.run(
-                stop(scene.warmup_collisions + self.collisions),
-                &mut obs,
-                &mut Control::none(),
-            )
-            .map_err(|x| x.to_string())?;
+            run_sampled(&mut e, scene.warmup_collisions + self.collisions, &mut obs)?;
             let profs = obs.profiles;
             Ok(profs)
         }

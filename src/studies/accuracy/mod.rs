@@ -126,8 +126,14 @@ fn warmed_up<P: PairRule, B: Baths, F: Flight, W: Boundary>(
 }
 
 /// Per-micro-block sums of an accuracy run.
+///
+/// Not an engine observer: the study stops the engine at each sampling instant
+/// ([`run_sampled`]) and samples the state there. A time stop leaves the trajectory as
+/// it is (flights are virtual), so the samples are those an observer inside the loop
+/// would take, and every effect combination keeps one engine loop fewer to compile.
 #[derive(Clone, Debug)]
 struct BlockObs {
+    /// The next sampling instant (absolute time).
     next: f64,
     interval: f64,
     ly: f64,
@@ -138,9 +144,7 @@ struct BlockObs {
     count: Vec<f64>,
     dens: Vec<f64>,
     samples: u64,
-    /// Profiles taken at the same instants (the slice study; empty otherwise). One
-    /// observer type for every study, so each effect combination compiles one more
-    /// engine loop for the accuracy study, not one per study.
+    /// Profiles taken at the same instants (the slice study; empty otherwise).
     profiles: Vec<crate::observe::Profiles>,
 }
 
@@ -151,13 +155,8 @@ impl BlockObs {
         self.dens.iter_mut().for_each(|x| *x = 0.0);
         self.samples = 0;
     }
-}
 
-impl Observer for BlockObs {
-    #[inline(always)]
-    fn next_due(&self) -> f64 {
-        self.next
-    }
+    /// Samples the disks at time `t` of the engine's (rebased) frame.
     fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
         let w = self.ly / self.slices as f64;
         for q in p {
@@ -172,16 +171,33 @@ impl Observer for BlockObs {
             }
         }
         self.samples += 1;
-        self.next = t + self.interval;
         for pr in &mut self.profiles {
             pr.sample(p, flight, t);
         }
     }
-    fn rebase(&mut self, offset: f64) {
-        self.next -= offset;
-        for pr in &mut self.profiles {
-            pr.rebase(offset);
+}
+
+/// Runs `e` until its collision count reaches `collisions`, stopping at each of `obs`'s
+/// instants to sample the state there.
+fn run_sampled<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+    e: &mut Engine<P, B, F, W>,
+    collisions: u64,
+    obs: &mut BlockObs,
+) -> Result<StopReason, String> {
+    loop {
+        let stop = Stop {
+            collisions,
+            time: Some(obs.next),
+        };
+        let r = e
+            .run(stop, &mut NoObserver, &mut Control::none())
+            .map_err(|x| x.to_string())?;
+        if r != StopReason::Time {
+            return Ok(r);
         }
+        let t = obs.next - e.sys.time_offset;
+        obs.sample(&e.sys.p, &e.sys.flight, t);
+        obs.next += obs.interval;
     }
 }
 
@@ -211,14 +227,10 @@ impl WithEffects for Measure {
     ) -> Self::Output {
         let (mut e, e0) = warmed_up(scene, fx)?;
         let n = e.sys.n();
-        let stop = |c| Stop {
-            collisions: c,
-            time: None,
-        };
         let ns = scene.species.len();
         let largest = scene.largest_species() as u32;
         let mut obs = BlockObs {
-            next: e.now,
+            next: e.time(),
             interval: scene.sample_interval,
             ly: scene.box_l[1],
             slices: scene.slices,
@@ -236,9 +248,7 @@ impl WithEffects for Measure {
             obs.reset();
             let (v0, t0, c0) = (e.sys.tally.virial.value(), e.time(), e.sys.tally.collisions);
             let start = Instant::now();
-            let r = e
-                .run(stop(c0 + self.per_block), &mut obs, &mut Control::none())
-                .map_err(|x| x.to_string())?;
+            let r = run_sampled(&mut e, c0 + self.per_block, &mut obs)?;
             let cpu = start.elapsed().as_secs_f64();
             if r != StopReason::Collisions {
                 return Err(format!("run ended early: {r:?}"));
