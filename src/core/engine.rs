@@ -353,6 +353,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         b as f64 / n
     }
 
+    #[inline(never)]
     fn predict_all(&mut self) {
         for i in 0..self.sys.n() {
             self.ev[i] = Slot {

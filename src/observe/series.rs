@@ -23,7 +23,7 @@
 
 use crate::core::persist::{CheckpointError, Reader, Writer};
 use crate::core::seams::{Baths, Boundary, Flight, PairRule, position_at, velocity_at};
-use crate::core::system::{System, wrap};
+use crate::core::system::{Particle, System, wrap};
 use std::f64::consts::PI;
 
 /// Collects the rows of `timeseries.csv`.
@@ -135,30 +135,52 @@ impl TimeSeries {
         t: f64,
         ctx: RowContext,
     ) {
+        let facts = RowFacts {
+            l: sys.l,
+            time_offset: sys.time_offset,
+            rot: sys.rule.rotational_energy_by_species(),
+            internal: sys.rule.internal_energy(),
+            bath: sys.tally.bath_input.value(),
+            wall: sys.tally.boundary_input.value(),
+            loss: sys.tally.collision_loss.value(),
+            field: sys.tally.field_work.value(),
+        };
+        self.record_row(&sys.p, &sys.flight, &facts, t, ctx);
+    }
+
+    /// [`TimeSeries::record`] from the disks, their flight and the system's other
+    /// facts (generic in the flight only).
+    #[inline(never)]
+    fn record_row<F: Flight>(
+        &mut self,
+        p: &[Particle],
+        flight: &F,
+        facts: &RowFacts,
+        t: f64,
+        ctx: RowContext,
+    ) {
         let ns = self.names.len();
         let mut ke = vec![0.0; ns];
         let mut v2 = vec![0.0; ns];
         let mut v4 = vec![0.0; ns];
         let mut open_work = 0.0;
-        for q in &sys.p {
+        for q in p {
             let k = q.species as usize;
-            let v = velocity_at(&sys.flight, q, t);
+            let v = velocity_at(flight, q, t);
             let s = v[0] * v[0] + v[1] * v[1];
             ke[k] += 0.5 * q.mass * s;
             v2[k] += s;
             v4[k] += s * s;
             if F::ACTIVE {
-                open_work += sys
-                    .flight
-                    .work(q.mass, sys.flight.displacement(q.v, t - q.t));
+                open_work += flight.work(q.mass, flight.displacement(q.v, t - q.t));
             }
         }
         let n: f64 = self.counts.iter().sum();
-        let rot = sys.rule.rotational_energy_by_species();
+        let rot = &facts.rot;
         let e_tr: f64 = ke.iter().sum();
-        let energy = e_tr + sys.rule.internal_energy();
+        let energy = e_tr + facts.internal;
         let mut row = vec![
-            sys.time_offset + t,
+            facts.time_offset + t,
             ctx.collisions_per_particle,
             energy,
             e_tr / n,
@@ -177,34 +199,24 @@ impl TimeSeries {
         if ns > 1 {
             row.extend(&a2);
         }
-        let tally = &sys.tally;
-        let (bath, wall, loss) = (
-            tally.bath_input.value(),
-            tally.boundary_input.value(),
-            tally.collision_loss.value(),
-        );
-        let field = tally.field_work.value() + open_work;
+        let (bath, wall, loss) = (facts.bath, facts.wall, facts.loss);
+        let field = facts.field + open_work;
         row.extend(ctx.pressure);
         row.push(ctx.clustering);
         row.extend([bath, wall, field, loss]);
         row.push((energy - self.e0) - (bath + wall + field - loss));
         if let Some(modes) = self.flow_modes {
-            let l = sys.l;
-            let x: Vec<[f64; 2]> = sys
-                .p
+            let l = facts.l;
+            let x: Vec<[f64; 2]> = p
                 .iter()
                 .map(|q| {
-                    let p = position_at(&sys.flight, q, t);
+                    let p = position_at(flight, q, t);
                     [wrap(p[0], l[0]), wrap(p[1], l[1])]
                 })
                 .collect();
-            let v: Vec<[f64; 2]> = sys
-                .p
-                .iter()
-                .map(|q| velocity_at(&sys.flight, q, t))
-                .collect();
-            let m: Vec<f64> = sys.p.iter().map(|q| q.mass).collect();
-            let sp: Vec<usize> = sys.p.iter().map(|q| q.species as usize).collect();
+            let v: Vec<[f64; 2]> = p.iter().map(|q| velocity_at(flight, q, t)).collect();
+            let m: Vec<f64> = p.iter().map(|q| q.mass).collect();
+            let sp: Vec<usize> = p.iter().map(|q| q.species as usize).collect();
             let ts = crate::observe::flow::FlowFit::new(&x, &m, l, modes)
                 .and_then(|f| f.temperatures(&v, &m, &sp, ns))
                 .unwrap_or_else(|| vec![f64::NAN; ns]);
@@ -301,4 +313,16 @@ mod tests {
         let still = vec![[0.0, 0.0]; n];
         assert_eq!(shear_energy(&x, &still, &m, l), 0.0);
     }
+}
+
+/// What a row needs of the system besides its disks and their flight.
+struct RowFacts {
+    l: [f64; 2],
+    time_offset: f64,
+    rot: Vec<f64>,
+    internal: f64,
+    bath: f64,
+    wall: f64,
+    loss: f64,
+    field: f64,
 }

@@ -415,7 +415,7 @@ fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     wall: f64,
     reason: &str,
 ) -> Result<(), RunError> {
-    use crate::io::checkpoint::{Persist, Writer, encode};
+    use crate::io::checkpoint::{Persist, Writer};
     let mut w = Writer::default();
     w.tag(b"RUN1");
     w.f64(e0);
@@ -433,6 +433,35 @@ fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             None => w.u64(0),
         }
     }
+    let done = eng.sys.tally.collisions;
+    write_checkpoint_file(
+        path,
+        scene,
+        text,
+        w.into_bytes(),
+        phase,
+        done,
+        eng.time(),
+        wall,
+        reason,
+    )
+}
+
+/// The checkpoint file around a body: its header, written atomically.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn write_checkpoint_file(
+    path: &std::path::Path,
+    scene: &Scene,
+    text: &str,
+    body: Vec<u8>,
+    phase: u64,
+    collisions_done: u64,
+    sim_time: f64,
+    wall: f64,
+    reason: &str,
+) -> Result<(), RunError> {
+    use crate::io::checkpoint::encode;
     let header = CheckpointHeader {
         version: VERSION.into(),
         commit: COMMIT.into(),
@@ -447,13 +476,94 @@ fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             "production"
         }
         .into(),
-        collisions_done: eng.sys.tally.collisions,
-        sim_time: eng.time(),
+        collisions_done,
+        sim_time,
         wall_seconds: wall,
         reason: reason.into(),
     };
-    crate::io::output::write_atomic(path, &encode(&header, &w.into_bytes()))
+    crate::io::output::write_atomic(path, &encode(&header, &body))
         .map_err(|e| RunError::Checkpoint(format!("cannot write {}: {e}", path.display())))
+}
+
+/// The XYZ frames of a run that asks for them, from `start` in the engine's frame.
+#[inline(never)]
+fn new_xyz(
+    scene: &Scene,
+    names: &[String],
+    xyz_opt: Option<&(std::path::PathBuf, f64)>,
+    start: f64,
+    offset: f64,
+) -> Result<Option<XyzFrames>, RunError> {
+    xyz_opt
+        .map(|(path, dt)| {
+            XyzFrames::create(
+                path,
+                *dt,
+                start,
+                offset,
+                names.to_vec(),
+                scene.box_l,
+                format!(
+                    "edmd_version={VERSION} edmd_commit={COMMIT} scene={:?} seed={}",
+                    scene.name, scene.seed
+                ),
+            )
+            .map_err(|e| RunError::Output(format!("{}: {e}", path.display())))
+        })
+        .transpose()
+}
+
+/// The production observer of a resumed run, read from the checkpoint (with its
+/// frames, if the run writes them).
+#[inline(never)]
+fn load_production(
+    scene: &Scene,
+    names: &[String],
+    xyz_opt: Option<&(std::path::PathBuf, f64)>,
+    r: &mut crate::io::checkpoint::Reader,
+    now: f64,
+    offset: f64,
+    e0: f64,
+) -> Result<Production, RunError> {
+    use crate::io::checkpoint::Persist;
+    let bad = |e: crate::io::checkpoint::CheckpointError| RunError::Checkpoint(e.to_string());
+    let mut prod = new_production(scene, now, 0, e0);
+    prod.load(r).map_err(bad)?;
+    let has_xyz = r.u64().map_err(bad)? != 0;
+    let mut xyz = new_xyz(scene, names, xyz_opt, now, offset)?;
+    match (has_xyz, xyz.as_mut()) {
+        (true, Some(x)) => x.load(r).map_err(bad)?,
+        (true, None) => {
+            // Frames were written before; this segment writes none.
+            XyzFrames::skip_saved(r).map_err(bad)?;
+        }
+        (false, _) => {}
+    }
+    prod.set_xyz(xyz);
+    Ok(prod)
+}
+
+/// Checks that a checkpoint was read to its end and fits the run; returns the wall
+/// time it had already taken.
+#[inline(never)]
+fn resumed_wall(
+    r: &crate::io::checkpoint::Reader,
+    header: &CheckpointHeader,
+    phase: u64,
+    scene: &Scene,
+) -> Result<f64, RunError> {
+    if !r.finished() {
+        return Err(RunError::Checkpoint(
+            "the checkpoint holds more state than this scene uses (other effects?)".into(),
+        ));
+    }
+    if phase == PHASE_PRODUCTION && header.warmup_collisions != scene.warmup_collisions {
+        return Err(RunError::Checkpoint(format!(
+            "the checkpoint's production started after {} warm-up collisions, the run asks for {}",
+            header.warmup_collisions, scene.warmup_collisions
+        )));
+    }
+    Ok(header.wall_seconds)
 }
 
 fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
@@ -469,28 +579,9 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     let mut phase = PHASE_WARMUP;
     let mut prod = new_production(scene, 0.0, 0, e0);
     let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
-    let make_xyz = |start: f64, offset: f64| -> Result<Option<XyzFrames>, RunError> {
-        xyz_opt
-            .map(|(path, dt)| {
-                XyzFrames::create(
-                    path,
-                    *dt,
-                    start,
-                    offset,
-                    names.clone(),
-                    scene.box_l,
-                    format!(
-                        "edmd_version={VERSION} edmd_commit={COMMIT} scene={:?} seed={}",
-                        scene.name, scene.seed
-                    ),
-                )
-                .map_err(|e| RunError::Output(format!("{}: {e}", path.display())))
-            })
-            .transpose()
-    };
     let mut wall_before = 0.0;
     if let Some((header, body)) = &ck.resume {
-        use crate::io::checkpoint::{Persist, Reader};
+        use crate::io::checkpoint::Reader;
         let bad = |e: crate::io::checkpoint::CheckpointError| RunError::Checkpoint(e.to_string());
         let mut r = Reader::new(body);
         r.tag(b"RUN1").map_err(bad)?;
@@ -498,32 +589,10 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         phase = r.u64().map_err(bad)?;
         eng.load(&mut r).map_err(bad)?;
         if phase == PHASE_PRODUCTION {
-            prod = new_production(scene, eng.now, 0, e0);
-            prod.load(&mut r).map_err(bad)?;
-            let has_xyz = r.u64().map_err(bad)? != 0;
-            let mut xyz = make_xyz(eng.now, eng.sys.time_offset)?;
-            match (has_xyz, xyz.as_mut()) {
-                (true, Some(x)) => x.load(&mut r).map_err(bad)?,
-                (true, None) => {
-                    // Frames were written before; this segment writes none.
-                    XyzFrames::skip_saved(&mut r).map_err(bad)?;
-                }
-                (false, _) => {}
-            }
-            prod.set_xyz(xyz);
+            let offset = eng.sys.time_offset;
+            prod = load_production(scene, &names, xyz_opt, &mut r, eng.now, offset, e0)?;
         }
-        if !r.finished() {
-            return Err(RunError::Checkpoint(
-                "the checkpoint holds more state than this scene uses (other effects?)".into(),
-            ));
-        }
-        wall_before = header.wall_seconds;
-        if phase == PHASE_PRODUCTION && header.warmup_collisions != scene.warmup_collisions {
-            return Err(RunError::Checkpoint(format!(
-                "the checkpoint's production started after {} warm-up collisions, the run asks for {}",
-                header.warmup_collisions, scene.warmup_collisions
-            )));
-        }
+        wall_before = resumed_wall(&r, header, phase, scene)?;
     }
     let start = Instant::now();
     let mut last_ck = Instant::now();
@@ -569,7 +638,13 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             phase = PHASE_PRODUCTION;
             eng.sys.baths.mark(eng.now + eng.sys.time_offset);
             prod = new_production(scene, eng.now, done, e0);
-            prod.set_xyz(make_xyz(eng.now, eng.sys.time_offset)?);
+            prod.set_xyz(new_xyz(
+                scene,
+                &names,
+                xyz_opt,
+                eng.now,
+                eng.sys.time_offset,
+            )?);
         }
         let target = if phase == PHASE_WARMUP {
             scene.warmup_collisions.min(total)
@@ -630,8 +705,69 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         eng.check_all()?;
     }
     let sys = &eng.sys;
-    let e1 = sys.kinetic_energy() + sys.rule.internal_energy();
-    let t = &sys.tally;
+    let now = eng.now;
+    let end = EndState {
+        e1: sys.kinetic_energy() + sys.rule.internal_energy(),
+        tally: sys.tally.clone(),
+        counts: eng.counts,
+        sim_time: eng.time(),
+        tc_elastic: sys.rule.elastic_overrides(),
+        rotational_energy: sys.rule.rotational_energy_by_species(),
+        tc_elastic_walls: sys.boundary.elastic_overrides(),
+        kinetic_energy: sys.kinetic_energy_by_species(),
+        line_energies: sys.baths.line_energies(),
+        line_dt_end: eng.now + sys.time_offset,
+        momentum: sys.momentum(),
+        cells: eng.cell_grid(),
+        bytes_per_particle: eng.bytes_per_particle(),
+        final_particles: (0..sys.n())
+            .map(|i| {
+                let mut q = sys.p[i];
+                let x = sys.position_at(i, now);
+                q.x = [
+                    crate::core::system::wrap(x[0], sys.l[0]),
+                    crate::core::system::wrap(x[1], sys.l[1]),
+                ];
+                q.t = now;
+                q
+            })
+            .collect(),
+    };
+    Ok(finish(scene, &names, end, prod, reason, e0, wall))
+}
+
+/// What the end of a run needs of its engine, taken out of the typed engine so that
+/// [`finish`] is compiled once, not once per effect combination.
+struct EndState {
+    e1: f64,
+    tally: crate::core::system::Tally,
+    counts: crate::core::engine::EventCounts,
+    sim_time: f64,
+    tc_elastic: u64,
+    rotational_energy: Vec<f64>,
+    tc_elastic_walls: u64,
+    kinetic_energy: Vec<f64>,
+    line_energies: (Vec<f64>, f64),
+    line_dt_end: f64,
+    momentum: [f64; 2],
+    cells: [usize; 2],
+    bytes_per_particle: f64,
+    final_particles: Vec<crate::core::system::Particle>,
+}
+
+/// The summary and tables of a finished run.
+#[inline(never)]
+fn finish(
+    scene: &Scene,
+    names: &[String],
+    end: EndState,
+    prod: Production,
+    reason: StopReason,
+    e0: f64,
+    wall: f64,
+) -> RunOutput {
+    let e1 = end.e1;
+    let t = &end.tally;
     let bath = t.bath_input.value();
     let loss = t.collision_loss.value();
     let wall_in = t.boundary_input.value();
@@ -648,7 +784,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             );
         }
     }
-    let ke = sys.kinetic_energy_by_species();
+    let ke = end.kinetic_energy;
     let temps = prod.prof.species_temperature();
     let freq = prod.press.frequencies();
     let mut collision_frequency = std::collections::BTreeMap::new();
@@ -659,19 +795,6 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         let all = prod.press.frequency_with_all(a);
         collision_frequency.insert(format!("{}-all", names[a]), all);
     }
-    let now = eng.now;
-    let final_particles = (0..sys.n())
-        .map(|i| {
-            let mut q = sys.p[i];
-            let x = sys.position_at(i, now);
-            q.x = [
-                crate::core::system::wrap(x[0], sys.l[0]),
-                crate::core::system::wrap(x[1], sys.l[1]),
-            ];
-            q.t = now;
-            q
-        })
-        .collect();
     let summary = RunSummary {
         scene: scene.name.clone(),
         seed: scene.seed,
@@ -683,29 +806,29 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         effects: effect_names(scene),
         warmup_collisions: scene.warmup_collisions,
         collisions: t.collisions,
-        events: eng.counts.events,
-        event_counts: eng.counts,
+        events: end.counts.events,
+        event_counts: end.counts,
         grazing: t.grazing,
         resets: t.resets,
-        tc_elastic: sys.rule.elastic_overrides(),
+        tc_elastic: end.tc_elastic,
         rotational_temperature_by_species: names
             .iter()
             .cloned()
-            .zip(sys.rule.rotational_energy_by_species())
+            .zip(end.rotational_energy)
             .zip(&scene.species)
             .map(|((name, e), s)| (name, 2.0 * e / s.count.max(1) as f64))
             .collect(),
         wall_contacts: t.boundary_contacts,
-        tc_elastic_walls: sys.boundary.elastic_overrides(),
+        tc_elastic_walls: end.tc_elastic_walls,
         pair_collisions: pair,
         collision_frequency,
         pressure: prod
             .press
             .summary(scene.lines.is_empty() && scene.walls.iter().all(Option::is_none)),
-        sim_time: eng.time(),
+        sim_time: end.sim_time,
         wall_seconds: wall,
         collisions_per_second: t.collisions as f64 / wall,
-        events_per_second: eng.counts.events as f64 / wall,
+        events_per_second: end.counts.events as f64 / wall,
         energy: EnergyBudget {
             initial: e0,
             r#final: e1,
@@ -721,8 +844,8 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         kinetic_energy_by_species: names.iter().cloned().zip(ke).collect(),
         temperature_by_species: names.iter().cloned().zip(temps).collect(),
         line_power: {
-            let (e, t0) = sys.baths.line_energies();
-            let dt = eng.now + sys.time_offset - t0;
+            let (e, t0) = end.line_energies;
+            let dt = end.line_dt_end - t0;
             scene
                 .lines
                 .iter()
@@ -740,11 +863,11 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             .species_rot_temperature()
             .map(|t| names.iter().cloned().zip(t).collect())
             .unwrap_or_default(),
-        momentum: sys.momentum(),
+        momentum: end.momentum,
         profile_samples: prod.prof.samples(),
         clustering: prod.prof.clustering(),
-        cells: eng.cell_grid(),
-        bytes_per_particle: eng.bytes_per_particle(),
+        cells: end.cells,
+        bytes_per_particle: end.bytes_per_particle,
         stop_reason: reason,
         schedule: effective_schedule(scene),
         timeseries_rows: prod.series.rows().len(),
@@ -766,26 +889,26 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             .unwrap_or_default(),
         msd: std::collections::BTreeMap::new(),
     };
-    let (msd_rows, msd_summary) = production::msd_outputs(scene, &prod, &names);
+    let (msd_rows, msd_summary) = production::msd_outputs(scene, &prod, names);
     let mut summary = summary;
     summary.msd = msd_summary;
     let mut profiles = prod.prof.table(&names, scene.z_unit);
     crate::observe::attach_pzz(&mut profiles, &prod.press);
-    Ok(RunOutput {
+    RunOutput {
         profiles,
         summary,
-        final_particles,
+        final_particles: end.final_particles,
         rdf: prod
             .rdf
             .as_ref()
-            .map(|g| g.table(&names))
+            .map(|g| g.table(names))
             .unwrap_or_default(),
         velocities: prod
             .velocities
             .as_ref()
-            .map(|v| v.table(&names))
+            .map(|v| v.table(names))
             .unwrap_or_default(),
         msd: msd_rows,
         timeseries: prod.series,
-    })
+    }
 }

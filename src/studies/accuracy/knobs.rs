@@ -21,6 +21,20 @@ pub struct Blocking {
     pub plateau: bool,
 }
 
+/// `⟨m v²⟩/2` of species 0 at time `t` (the engine's frame).
+#[inline(never)]
+fn species0_temperature<F: Flight>(p: &[Particle], flight: &F, t: f64, m: f64) -> f64 {
+    let (mut ke, mut c) = (0.0, 0.0);
+    for q in p {
+        if q.species == 0 {
+            let v = crate::core::seams::velocity_at(flight, q, t);
+            ke += 0.5 * m * (v[0] * v[0] + v[1] * v[1]);
+            c += 1.0;
+        }
+    }
+    ke / c
+}
+
 /// Blocking analysis of the temperature of the small disks sampled every `dt`.
 pub fn blocking_study(scene: &Scene, samples: usize, dt: f64) -> Result<Blocking, String> {
     struct Go {
@@ -47,15 +61,13 @@ pub fn blocking_study(scene: &Scene, samples: usize, dt: f64) -> Result<Blocking
                     &mut Control::none(),
                 )
                 .map_err(|x| x.to_string())?;
-                // Velocities are constant between events: the state at `t` is exact.
-                let (mut ke, mut c) = (0.0, 0.0);
-                for q in &e.sys.p {
-                    if q.species == 0 {
-                        ke += 0.5 * e.sys.mass[0] * (q.v[0] * q.v[0] + q.v[1] * q.v[1]);
-                        c += 1.0;
-                    }
-                }
-                out.push(ke / c);
+                // Flights are virtual: the state at `t` is exact.
+                out.push(species0_temperature(
+                    &e.sys.p,
+                    &e.sys.flight,
+                    e.now,
+                    e.sys.mass[0],
+                ));
             }
             Ok(out)
         }
@@ -265,6 +277,24 @@ pub struct SliceRow {
     pub max_step: f64,
 }
 
+/// Empty profiles with each of `counts` slices, starting at `now`.
+#[inline(never)]
+fn slice_profiles(scene: &Scene, counts: &[usize], now: f64) -> Vec<crate::observe::Profiles> {
+    counts
+        .iter()
+        .map(|&k| {
+            crate::observe::Profiles::new(
+                k,
+                scene.box_l[1],
+                scene.species.iter().map(|s| s.mass).collect(),
+                scene.species.iter().map(|s| s.count).collect(),
+                now,
+                scene.sample_interval,
+            )
+        })
+        .collect()
+}
+
 /// One run of `scene` observed with several slice counts at once.
 pub fn slice_study(
     scene: &Scene,
@@ -283,35 +313,12 @@ pub fn slice_study(
             fx: Effects<P, B, F, W>,
         ) -> Self::Output {
             let (mut e, _) = warmed_up(scene, fx)?;
-            let profiles: Vec<crate::observe::Profiles> = self
-                .counts
-                .iter()
-                .map(|&k| {
-                    crate::observe::Profiles::new(
-                        k,
-                        scene.box_l[1],
-                        scene.species.iter().map(|s| s.mass).collect(),
-                        scene.species.iter().map(|s| s.count).collect(),
-                        e.now,
-                        scene.sample_interval,
-                    )
-                })
-                .collect();
-            // The accuracy study's one sampler, carrying the profiles.
-            let ns = scene.species.len();
-            let mut obs = BlockObs {
-                next: e.time(),
-                interval: scene.sample_interval,
-                ly: scene.box_l[1],
-                slices: 1,
-                mass: scene.species.iter().map(|s| s.mass).collect(),
-                largest: scene.largest_species() as u32,
-                ke: vec![0.0; ns],
-                count: vec![0.0; ns],
-                dens: vec![0.0; 1],
-                samples: 0,
-                profiles,
-            };
+            let mut obs = BlockObs::new(
+                scene,
+                e.time(),
+                1,
+                slice_profiles(scene, self.counts, e.now),
+            );
             run_sampled(&mut e, scene.warmup_collisions + self.collisions, &mut obs)?;
             let profs = obs.profiles;
             Ok(profs)

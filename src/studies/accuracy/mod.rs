@@ -149,6 +149,25 @@ struct BlockObs {
 }
 
 impl BlockObs {
+    /// Sums over `slices` slices, the first sample at absolute time `t0`.
+    #[inline(never)]
+    fn new(scene: &Scene, t0: f64, slices: usize, profiles: Vec<crate::observe::Profiles>) -> Self {
+        let ns = scene.species.len();
+        BlockObs {
+            next: t0,
+            interval: scene.sample_interval,
+            ly: scene.box_l[1],
+            slices,
+            mass: scene.species.iter().map(|s| s.mass).collect(),
+            largest: scene.largest_species() as u32,
+            ke: vec![0.0; ns],
+            count: vec![0.0; ns],
+            dens: vec![0.0; slices],
+            samples: 0,
+            profiles,
+        }
+    }
+
     fn reset(&mut self) {
         self.ke.iter_mut().for_each(|x| *x = 0.0);
         self.count.iter_mut().for_each(|x| *x = 0.0);
@@ -213,6 +232,49 @@ struct Blocks {
     temperature: Vec<f64>,
 }
 
+impl Blocks {
+    /// Books one micro-block: `dt` its simulated time, `dv` its collisional virial.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn push_block(
+        &mut self,
+        scene: &Scene,
+        obs: &BlockObs,
+        e0: f64,
+        n: usize,
+        dt: f64,
+        dv: f64,
+        per_block: u64,
+        cpu: f64,
+    ) {
+        let elastic_closed = scene.restitution >= 1.0 && scene.lines.is_empty();
+        // T: exact for a closed elastic gas (E/(N−1), zero momentum), else the
+        // time average of the kinetic energy per particle over the block's samples.
+        let t = if elastic_closed {
+            e0 / (n as f64 - 1.0)
+        } else {
+            obs.ke.iter().sum::<f64>() / obs.count.iter().sum::<f64>().max(1.0)
+        };
+        self.z_excess.push(dv / (2.0 * n as f64 * t * dt));
+        self.omega.push(2.0 * per_block as f64 / (n as f64 * dt));
+        if scene.species.len() == 2 {
+            let ts = obs.ke[0] / obs.count[0];
+            let tl = obs.ke[1] / obs.count[1];
+            self.ratio.push(tl / ts);
+        }
+        let nl = scene.species[obs.largest as usize].count as f64;
+        self.profile.push(
+            obs.dens
+                .iter()
+                .map(|c| c / (nl * obs.samples.max(1) as f64))
+                .collect(),
+        );
+        self.cpu.push(cpu);
+        self.collisions.push(per_block);
+        self.temperature.push(t);
+    }
+}
+
 struct Measure {
     micro: usize,
     per_block: u64,
@@ -227,22 +289,7 @@ impl WithEffects for Measure {
     ) -> Self::Output {
         let (mut e, e0) = warmed_up(scene, fx)?;
         let n = e.sys.n();
-        let ns = scene.species.len();
-        let largest = scene.largest_species() as u32;
-        let mut obs = BlockObs {
-            next: e.time(),
-            interval: scene.sample_interval,
-            ly: scene.box_l[1],
-            slices: scene.slices,
-            mass: scene.species.iter().map(|s| s.mass).collect(),
-            largest,
-            ke: vec![0.0; ns],
-            count: vec![0.0; ns],
-            dens: vec![0.0; scene.slices],
-            samples: 0,
-            profiles: vec![],
-        };
-        let elastic_closed = scene.restitution >= 1.0 && scene.lines.is_empty();
+        let mut obs = BlockObs::new(scene, e.time(), scene.slices, vec![]);
         let mut out = Blocks::default();
         for _ in 0..self.micro {
             obs.reset();
@@ -253,33 +300,8 @@ impl WithEffects for Measure {
             if r != StopReason::Collisions {
                 return Err(format!("run ended early: {r:?}"));
             }
-            let dt = e.time() - t0;
-            // T: exact for a closed elastic gas (E/(N−1), zero momentum), else the
-            // time average of the kinetic energy per particle over the block's samples.
-            let t = if elastic_closed {
-                e0 / (n as f64 - 1.0)
-            } else {
-                obs.ke.iter().sum::<f64>() / obs.count.iter().sum::<f64>().max(1.0)
-            };
-            out.z_excess
-                .push((e.sys.tally.virial.value() - v0) / (2.0 * n as f64 * t * dt));
-            out.omega
-                .push(2.0 * self.per_block as f64 / (n as f64 * dt));
-            if ns == 2 {
-                let ts = obs.ke[0] / obs.count[0];
-                let tl = obs.ke[1] / obs.count[1];
-                out.ratio.push(tl / ts);
-            }
-            let nl = scene.species[largest as usize].count as f64;
-            out.profile.push(
-                obs.dens
-                    .iter()
-                    .map(|c| c / (nl * obs.samples.max(1) as f64))
-                    .collect(),
-            );
-            out.cpu.push(cpu);
-            out.collisions.push(self.per_block);
-            out.temperature.push(t);
+            let dv = e.sys.tally.virial.value() - v0;
+            out.push_block(scene, &obs, e0, n, e.time() - t0, dv, self.per_block, cpu);
         }
         Ok((out, n as u64))
     }
