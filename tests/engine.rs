@@ -44,6 +44,8 @@ checker = "local"
 fn strip_timing(mut v: serde_json::Value) -> serde_json::Value {
     for k in [
         "wall_seconds",
+        "cpu_seconds",
+        "collisions_per_cpu_second",
         "collisions_per_second",
         "events_per_second",
         "sampling_seconds",

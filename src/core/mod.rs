@@ -1,6 +1,8 @@
 //! The event core: kinematics, cells, queue, particle state, the event loop, the
-//! brute-force reference engine, the watchdog, and the seams the effects plug into.
+//! brute-force reference engine, the watchdog, and the seams the effects plug into;
+//! and the CPU clock the benchmarks read.
 pub mod cells;
+pub mod cpu;
 pub mod draw;
 pub mod engine;
 pub mod kinematics;

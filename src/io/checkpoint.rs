@@ -57,6 +57,10 @@ pub struct CheckpointHeader {
     pub sim_time: f64,
     /// Wall seconds spent so far (all segments of the run).
     pub wall_seconds: f64,
+    /// CPU seconds of the run's thread so far (all segments; 0 in checkpoints written
+    /// before it was recorded).
+    #[serde(default)]
+    pub cpu_seconds: f64,
     /// Why it was written: `"interval"`, `"interrupt"` or `"end"`.
     pub reason: String,
 }

@@ -96,6 +96,11 @@ pub struct RunSummary {
     pub collisions_per_second: f64,
     /// Events per wall second.
     pub events_per_second: f64,
+    /// CPU seconds of the run's thread, warm-up and production (all segments of a
+    /// resumed run whose checkpoints recorded it).
+    pub cpu_seconds: f64,
+    /// Collisions per CPU second (steadier than the wall-clock rate on a shared host).
+    pub collisions_per_cpu_second: f64,
     /// Energy budget.
     pub energy: EnergyBudget,
     /// Final kinetic energy per species.

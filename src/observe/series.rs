@@ -289,6 +289,18 @@ pub fn shear_energy(x: &[[f64; 2]], v: &[[f64; 2]], m: &[f64], l: [f64; 2]) -> f
     (ax * ax + bx * bx + az * az + bz * bz) / (2.0 * mt)
 }
 
+/// What a row needs of the system besides its disks and their flight.
+struct RowFacts {
+    l: [f64; 2],
+    time_offset: f64,
+    rot: Vec<f64>,
+    internal: f64,
+    bath: f64,
+    wall: f64,
+    loss: f64,
+    field: f64,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -313,16 +325,4 @@ mod tests {
         let still = vec![[0.0, 0.0]; n];
         assert_eq!(shear_energy(&x, &still, &m, l), 0.0);
     }
-}
-
-/// What a row needs of the system besides its disks and their flight.
-struct RowFacts {
-    l: [f64; 2],
-    time_offset: f64,
-    rot: Vec<f64>,
-    internal: f64,
-    bath: f64,
-    wall: f64,
-    loss: f64,
-    field: f64,
 }

@@ -412,7 +412,7 @@ fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     prod: &mut Production,
     phase: u64,
     e0: f64,
-    wall: f64,
+    (wall, cpu): (f64, f64),
     reason: &str,
 ) -> Result<(), RunError> {
     use crate::io::checkpoint::{Persist, Writer};
@@ -442,7 +442,7 @@ fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         phase,
         done,
         eng.time(),
-        wall,
+        (wall, cpu),
         reason,
     )
 }
@@ -458,7 +458,7 @@ fn write_checkpoint_file(
     phase: u64,
     collisions_done: u64,
     sim_time: f64,
-    wall: f64,
+    (wall, cpu): (f64, f64),
     reason: &str,
 ) -> Result<(), RunError> {
     use crate::io::checkpoint::encode;
@@ -479,6 +479,7 @@ fn write_checkpoint_file(
         collisions_done,
         sim_time,
         wall_seconds: wall,
+        cpu_seconds: cpu,
         reason: reason.into(),
     };
     crate::io::output::write_atomic(path, &encode(&header, &body))
@@ -544,14 +545,14 @@ fn load_production(
 }
 
 /// Checks that a checkpoint was read to its end and fits the run; returns the wall
-/// time it had already taken.
+/// and CPU time it had already taken.
 #[inline(never)]
 fn resumed_wall(
     r: &crate::io::checkpoint::Reader,
     header: &CheckpointHeader,
     phase: u64,
     scene: &Scene,
-) -> Result<f64, RunError> {
+) -> Result<(f64, f64), RunError> {
     if !r.finished() {
         return Err(RunError::Checkpoint(
             "the checkpoint holds more state than this scene uses (other effects?)".into(),
@@ -563,7 +564,7 @@ fn resumed_wall(
             header.warmup_collisions, scene.warmup_collisions
         )));
     }
-    Ok(header.wall_seconds)
+    Ok((header.wall_seconds, header.cpu_seconds))
 }
 
 fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
@@ -579,7 +580,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     let mut phase = PHASE_WARMUP;
     let mut prod = new_production(scene, 0.0, 0, e0);
     let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
-    let mut wall_before = 0.0;
+    let (mut wall_before, mut cpu_before) = (0.0, 0.0);
     if let Some((header, body)) = &ck.resume {
         use crate::io::checkpoint::Reader;
         let bad = |e: crate::io::checkpoint::CheckpointError| RunError::Checkpoint(e.to_string());
@@ -592,9 +593,16 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             let offset = eng.sys.time_offset;
             prod = load_production(scene, &names, xyz_opt, &mut r, eng.now, offset, e0)?;
         }
-        wall_before = resumed_wall(&r, header, phase, scene)?;
+        (wall_before, cpu_before) = resumed_wall(&r, header, phase, scene)?;
     }
     let start = Instant::now();
+    let cpu_start = crate::core::cpu::thread_seconds();
+    let spent = || {
+        (
+            wall_before + start.elapsed().as_secs_f64(),
+            cpu_before + crate::core::cpu::thread_seconds() - cpu_start,
+        )
+    };
     let mut last_ck = Instant::now();
     // Writes a checkpoint if the run keeps them (no-op otherwise).
     let save = |eng: &Engine<P, B, F, W>,
@@ -611,7 +619,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
                 prod,
                 phase,
                 e0,
-                wall_before + start.elapsed().as_secs_f64(),
+                spent(),
                 why,
             ),
             None => Ok(()),
@@ -700,7 +708,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     if let Some(x) = prod.xyz.as_mut() {
         x.finish().map_err(RunError::Output)?;
     }
-    let wall = wall_before + start.elapsed().as_secs_f64();
+    let (wall, cpu) = spent();
     if scene.checker != crate::io::scene::Checker::Off {
         eng.check_all()?;
     }
@@ -733,7 +741,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             })
             .collect(),
     };
-    Ok(finish(scene, &names, end, prod, reason, e0, wall))
+    Ok(finish(scene, &names, end, prod, reason, e0, (wall, cpu)))
 }
 
 /// What the end of a run needs of its engine, taken out of the typed engine so that
@@ -764,7 +772,7 @@ fn finish(
     prod: Production,
     reason: StopReason,
     e0: f64,
-    wall: f64,
+    (wall, cpu): (f64, f64),
 ) -> RunOutput {
     let e1 = end.e1;
     let t = &end.tally;
@@ -829,6 +837,8 @@ fn finish(
         wall_seconds: wall,
         collisions_per_second: t.collisions as f64 / wall,
         events_per_second: end.counts.events as f64 / wall,
+        cpu_seconds: cpu,
+        collisions_per_cpu_second: t.collisions as f64 / cpu,
         energy: EnergyBudget {
             initial: e0,
             r#final: e1,
@@ -875,7 +885,7 @@ fn finish(
         rdf_contact: prod
             .rdf
             .as_ref()
-            .map(|g| g.contacts(&names))
+            .map(|g| g.contacts(names))
             .unwrap_or_default(),
         velocity_a2: prod
             .velocities
@@ -885,14 +895,14 @@ fn finish(
         velocity_a2_by_slice: prod
             .velocities
             .as_ref()
-            .map(|v| v.slice_a2(&names))
+            .map(|v| v.slice_a2(names))
             .unwrap_or_default(),
         msd: std::collections::BTreeMap::new(),
     };
     let (msd_rows, msd_summary) = production::msd_outputs(scene, &prod, names);
     let mut summary = summary;
     summary.msd = msd_summary;
-    let mut profiles = prod.prof.table(&names, scene.z_unit);
+    let mut profiles = prod.prof.table(names, scene.z_unit);
     crate::observe::attach_pzz(&mut profiles, &prod.press);
     RunOutput {
         profiles,

@@ -10,6 +10,8 @@ pub fn physics_only(mut v: serde_json::Value) -> serde_json::Value {
     let m = v.as_object_mut().unwrap();
     for k in [
         "wall_seconds",
+        "cpu_seconds",
+        "collisions_per_cpu_second",
         "collisions_per_second",
         "events_per_second",
         "events",

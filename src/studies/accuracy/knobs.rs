@@ -180,8 +180,8 @@ pub fn tc_study(
                         segregation: crate::studies::paper::segregation_of(&o.profiles)
                             .unwrap_or(f64::NAN),
                         clustering: sm.clustering.mean,
-                        collisions_per_second: sm.collisions_per_second,
-                        sim_time_per_second: sm.sim_time / sm.wall_seconds,
+                        collisions_per_second: sm.collisions_per_cpu_second,
+                        sim_time_per_second: sm.sim_time / sm.cpu_seconds,
                     }
                 }
                 Err(e) => {
@@ -404,7 +404,7 @@ pub fn sampling_study(scene: &Scene, intervals: &[f64], collisions: u64) -> Vec<
                 samples: o.summary.profile_samples,
                 ratio_rel_se,
                 profile_rel_se: (rel.iter().map(|x| x * x).sum::<f64>() / rel.len() as f64).sqrt(),
-                collisions_per_second: o.summary.collisions_per_second,
+                collisions_per_second: o.summary.collisions_per_cpu_second,
             })
         })
         .collect()
@@ -440,7 +440,7 @@ pub fn checker_study(scene: &Scene, collisions: u64) -> Vec<CheckerRow> {
             warmup: Some(0),
         };
         if let Ok(o) = crate::run::run_scene(&s, opts, &mut Control::none()) {
-            let cps = o.summary.collisions_per_second;
+            let cps = o.summary.collisions_per_cpu_second;
             let base = out.first().map_or(cps, |r| r.collisions_per_second);
             out.push(CheckerRow {
                 checker: format!("{mode:?}").to_lowercase(),

@@ -294,9 +294,9 @@ impl WithEffects for Measure {
         for _ in 0..self.micro {
             obs.reset();
             let (v0, t0, c0) = (e.sys.tally.virial.value(), e.time(), e.sys.tally.collisions);
-            let start = Instant::now();
+            let cpu0 = crate::core::cpu::thread_seconds();
             let r = run_sampled(&mut e, c0 + self.per_block, &mut obs)?;
-            let cpu = start.elapsed().as_secs_f64();
+            let cpu = crate::core::cpu::thread_seconds() - cpu0;
             if r != StopReason::Collisions {
                 return Err(format!("run ended early: {r:?}"));
             }
