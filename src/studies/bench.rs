@@ -22,15 +22,29 @@ pub struct BenchResult {
     pub collisions: u64,
     /// Wall seconds of the timed part.
     pub seconds: f64,
-    /// Collisions per second.
+    /// Process CPU seconds of the timed part.
+    pub cpu_seconds: f64,
+    /// Collisions per wall second.
     pub collisions_per_second: f64,
-    /// Events per second (all kinds).
+    /// Events per wall second (all kinds).
     pub events_per_second: f64,
+    /// Collisions per CPU second.
+    pub collisions_per_cpu_second: f64,
+    /// Events per CPU second (all kinds).
+    pub events_per_cpu_second: f64,
+    /// Collisions per CPU second of every round, in the order they ran (one entry for a
+    /// single run); this result is the median round.
+    pub rounds_cpu: Vec<f64>,
+    /// Collisions per wall second of the same rounds.
+    pub rounds_wall: Vec<f64>,
     /// Event counts of the timed part.
     pub counts: EventCounts,
     /// Engine bytes per particle.
     pub bytes_per_particle: f64,
 }
+
+/// `scenes/fig2-r0.95.toml`, the paper's Fig. 2 scene at r = 0.95.
+const FIG2_SCENE: &str = include_str!("../../scenes/fig2-r0.95.toml");
 
 /// Scene text of `n` equal disks at area fraction `nu`.
 pub fn mono_scene(n: usize, nu: f64, seed: u64) -> String {
@@ -75,10 +89,12 @@ pub fn time_engine<P: PairRule, B: Baths, F: Flight, W: Boundary, O: Observer>(
     e.run(stop(warm), &mut NoObserver, &mut Control::none())
         .expect("bench warm-up");
     let c0 = e.counts;
+    let cpu0 = crate::core::cpu::process_seconds();
     let start = Instant::now();
     e.run(stop(warm + timed), obs, &mut Control::none())
         .expect("bench run");
     let secs = start.elapsed().as_secs_f64();
+    let cpu = crate::core::cpu::process_seconds() - cpu0;
     let c1 = e.counts;
     let d = EventCounts {
         events: c1.events - c0.events,
@@ -93,8 +109,13 @@ pub fn time_engine<P: PairRule, B: Baths, F: Flight, W: Boundary, O: Observer>(
         n: e.sys.n(),
         collisions: d.collisions,
         seconds: secs,
+        cpu_seconds: cpu,
         collisions_per_second: d.collisions as f64 / secs,
         events_per_second: d.events as f64 / secs,
+        collisions_per_cpu_second: d.collisions as f64 / cpu,
+        events_per_cpu_second: d.events as f64 / cpu,
+        rounds_cpu: vec![d.collisions as f64 / cpu],
+        rounds_wall: vec![d.collisions as f64 / secs],
         counts: d,
         bytes_per_particle: e.bytes_per_particle(),
     }
@@ -135,9 +156,58 @@ fn lines_for(text: &str) -> Lines {
     )
 }
 
-/// The standard systems of the performance targets. `scale` multiplies the timed collisions (1.0 for
-/// `edmd bench`; smaller for a quick look).
-pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
+/// For each configuration, the median of `rounds` (by collisions per CPU second), with
+/// every round's rates in [`BenchResult::rounds_cpu`] and [`BenchResult::rounds_wall`].
+/// `rounds[k][i]` is configuration `i` in round `k`.
+pub fn median_rounds(rounds: &[Vec<BenchResult>]) -> Vec<BenchResult> {
+    let Some(first) = rounds.first() else {
+        return vec![];
+    };
+    (0..first.len())
+        .map(|i| {
+            let mut v: Vec<&BenchResult> = rounds.iter().map(|r| &r[i]).collect();
+            let cpu: Vec<f64> = v.iter().map(|r| r.collisions_per_cpu_second).collect();
+            let wall: Vec<f64> = v.iter().map(|r| r.collisions_per_second).collect();
+            v.sort_by(|a, b| {
+                a.collisions_per_cpu_second
+                    .total_cmp(&b.collisions_per_cpu_second)
+            });
+            let mut m = v[v.len() / 2].clone();
+            m.rounds_cpu = cpu;
+            m.rounds_wall = wall;
+            m
+        })
+        .collect()
+}
+
+/// Largest over configurations of (fastest round / slowest round − 1), in CPU rates.
+pub fn round_spread(rows: &[BenchResult]) -> f64 {
+    rows.iter()
+        .map(|r| {
+            let lo = r.rounds_cpu.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = r.rounds_cpu.iter().copied().fold(0.0, f64::max);
+            hi / lo - 1.0
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The name of the standard row that times `scenes/fig2-r0.95.toml` with `edmd run`'s
+/// production observer.
+pub const FIG2_ROW: &str =
+    "scenes/fig2-r0.95.toml: baths, r = 0.95, edmd run's production observer";
+
+/// The standard systems of the performance targets, each measured in `rounds`
+/// interleaved rounds (every system once per round, so that a slow spell of the machine
+/// hits all of them alike); the median round of each is kept. `scale` multiplies the
+/// timed collisions (1.0 for `edmd bench`; smaller for a quick look).
+pub fn standard(scale: f64, max_n: usize, rounds: usize) -> Vec<BenchResult> {
+    let all: Vec<Vec<BenchResult>> = (0..rounds.max(1))
+        .map(|_| standard_once(scale, max_n))
+        .collect();
+    median_rounds(&all)
+}
+
+fn standard_once(scale: f64, max_n: usize) -> Vec<BenchResult> {
     let k = |c: f64| (c * scale).max(1000.0) as u64;
     // Warm-ups shrink with the timed part (unchanged at scale 1).
     let w = |c: f64| (c * scale.min(1.0)).max(1000.0) as u64;
@@ -158,6 +228,24 @@ pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
         k(5e6),
         &mut NoObserver,
     ));
+    {
+        let t = FIG2_SCENE;
+        let s = Scene::from_toml(t, "bench").expect("valid");
+        let mut e = engine(t, Constant(s.restitution), lines_for(t));
+        let warm = w(5e5);
+        e.run(
+            Stop {
+                collisions: warm,
+                time: None,
+            },
+            &mut NoObserver,
+            &mut Control::none(),
+        )
+        .expect("bench warm-up");
+        let e0 = e.sys.kinetic_energy();
+        let mut prod = crate::run::new_production(&s, e.now, e.sys.tally.collisions, e0);
+        out.push(time_engine(FIG2_ROW, &mut e, warm, k(5e6), &mut prod));
+    }
     for n in [1296usize, 1_000, 10_000, 100_000, 1_000_000] {
         if n > max_n {
             continue;
@@ -185,28 +273,12 @@ pub fn standard(scale: f64, max_n: usize) -> Vec<BenchResult> {
 }
 
 /// The cost of each effect alone on the paper's mixture, measured in one run:
-/// the bare elastic scene, then with one effect added. Each configuration is timed three
-/// times, round robin (so that a slow spell of the machine hits all of them alike), and
-/// the median run is kept.
-pub fn effects(scale: f64) -> Vec<BenchResult> {
-    effects_rounds(scale).0
-}
-
-/// [`effects`] with the collisions/s of every round, per configuration (the spread
-/// shows the timing noise of the machine).
-pub fn effects_rounds(scale: f64) -> (Vec<BenchResult>, Vec<Vec<f64>>) {
-    let rounds: Vec<Vec<BenchResult>> = (0..3).map(|_| effects_once(scale)).collect();
-    let med = (0..rounds[0].len())
-        .map(|i| {
-            let mut v: Vec<BenchResult> = rounds.iter().map(|r| r[i].clone()).collect();
-            v.sort_by(|a, b| a.collisions_per_second.total_cmp(&b.collisions_per_second));
-            v[1].clone()
-        })
-        .collect();
-    let all = (0..rounds[0].len())
-        .map(|i| rounds.iter().map(|r| r[i].collisions_per_second).collect())
-        .collect();
-    (med, all)
+/// the bare elastic scene, then with one effect added. Each configuration is timed
+/// `rounds` times, round robin (so that a slow spell of the machine hits all of them
+/// alike), and the median round (by CPU rate) is kept.
+pub fn effects(scale: f64, rounds: usize) -> Vec<BenchResult> {
+    let all: Vec<Vec<BenchResult>> = (0..rounds.max(1)).map(|_| effects_once(scale)).collect();
+    median_rounds(&all)
 }
 
 fn effects_once(scale: f64) -> Vec<BenchResult> {

@@ -167,6 +167,10 @@ enum Cmd {
         /// Scale of the timed collisions of the standard systems.
         #[arg(long, default_value_t = 1.0)]
         scale: f64,
+        /// Interleaved rounds of the standard systems and of the effect table (the median
+        /// round by CPU rate is reported, with every round's rate).
+        #[arg(long, default_value_t = 3)]
+        rounds: usize,
         /// JSON output (default out/bench/bench.json; with --report, validation/bench.json).
         #[arg(long)]
         json: Option<PathBuf>,
@@ -307,6 +311,7 @@ fn main() {
             collisions,
             max_n,
             scale,
+            rounds,
             json,
             report,
         } => {
@@ -321,6 +326,7 @@ fn main() {
                 collisions,
                 max_n,
                 scale,
+                rounds,
                 &json,
                 &report,
                 committed,
