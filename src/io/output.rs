@@ -165,6 +165,8 @@ pub struct MsdSummary {
     pub vacf_slope: MeanSe,
     /// The quadratic's value minus the line's (bias allowance of `vacf_slope`).
     pub vacf_slope_bias: f64,
+    /// Lags the line was fitted through (those of the first decade).
+    pub vacf_slope_lags: usize,
     /// `−Σ_j ω_ij (2μ_ij/m_i)(1 + r)/2` from the run's measured collision rates and the
     /// scene's restitution (smooth disks of constant `r`; exact in elastic
     /// equilibrium), with its SE; absent otherwise.

@@ -385,7 +385,7 @@ pub fn scaling_plot(rows: &[crate::studies::bench::BenchResult], path: &Path) ->
     let pts: Vec<(f64, f64)> = rows
         .iter()
         .filter(|r| r.name.starts_with("equal disks, elastic, ν = 0.2"))
-        .map(|r| (r.n as f64, r.collisions_per_second))
+        .map(|r| (r.n as f64, r.collisions_per_cpu_second))
         .collect();
     let root = SVGBackend::new(path, (640, 420)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -397,7 +397,7 @@ pub fn scaling_plot(rows: &[crate::studies::bench::BenchResult], path: &Path) ->
         .build_cartesian_2d((500f64..2e6f64).log_scale(), (1e5f64..3e6f64).log_scale())?;
     c.configure_mesh()
         .x_desc("N")
-        .y_desc("collisions per second")
+        .y_desc("collisions per CPU second")
         .draw()?;
     c.draw_series(LineSeries::new(pts.iter().copied(), &BLUE))?;
     c.draw_series(pts.iter().map(|p| Circle::new(*p, 4, BLUE.filled())))?;

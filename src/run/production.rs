@@ -376,6 +376,7 @@ pub(crate) fn msd_outputs(
                 temperature: temps[i],
                 vacf_slope: slopes[i].slope,
                 vacf_slope_bias: slopes[i].bias,
+                vacf_slope_lags: slopes[i].lags,
                 vacf_slope_from_collisions: from,
                 diffusion_enskog: d_e[i],
                 d_over_enskog_at_lag_max: MeanSe {

@@ -201,15 +201,27 @@ pub(crate) fn cmd_bench(
                     String::new()
                 }
             );
+            // How far the wall-clock rates are from the CPU rates: the share of the timed
+            // part the process was not running (descheduled by the host or the kernel).
+            let off = std_rows
+                .iter()
+                .chain(&eff)
+                .map(|r| (r.collisions_per_cpu_second / r.collisions_per_second - 1.0).abs())
+                .fold(0.0, f64::max);
             let body = format!(
                 "## Performance\n\n{} One thread on this 2-core machine. Every system is timed in {rounds} interleaved \
-                 rounds (each system once per round) and the median round by CPU rate is shown: on a shared \
-                 host the wall-clock rate swings with the load of other tenants, the process's own CPU time \
-                 much less. Raw numbers, wall-clock rates included, in `{}`.\n\n{t1}\n![collisions per second against N]({})\n\n*Collisions per second against N, \
+                 rounds (each system once per round) and the median round by collisions per CPU second is shown \
+                 with every round's rate. In this run the wall-clock rates are within {:.1} % of the CPU rates \
+                 (the process was hardly ever descheduled); the spread between rounds, up to {:.1} %, is the \
+                 speed of the core itself, which varies with what the rest of the host does to the shared \
+                 caches and memory, and which CPU time does not remove. Raw numbers, wall-clock rates \
+                 included, in `{}`.\n\n{t1}\n![collisions per CPU second against N]({})\n\n*Collisions per CPU second against N, \
                  equal disks at ν = 0.2 (log–log).*\n\n### What each effect costs\n\nThe paper's mixture, elastic and without baths \
                  or observers, then with one effect added (each its own monomorphised engine).\n\n{t3}\n{t2}\n\
                  ### Against the performance targets\n\n{t4}",
                 provenance_line(&cmd),
+                100.0 * off,
+                100.0 * spread,
                 json.display(),
                 link(rep, &fig)
             );

@@ -131,7 +131,7 @@ pub fn msd_checks(s: &Scene, o: &RunOutput, label: &str) -> Vec<Check> {
             "exact in elastic equilibrium: ψ'(0) = −Σ_j ω_ij (2μ_ij/m_i)(1 + r)/2 with the measured ω_ij, PHYSICS.md §10.4",
             format!(
                 "line through (ψ − 1)/τ over the first decade of lags ({} lags from {:.4}); allowance: quadratic − line; rates route {:.4} ± {:.4}",
-                rows.len().min(21) - 1,
+                m.vacf_slope_lags,
                 rows[1].t,
                 lambda.mean,
                 lambda.se
