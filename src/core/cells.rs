@@ -53,6 +53,14 @@ impl Cells {
                 nc[1] = nc[1].max(4);
             }
         }
+        Self::with_nc(l, nc, rmin, n)
+    }
+
+    /// A grid of exactly `nc` cells per direction for `n` particles of smallest radius
+    /// `rmin` (the caller makes the cells no smaller than the contact distances they serve,
+    /// and at least 4 per direction).
+    pub fn with_nc(l: [f64; 2], nc: [usize; 2], rmin: f64, n: usize) -> Self {
+        debug_assert!(nc[0] >= 4 && nc[1] >= 4);
         let w = [l[0] / nc[0] as f64, l[1] / nc[1] as f64];
         // Area bound on the disks whose centres fit in a cell.
         let cap = (((w[0] + 2.0 * rmin) * (w[1] + 2.0 * rmin))
@@ -153,11 +161,17 @@ impl Cells {
     /// than that takes a second step. `out` is grown when too short, never shrunk.
     #[inline(always)]
     pub fn gather(&self, cs: &[usize], out: &mut Vec<u32>) -> usize {
-        let need = cs.len() * self.cap + GATHER;
+        self.gather_at(cs, out, 0)
+    }
+
+    /// [`Cells::gather`] to `out[start..]`: returns the end of what it wrote.
+    #[inline(always)]
+    pub fn gather_at(&self, cs: &[usize], out: &mut Vec<u32>, start: usize) -> usize {
+        let need = start + cs.len() * self.cap + GATHER;
         if out.len() < need {
             out.resize(need, 0);
         }
-        let mut len = 0;
+        let mut len = start;
         for &c in cs {
             let base = self.block_or_empty(c);
             let k = self.blocks[base] as usize;

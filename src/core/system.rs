@@ -232,17 +232,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
                 crate::core::mem::prefetch(&self.p[j as usize]);
             }
         }
+        // Loop invariants in locals: the stores to `pre` could alias `self` as far as the
+        // optimiser knows, and whether it reloaded the box from `self` in every iteration
+        // depended on unrelated code around the inlined scan (3 % of a run's instructions).
+        let (l, p, flight, boundary) = (self.l, &self.p[..], &self.flight, &self.boundary);
         let mut k = 0usize;
         for &j in ids {
-            let s = pair_pre(
-                &pi,
-                &self.p[j as usize],
-                j,
-                self.l,
-                now,
-                &self.flight,
-                &self.boundary,
-            );
+            let s = pair_pre(&pi, &p[j as usize], j, l, now, flight, boundary);
             let b = s.dx * s.dvx + s.dy * s.dvy;
             let r2 = s.dx * s.dx + s.dy * s.dy;
             let a = s.dvx * s.dvx + s.dvy * s.dvy;
