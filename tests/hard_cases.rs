@@ -264,7 +264,7 @@ fn extreme_ratios_stay_finite_and_closed() {
     for t2 in ["100.0", "10000.0"] {
         run_checked(&two(1.0, 2.0, 8.0, &BATHS.replace("T2", t2)), 50_000);
     }
-    // Mass ratio 1:1000; size ratio 1:10 (cells sized by the largest contact distance).
+    // Mass ratio 1:1000; size ratio 1:10 (on a two-level grid).
     run_checked(&two(1.0, 1.0, 1000.0, &BATHS.replace("T2", "2.0")), 50_000);
     let out = run_checked(
         &format!(
@@ -273,7 +273,18 @@ fn extreme_ratios_stay_finite_and_closed() {
         ),
         50_000,
     );
-    assert!(out.summary.cells[0] >= 4 && out.summary.cells[0] as f64 * 20.0 <= 130.0);
+    // A two-level grid: coarse cells no smaller than the largest contact distance (20),
+    // fine ones no smaller than the small–small one (2).
+    let coarse = out
+        .summary
+        .coarse_cells
+        .expect("size ratio 10 runs on two levels");
+    assert!(coarse.cells[0] >= 4 && coarse.cells[0] as f64 * 20.0 <= 130.0);
+    assert_eq!(
+        out.summary.cells[0],
+        coarse.cells[0] * coarse.fine_per_coarse
+    );
+    assert!(out.summary.cells[0] as f64 * 2.0 <= 130.0);
     // ν = 0.001 (dilute, long flights) and ν = 0.8 (dense, lattice start).
     run_checked(
         "version = 1\n[box]\nlx = 560.0\nly = 560.0\n[[species]]\nname = \"a\"\nradius = 1.0\ncount = 100\n[run]\nchecker = \"local\"\n",

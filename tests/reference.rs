@@ -1,5 +1,7 @@
 //! The fast engine against the brute-force reference engine, event by event and bit
-//! for bit (times and participants), with and without baths, over at least 10⁴ events.
+//! for bit (times and participants), with and without baths, over at least 10⁴ events;
+//! one grid for the paper's size ratio 2 and equal disks, a mixture's two-level grid for
+//! size ratio 4.
 
 use crate::common;
 
@@ -14,6 +16,16 @@ use granular_edmd::observe::EventLog;
 use granular_edmd::run::build_system;
 
 fn scene(extra: &str, n_small: usize, n_large: usize, l: f64, seed: u64) -> Scene {
+    scene_q(extra, n_small, n_large, 2.0, l, seed)
+}
+
+/// Small disks of radius 1 and large ones of radius `rl`.
+fn scene_q(extra: &str, n_small: usize, n_large: usize, rl: f64, l: f64, seed: u64) -> Scene {
+    let large = if n_large == 0 {
+        String::new()
+    } else {
+        format!("[[species]]\nname = \"large\"\nradius = {rl}\ncount = {n_large}")
+    };
     let text = format!(
         r#"
 version = 1
@@ -25,10 +37,7 @@ ly = {l}
 name = "small"
 radius = 1.0
 count = {n_small}
-[[species]]
-name = "large"
-radius = 2.0
-count = {n_large}
+{large}
 {extra}
 "#
     );
@@ -49,10 +58,22 @@ temperature = 1.0
 sign = "minus"
 "#;
 
-fn compare<P: PairRule + Clone, B: Baths + Clone>(scene: &Scene, rule: P, baths: B, events: usize) {
+/// `two_level`: whether the scene runs on a mixture's two-level grid.
+fn compare<P: PairRule + Clone, B: Baths + Clone>(
+    scene: &Scene,
+    rule: P,
+    baths: B,
+    events: usize,
+    two_level: bool,
+) {
     let sys = build_system(scene, rule, baths).unwrap();
     let mut reference = Reference::new(sys.clone());
     let mut fast = Engine::new(sys, Checker::Local);
+    assert_eq!(
+        fast.coarse_grid().is_some(),
+        two_level,
+        "the grid this test means to run"
+    );
     // Rebase often so that rebasing is part of what is compared.
     fast.rebase_every = 997;
     reference.rebase_every = 997;
@@ -83,7 +104,14 @@ fn compare<P: PairRule + Clone, B: Baths + Clone>(scene: &Scene, rule: P, baths:
 #[test]
 fn elastic_binary_mixture_matches_reference() {
     let s = scene("", 18, 4, 22.0, 7);
-    compare(&s, Elastic, NoBaths, 10_000);
+    compare(&s, Elastic, NoBaths, 10_000, false);
+}
+
+#[test]
+fn elastic_equal_disks_match_reference() {
+    // One grid.
+    let s = scene("", 24, 0, 20.0, 13);
+    compare(&s, Elastic, NoBaths, 10_000, false);
 }
 
 #[test]
@@ -95,7 +123,7 @@ fn inelastic_with_baths_matches_reference() {
         s.reset_distance,
         dynamics_rng(s.seed),
     );
-    compare(&s, Constant(0.9), lines, 10_000);
+    compare(&s, Constant(0.9), lines, 10_000, false);
 }
 
 #[test]
@@ -107,12 +135,31 @@ fn tc_model_with_baths_matches_reference() {
         s.reset_distance,
         dynamics_rng(s.seed),
     );
-    compare(&s, Tc::new(0.5, 0.05, s.n()), lines, 10_000);
+    compare(&s, Tc::new(0.5, 0.05, s.n()), lines, 10_000, false);
 }
 
 #[test]
 fn dilute_long_flights_match_reference() {
     // Few disks in a large box: flights cross many cells and wrap the box.
     let s = scene("", 6, 2, 60.0, 5);
-    compare(&s, Elastic, NoBaths, 10_000);
+    compare(&s, Elastic, NoBaths, 10_000, false);
+}
+
+#[test]
+fn size_ratio_4_on_two_levels_matches_reference() {
+    // Small–small pairs on fine cells, pairs with a large disk on coarse ones.
+    let s = scene_q("", 60, 3, 4.0, 36.0, 17);
+    compare(&s, Elastic, NoBaths, 10_000, true);
+}
+
+#[test]
+fn size_ratio_4_on_two_levels_with_baths_matches_reference() {
+    let s = scene_q(BATHS, 60, 3, 4.0, 36.0, 19);
+    let lines = Lines::new(
+        s.lines.clone(),
+        s.box_l[1],
+        s.reset_distance,
+        dynamics_rng(s.seed),
+    );
+    compare(&s, Constant(0.9), lines, 10_000, true);
 }

@@ -8,6 +8,7 @@ mod cli;
 mod docs;
 mod engine;
 mod golden;
+mod grids;
 mod hard_cases;
 mod kinematics;
 mod memory;

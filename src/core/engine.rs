@@ -6,10 +6,11 @@
 //! crossing, and a bath-line crossing. A popped collision whose partner has changed
 //! velocity since is stale and is re-predicted. Cell crossings change no state; after
 //! one, only the newly entered row of cells is scanned, unless the stored collision
-//! candidate has gone stale, in which case all nine cells are.
+//! candidate has gone stale, in which case all nine cells are. A mixture of very different
+//! sizes runs on a two-level grid ([`crate::core::mixgrid`], `engine/grid.rs`).
 
 use crate::core::cells::Cells;
-use crate::core::persist::{CheckpointError, Persist, Reader, Writer};
+use crate::core::mixgrid::{GridChoice, MixGrid};
 use crate::core::queue::Tree;
 use crate::core::seams::{Ballistic, Baths, Boundary, Flight, PairRule, Periodic};
 use crate::core::system::System;
@@ -19,6 +20,8 @@ use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 mod check;
+mod checkpoint;
+mod grid;
 mod observer;
 pub use observer::{NoObserver, Observer};
 
@@ -189,7 +192,11 @@ const EMPTY: Slot = Slot {
 pub struct Engine<P, B, F = Ballistic, W = Periodic> {
     /// Particles and physics.
     pub sys: System<P, B, F, W>,
+    /// The grid: all particles, or a mixture's small ones (see [`MixGrid`]).
     cells: Cells,
+    /// A mixture's coarse grids, where a two-level grid pays
+    /// ([`crate::core::mixgrid::plan`]).
+    mix: Option<MixGrid>,
     tree: Tree,
     ev: Vec<Slot>,
     /// Current time (in the rebased frame).
@@ -216,16 +223,36 @@ pub struct Engine<P, B, F = Ballistic, W = Periodic> {
 
 impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// Builds the engine around a system, fills the cells and predicts every event.
-    pub fn new(mut sys: System<P, B, F, W>, checker: Checker) -> Self {
+    pub fn new(sys: System<P, B, F, W>, checker: Checker) -> Self {
+        Self::with_grid(sys, checker, GridChoice::Auto)
+    }
+
+    /// [`Engine::new`] with the cells `choice` asks for (one grid, or a mixture's two
+    /// levels): the same physical events with either, bit for bit.
+    pub fn with_grid(sys: System<P, B, F, W>, checker: Checker, choice: GridChoice) -> Self {
+        let radii: Vec<f64> = sys.p.iter().map(|q| q.radius).collect();
+        let grids = crate::core::mixgrid::plan_with(sys.l, &radii, choice);
+        Self::with_grids(sys, checker, grids)
+    }
+
+    /// [`Engine::new`] with one grid sized by the largest contact distance whatever the
+    /// radii.
+    pub fn new_one_grid(sys: System<P, B, F, W>, checker: Checker) -> Self {
+        Self::with_grid(sys, checker, GridChoice::One)
+    }
+
+    fn with_grids(
+        mut sys: System<P, B, F, W>,
+        checker: Checker,
+        grids: crate::core::mixgrid::Grids,
+    ) -> Self {
         let n = sys.n();
         sys.p = crate::core::mem::copied(&sys.p);
-        let sigma_max = 2.0 * sys.p.iter().map(|q| q.radius).fold(0.0, f64::max);
-        let rmin = sys.p.iter().map(|q| q.radius).fold(f64::INFINITY, f64::min);
-        let cells = Cells::new(sys.l, sigma_max, rmin, n, 3 * n);
         let mut e = Engine {
             watchdog: Watchdog::new(n),
             sys,
-            cells,
+            cells: grids.fine,
+            mix: grids.mix,
             tree: Tree::new(n),
             ev: crate::core::mem::filled(n, EMPTY),
             now: 0.0,
@@ -240,86 +267,12 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             far: n >= crate::core::mem::PREFETCH_MIN,
         };
         for i in 0..n {
-            let c = e.cells.cell_of(e.sys.p[i].x);
-            e.cells.insert(i, c);
+            let c = e.home(i).cell_of(e.sys.p[i].x);
+            e.enter(i, c);
             e.ev[i].cell = c as u32;
         }
         e.predict_all();
         e
-    }
-
-    /// Appends the engine's state (particles, physics, counters, the rebasing schedule and
-    /// the watchdog) to a checkpoint. Queue, cells and stored candidates are derived
-    /// data and are rebuilt by [`Engine::load`].
-    pub fn save(&self, w: &mut Writer) {
-        self.sys.save(w);
-        w.tag(b"ENGN");
-        w.f64(self.now);
-        let c = &self.counts;
-        for x in [
-            c.events,
-            c.collisions,
-            c.cell_crossings,
-            c.line_crossings,
-            c.stale,
-            c.rebases,
-        ] {
-            w.u64(x);
-        }
-        w.u64(self.rebase_every);
-        w.u64(self.since_rebase);
-        w.u64(self.since_collision);
-        // Cell membership: derived from the positions except for a particle that sits
-        // exactly on a cell boundary, where it records which side the run put it on.
-        let cells: Vec<u32> = self.ev.iter().map(|s| s.cell).collect();
-        w.u32s(&cells);
-        self.watchdog.save(w);
-    }
-
-    /// Restores what [`Engine::save`] wrote into an engine built from the same scene,
-    /// then refills the cells and predicts every event afresh from the saved time. Because each predicted time is a pure function of the stored
-    /// states, the run continues with the same physical events, bit for bit. (Only the
-    /// count of stale events can differ: fresh predictions have none pending.)
-    ///
-    /// # Errors
-    /// [`CheckpointError::Mismatch`] if the state does not fit.
-    pub fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
-        self.sys.load(r)?;
-        r.tag(b"ENGN")?;
-        self.now = r.f64()?;
-        let mut c = [0u64; 6];
-        for x in &mut c {
-            *x = r.u64()?;
-        }
-        self.counts = EventCounts {
-            events: c[0],
-            collisions: c[1],
-            cell_crossings: c[2],
-            line_crossings: c[3],
-            stale: c[4],
-            rebases: c[5],
-        };
-        self.rebase_every = r.u64()?;
-        self.since_rebase = r.u64()?;
-        self.since_collision = r.u64()?;
-        let n = self.sys.n();
-        let cell = r.u32s("cell indices", Some(n))?;
-        let ncell = self.cells.nc[0] * self.cells.nc[1];
-        if let Some(c) = cell.iter().find(|&&c| c as usize >= ncell) {
-            return Err(CheckpointError::Mismatch(format!(
-                "cell index {c} outside the scene's {ncell} cells"
-            )));
-        }
-        self.watchdog.load(r)?;
-        for i in 0..n {
-            self.cells.remove(i, self.ev[i].cell as usize);
-        }
-        for (i, &c) in cell.iter().enumerate() {
-            self.cells.insert(i, c as usize);
-            self.ev[i].cell = c;
-        }
-        self.predict_all();
-        Ok(())
     }
 
     /// Absolute simulation time.
@@ -338,7 +291,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         (s.cell as usize, s.cand_t, s.cand_j, s.kind)
     }
 
-    /// Cells per direction.
+    /// Cells per direction (of the fine grid, for a mixture's two-level grid).
     pub fn cell_grid(&self) -> [usize; 2] {
         self.cells.nc
     }
@@ -349,7 +302,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         let b = self.sys.p.len() * std::mem::size_of::<crate::core::system::Particle>()
             + self.ev.len() * std::mem::size_of::<Slot>()
             + self.tree.bytes()
-            + self.cells.bytes();
+            + self.cells.bytes()
+            + self.mix.as_ref().map_or(0, MixGrid::bytes);
         b as f64 / n
     }
 
@@ -364,9 +318,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         }
     }
 
-    /// Scans the cells `cs` for the earliest collision of `i`, starting from `best`.
+    /// Scans everything particle `i` in home cell `c` can meet for its earliest
+    /// collision, starting from `best` (one grid; [`Engine::scan_mixed`] on two levels).
     #[inline(always)]
-    fn scan(&mut self, i: usize, cells: &[usize], best: &mut (f64, u32)) {
+    fn scan_full(&mut self, i: usize, c: usize, best: &mut (f64, u32)) {
         if !P::COLLIDES {
             return;
         }
@@ -379,21 +334,41 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             far,
             ..
         } = self;
-        let k = grid.gather(cells, ids);
+        let k = grid.gather(&grid.nine(c), ids);
         sys.scan_pairs(i, &ids[..k], *now, best, pre, *far);
     }
 
+    /// Scans what particle `i` has newly in range after crossing into cell `to` along
+    /// `axis` in direction `dir` (one grid).
     #[inline(always)]
-    fn nine(&self, c: usize) -> [usize; 9] {
-        self.cells.nine(c)
+    fn scan_row(&mut self, i: usize, to: usize, axis: u8, dir: i8, best: &mut (f64, u32)) {
+        if !P::COLLIDES {
+            return;
+        }
+        let Engine {
+            sys,
+            cells: grid,
+            ids,
+            pre,
+            now,
+            far,
+            ..
+        } = self;
+        let k = grid.gather(&grid.new_row(to, axis, dir), ids);
+        sys.scan_pairs(i, &ids[..k], *now, best, pre, *far);
     }
 
     /// Full prediction after `i` changed velocity: all nine cells, cell and line crossing.
     fn predict_full(&mut self, i: usize) {
+        if self.mix.is_some() {
+            // Out of line and first: the one-grid path below then compiles nearly as if
+            // the two-level grid did not exist (REPORT.md, "A two-level grid for
+            // mixtures", has what is left of its cost).
+            return self.predict_full_mixed(i);
+        }
         let c = self.ev[i].cell as usize;
-        let cs = self.nine(c);
         let mut best = (f64::INFINITY, u32::MAX);
-        self.scan(i, &cs, &mut best);
+        self.scan_full(i, c, &mut best);
         self.set_candidate(i, best);
         self.predict_other(i);
         self.schedule(i);
@@ -433,9 +408,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// Re-scans all nine cells for a collision candidate only (trajectory unchanged).
     fn predict_candidate(&mut self, i: usize) {
         let c = self.ev[i].cell as usize;
-        let cs = self.nine(c);
-        let mut best = (f64::INFINITY, u32::MAX);
-        self.scan(i, &cs, &mut best);
+        let best = if self.mix.is_some() {
+            self.scan_mixed(i, c, None, (f64::INFINITY, u32::MAX))
+        } else {
+            let mut best = (f64::INFINITY, u32::MAX);
+            self.scan_full(i, c, &mut best);
+            best
+        };
         self.set_candidate(i, best);
         self.schedule(i);
     }
@@ -457,13 +436,14 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// returns when.
     fn predict_cross(&mut self, i: usize) -> f64 {
         let c = self.ev[i].cell as usize;
-        let (cx, cy) = self.cells.split(c);
+        let grid = self.home(i);
+        let (cx, cy) = grid.split(c);
         let cxy = [cx, cy];
         let pos = self.sys.position_at(i, self.now);
         let v = self.sys.velocity_at(i, self.now);
         let mut best = (f64::INFINITY, 0u8, 0i8);
         for axis in 0..2 {
-            let (lo, hi) = self.cells.bounds(axis, cxy[axis]);
+            let (lo, hi) = grid.bounds(axis, cxy[axis]);
             let l = self.sys.l[axis];
             let w = hi - lo;
             // Offset from the lower bound, taken at the image nearest the cell centre.
@@ -545,7 +525,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 }
                 if self.far {
                     let cj = self.ev[j].cell as usize;
-                    self.cells.prefetch(&self.cells.nine(cj));
+                    match &self.mix {
+                        None => self.cells.prefetch(&self.cells.nine(cj)),
+                        Some(m) => m.prefetch_full(&self.cells, self.sys.p[j].radius, cj),
+                    }
                 }
                 obs.before_event(i, &self.sys.p[i], &self.sys.flight, t);
                 obs.before_event(j, &self.sys.p[j], &self.sys.flight, t);
@@ -602,16 +585,33 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 } else {
                     (0, s.cross_dir as isize)
                 };
-                let to = self.cells.neighbour(s.cell as usize, dx, dy);
+                let from = s.cell as usize;
+                let to = self.home(i).neighbour(from, dx, dy);
                 if self.far {
                     if s.cand_j != u32::MAX {
                         crate::core::mem::prefetch(&self.sys.p[s.cand_j as usize]);
                     }
-                    self.cells
-                        .prefetch(&self.cells.new_row(to, s.cross_axis, s.cross_dir));
+                    match &self.mix {
+                        None => {
+                            self.cells
+                                .prefetch(&self.cells.new_row(to, s.cross_axis, s.cross_dir))
+                        }
+                        Some(m) => m.prefetch_row(
+                            &self.cells,
+                            self.sys.p[i].radius,
+                            to,
+                            s.cross_axis,
+                            s.cross_dir,
+                        ),
+                    }
                 }
-                self.cells.remove(i, s.cell as usize);
-                self.cells.insert(i, to);
+                match &mut self.mix {
+                    None => {
+                        self.cells.remove(i, from);
+                        self.cells.insert(i, to);
+                    }
+                    Some(m) => m.cross(&mut self.cells, i, self.sys.p[i].radius, from, to),
+                }
                 self.ev[i].cell = to as u32;
                 let cand_valid =
                     s.cand_j != u32::MAX && self.sys.p[s.cand_j as usize].count == s.cand_cj;
@@ -620,13 +620,15 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 } else {
                     (f64::INFINITY, u32::MAX)
                 };
-                if cand_valid || s.cand_j == u32::MAX {
-                    // Only the newly entered row of three cells is new.
-                    let row = self.cells.new_row(to, s.cross_axis, s.cross_dir);
-                    self.scan(i, &row, &mut best);
+                let row = cand_valid || s.cand_j == u32::MAX;
+                if self.mix.is_some() {
+                    let r = row.then_some((from, s.cross_axis, s.cross_dir));
+                    best = self.scan_mixed(i, to, r, best);
+                } else if row {
+                    // Only the newly entered row of cells is new.
+                    self.scan_row(i, to, s.cross_axis, s.cross_dir, &mut best);
                 } else {
-                    let cs = self.nine(to);
-                    self.scan(i, &cs, &mut best);
+                    self.scan_full(i, to, &mut best);
                 }
                 if best.1 != s.cand_j || !cand_valid {
                     self.set_candidate(i, best);

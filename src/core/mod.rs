@@ -1,4 +1,4 @@
-//! The event core: kinematics, cells, queue, particle state, the event loop, the
+//! The event core: kinematics, cells (and a mixture's two-level grid), queue, particle state, the event loop, the
 //! brute-force reference engine, the watchdog, and the seams the effects plug into;
 //! and the CPU clock the benchmarks read.
 pub mod cells;
@@ -7,6 +7,7 @@ pub mod draw;
 pub mod engine;
 pub mod kinematics;
 pub mod mem;
+pub mod mixgrid;
 pub mod particle;
 pub mod persist;
 pub mod queue;

@@ -123,8 +123,13 @@ pub struct RunSummary {
     /// Clustering index (variance of the local area fraction on a 16×16 grid over its
     /// squared mean), time average with block SE.
     pub clustering: MeanSe,
-    /// Cells per direction.
+    /// Cells per direction (for a mixture on a two-level grid, the fine grid of the small
+    /// particles).
     pub cells: [usize; 2],
+    /// A mixture's two-level grid: coarse cells per direction, fine cells per coarse cell
+    /// and the radius above which a particle is large (absent with one grid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coarse_cells: Option<crate::core::mixgrid::CoarseCells>,
     /// Engine bytes per particle.
     pub bytes_per_particle: f64,
     /// Why the run stopped: `collisions`, `collisions_per_particle`, `time`,

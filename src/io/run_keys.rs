@@ -2,6 +2,7 @@
 //! (a leaf of [`crate::io::scene`]).
 
 use crate::core::engine::Checker;
+use crate::core::mixgrid::GridChoice;
 use crate::error::SceneError;
 use crate::io::species::finite_positive;
 use crate::observe::schedule::Schedule;
@@ -26,6 +27,7 @@ pub(crate) struct RawRun {
     pub(crate) stop_collisions_per_particle: Option<f64>,
     pub(crate) stop_temperature: Option<f64>,
     pub(crate) checker: Option<Checker>,
+    pub(crate) grid: Option<GridChoice>,
 }
 
 /// `[run]` validated: the raw table (counts and checker are read from it as given), the
@@ -57,6 +59,7 @@ pub(crate) fn run_keys(
         stop_collisions_per_particle: None,
         stop_temperature: None,
         checker: None,
+        grid: None,
     });
     let given = [
         run.sample_interval.is_some(),

@@ -180,6 +180,9 @@ pub struct Scene {
     pub msd: Option<MsdSpec>,
     /// State checking.
     pub checker: Checker,
+    /// The engine's cells (`run.grid`: a mixture's two-level grid where it pays, or as
+    /// asked).
+    pub grid: crate::core::mixgrid::GridChoice,
     /// Number of profile slices along z.
     pub slices: usize,
     /// Length unit of the profile axis (the paper's `Z = z/(2 a_S)`: `2 × smallest radius`).
@@ -342,6 +345,7 @@ impl Scene {
                 stop_collisions_per_particle: self.stop_collisions_per_particle,
                 stop_temperature: self.stop_temperature,
                 checker: Some(self.checker),
+                grid: (self.grid != crate::core::mixgrid::GridChoice::Auto).then_some(self.grid),
             }),
             timeseries: self.flow_modes.map(|k| RawTimeseries {
                 flow_modes: Some(k),
@@ -746,6 +750,7 @@ impl Scene {
             velocities,
             msd,
             checker: run.checker.unwrap_or(Checker::Off),
+            grid: run.grid.unwrap_or_default(),
             slices,
             z_unit,
         })

@@ -576,7 +576,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
 ) -> Result<RunOutput, RunError> {
     let sys = build_system_with(scene, fx)?;
     let mut e0 = sys.kinetic_energy() + sys.rule.internal_energy();
-    let mut eng = Engine::new(sys, scene.checker);
+    let mut eng = Engine::with_grid(sys, scene.checker, scene.grid);
     let mut phase = PHASE_WARMUP;
     let mut prod = new_production(scene, 0.0, 0, e0);
     let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
@@ -727,6 +727,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         line_dt_end: eng.now + sys.time_offset,
         momentum: sys.momentum(),
         cells: eng.cell_grid(),
+        coarse_cells: eng.coarse_grid(),
         bytes_per_particle: eng.bytes_per_particle(),
         final_particles: (0..sys.n())
             .map(|i| {
@@ -759,6 +760,7 @@ struct EndState {
     line_dt_end: f64,
     momentum: [f64; 2],
     cells: [usize; 2],
+    coarse_cells: Option<crate::core::mixgrid::CoarseCells>,
     bytes_per_particle: f64,
     final_particles: Vec<crate::core::system::Particle>,
 }
@@ -877,6 +879,7 @@ fn finish(
         profile_samples: prod.prof.samples(),
         clustering: prod.prof.clustering(),
         cells: end.cells,
+        coarse_cells: end.coarse_cells,
         bytes_per_particle: end.bytes_per_particle,
         stop_reason: reason,
         schedule: effective_schedule(scene),

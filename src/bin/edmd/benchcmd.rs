@@ -42,10 +42,28 @@ pub(crate) fn cmd_bench(
     max_n: usize,
     scale: f64,
     rounds: usize,
+    grid: Option<&str>,
     json: &Path,
     rep: &Path,
     committed: bool,
 ) -> Result<(), ExitError> {
+    use granular_edmd::core::mixgrid::GridChoice;
+    let grid = match grid {
+        None => None,
+        Some("auto") => Some(GridChoice::Auto),
+        Some("one") => Some(GridChoice::One),
+        Some("two") => Some(GridChoice::Two),
+        Some(g) => {
+            return Err(ExitError::Usage(format!(
+                "--grid must be auto, one or two, got {g:?}"
+            )));
+        }
+    };
+    if grid.is_some() && scene.is_none() {
+        return Err(ExitError::Usage(
+            "--grid needs a scene (the standard systems choose their own cells)".into(),
+        ));
+    }
     use granular_edmd::studies::bench;
     if let Some(dir) = json.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)
@@ -64,6 +82,9 @@ pub(crate) fn cmd_bench(
     });
     if let Some(path) = scene {
         let mut s = load_scene(path)?;
+        if let Some(g) = grid {
+            s.grid = g;
+        }
         if let Some(n) = n {
             if s.species.len() != 1 || n == 0 {
                 return Err(ExitError::Usage(
@@ -88,7 +109,7 @@ pub(crate) fn cmd_bench(
         .map_err(|e| ExitError::Failure(e.into()))?;
         let m = &out.summary;
         println!(
-            "{}: N = {}, {} collisions in {:.2} s ({:.2} CPU s): {:.3e} collisions per CPU second, {:.3e} collisions/s, {:.3e} events/s (collisions {}, cell crossings {}, line crossings {}, stale {}), {:.0} bytes per particle (warm-up included in the timing)",
+            "{}: N = {}, {} collisions in {:.2} s ({:.2} CPU s): {:.3e} collisions per CPU second, {:.3e} collisions/s, {:.3e} events/s (collisions {}, cell crossings {}, line crossings {}, stale {}), {:.0} bytes per particle, {} (warm-up included in the timing)",
             m.scene,
             m.n,
             m.collisions,
@@ -101,7 +122,14 @@ pub(crate) fn cmd_bench(
             m.event_counts.cell_crossings,
             m.event_counts.line_crossings,
             m.event_counts.stale,
-            m.bytes_per_particle
+            m.bytes_per_particle,
+            match m.coarse_cells {
+                None => format!("one grid of {}×{} cells", m.cells[0], m.cells[1]),
+                Some(c) => format!(
+                    "two levels: {}×{} coarse cells, {}×{} fine ones for radii up to {}",
+                    c.cells[0], c.cells[1], m.cells[0], m.cells[1], c.split_radius
+                ),
+            }
         );
         all["scene"] = serde_json::to_value(m).map_err(|e| ExitError::Failure(e.into()))?;
     } else {

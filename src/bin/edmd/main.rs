@@ -171,6 +171,11 @@ enum Cmd {
         /// round by CPU rate is reported, with every round's rate).
         #[arg(long, default_value_t = 3)]
         rounds: usize,
+        /// The scene's cells (scene mode): auto (the scene's run.grid), one (one grid sized
+        /// by the largest contact distance) or two (a mixture's two-level grid wherever the
+        /// radii allow it).
+        #[arg(long)]
+        grid: Option<String>,
         /// JSON output (default out/bench/bench.json; with --report, validation/bench.json).
         #[arg(long)]
         json: Option<PathBuf>,
@@ -312,6 +317,7 @@ fn main() {
             max_n,
             scale,
             rounds,
+            grid,
             json,
             report,
         } => {
@@ -327,6 +333,7 @@ fn main() {
                 max_n,
                 scale,
                 rounds,
+                grid.as_deref(),
                 &json,
                 &report,
                 committed,

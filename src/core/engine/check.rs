@@ -22,11 +22,12 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             return Err(self.state_error(w));
         }
         let c = self.ev[i].cell as usize;
+        let grid = self.home(i);
         // The particle's virtual position now must lie in its cell (up to round-off).
         let pos = self.sys.position_at(i, self.now);
-        let cxy = [c % self.cells.nc[0], c / self.cells.nc[0]];
+        let cxy = [c % grid.nc[0], c / grid.nc[0]];
         for axis in 0..2 {
-            let (lo, hi) = self.cells.bounds(axis, cxy[axis]);
+            let (lo, hi) = grid.bounds(axis, cxy[axis]);
             let l = self.sys.l[axis];
             let mut d = pos[axis] - lo;
             d -= l * ((d - 0.5 * (hi - lo)) / l).round();
@@ -38,14 +39,17 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 )));
             }
         }
-        for nb in self.nine(c) {
-            for &j in self.cells.members(nb) {
-                let j = j as usize;
-                if j != i
-                    && let Some(w) = self.sys.overlap(i, j, self.now, self.overlap_tol)
-                {
-                    return Err(self.state_error(w));
-                }
+        let mut around = Vec::new();
+        let k = match &self.mix {
+            None => self.cells.gather(&self.cells.nine(c), &mut around),
+            Some(m) => m.gather_full(&self.cells, self.sys.p[i].radius, c, &mut around),
+        };
+        for &j in &around[..k] {
+            let j = j as usize;
+            if j != i
+                && let Some(w) = self.sys.overlap(i, j, self.now, self.overlap_tol)
+            {
+                return Err(self.state_error(w));
             }
         }
         if self.tree.get(i) < self.now {
