@@ -18,6 +18,7 @@ qs=("$@")
 tmp=$(mktemp -d)
 for q in "${qs[@]}"; do
     nl=$(python3 -c "print(round(480 / $q**2))")
+    m=$(python3 -c "print(float($q**2))")
     cat >"$tmp/ratio$q.toml" <<EOF
 version = 1
 name = "ratio$q"
@@ -31,8 +32,8 @@ radius = 1.0
 count = 1176
 [[species]]
 name = "large"
-radius = $q.0
-mass = $((q * q)).0
+radius = $(python3 -c "print(float($q))")
+mass = $m
 count = $nl
 [init]
 temperature = 1.0

@@ -1,7 +1,7 @@
 //! The fast engine against the brute-force reference engine, event by event and bit
 //! for bit (times and participants), with and without baths, over at least 10⁴ events;
 //! one grid for the paper's size ratio 2 and equal disks, a mixture's two-level grid for
-//! size ratio 4.
+//! size ratio 5.
 
 use crate::common;
 
@@ -146,15 +146,15 @@ fn dilute_long_flights_match_reference() {
 }
 
 #[test]
-fn size_ratio_4_on_two_levels_matches_reference() {
+fn size_ratio_5_on_two_levels_matches_reference() {
     // Small–small pairs on fine cells, pairs with a large disk on coarse ones.
-    let s = scene_q("", 60, 3, 4.0, 36.0, 17);
+    let s = scene_q("", 60, 2, 5.0, 44.0, 17);
     compare(&s, Elastic, NoBaths, 10_000, true);
 }
 
 #[test]
-fn size_ratio_4_on_two_levels_with_baths_matches_reference() {
-    let s = scene_q(BATHS, 60, 3, 4.0, 36.0, 19);
+fn size_ratio_5_on_two_levels_with_baths_matches_reference() {
+    let s = scene_q(BATHS, 60, 2, 5.0, 44.0, 19);
     let lines = Lines::new(
         s.lines.clone(),
         s.box_l[1],

@@ -79,13 +79,16 @@ pub struct Grids {
 /// Estimated particles scanned per prediction with a two-level grid, as a fraction of
 /// those with one grid, at or below which the two-level grid is used. The estimate leaves
 /// out what two levels add (twice the cells per scan, `k` times the crossings of the small
-/// particles), so the threshold is measured (REPORT.md, "A two-level grid for mixtures"):
-/// 1176 disks of radius 1 with large ones of radius q covering the area the paper's 120
-/// cover, ν ≈ 0.2, elastic, ran on two levels ×0.85 at q = 2 (estimate 0.38), ×1.08 at
-/// q = 3 (0.19), ×1.20 at 4 (0.11), ×1.87 at 6 (0.05) and ×4.7 at 10 (0.017). The paper's
-/// mixture keeps one grid; radii spread uniformly over [0.7, 1.512] leave too few
-/// particles small enough for two fine cells to a coarse one, and keep one grid too.
-pub const MIX_GAIN: f64 = 0.25;
+/// particles), so the threshold is measured (REPORT.md, "A two-level grid for mixtures";
+/// `benches/grids.sh`): 1176 disks of radius 1 with large ones of radius q covering the
+/// area the paper's 120 cover, ν ≈ 0.2, elastic, ran on two levels against one ×0.86 at
+/// q = 2 (estimate 0.38), ×0.91 and ×1.08 in two runs at q = 3 (0.19), ×1.07 at 3.5
+/// (0.17), ×1.18 at 4 (0.11), ×1.63 at 5 (0.07), ×1.95 at 6 (0.05), ×4.4 at 10 (0.017).
+/// Set between 3 and 4 after the first runs, then tried on 3.5 and 5: the paper's mixture
+/// keeps one grid, and up to about 7 % is left where the two are close. Radii spread
+/// uniformly over [0.7, 1.512] leave too few particles small enough for two fine cells to
+/// a coarse one, and keep one grid too.
+pub const MIX_GAIN: f64 = 0.15;
 
 /// The cells for particles of `radii` in a box `l`: one grid sized by the largest contact
 /// distance (at most `3n` cells), or, where the estimate of [`MIX_GAIN`] says it pays, a
