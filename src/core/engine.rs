@@ -318,10 +318,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         }
     }
 
-    /// Scans everything particle `i` in home cell `c` can meet for its earliest
-    /// collision, starting from `best` (one grid; [`Engine::scan_mixed`] on two levels).
+    /// Scans the cells `cs` of the one grid for the earliest collision of `i`, starting
+    /// from `best` ([`Engine::scan_mixed`] on a mixture's two levels).
     #[inline(always)]
-    fn scan_full(&mut self, i: usize, c: usize, best: &mut (f64, u32)) {
+    fn scan(&mut self, i: usize, cells: &[usize], best: &mut (f64, u32)) {
         if !P::COLLIDES {
             return;
         }
@@ -334,27 +334,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             far,
             ..
         } = self;
-        let k = grid.gather(&grid.nine(c), ids);
-        sys.scan_pairs(i, &ids[..k], *now, best, pre, *far);
-    }
-
-    /// Scans what particle `i` has newly in range after crossing into cell `to` along
-    /// `axis` in direction `dir` (one grid).
-    #[inline(always)]
-    fn scan_row(&mut self, i: usize, to: usize, axis: u8, dir: i8, best: &mut (f64, u32)) {
-        if !P::COLLIDES {
-            return;
-        }
-        let Engine {
-            sys,
-            cells: grid,
-            ids,
-            pre,
-            now,
-            far,
-            ..
-        } = self;
-        let k = grid.gather(&grid.new_row(to, axis, dir), ids);
+        let k = grid.gather(cells, ids);
         sys.scan_pairs(i, &ids[..k], *now, best, pre, *far);
     }
 
@@ -367,8 +347,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             return self.predict_full_mixed(i);
         }
         let c = self.ev[i].cell as usize;
+        let cs = self.cells.nine(c);
         let mut best = (f64::INFINITY, u32::MAX);
-        self.scan_full(i, c, &mut best);
+        self.scan(i, &cs, &mut best);
         self.set_candidate(i, best);
         self.predict_other(i);
         self.schedule(i);
@@ -411,8 +392,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         let best = if self.mix.is_some() {
             self.scan_mixed(i, c, None, (f64::INFINITY, u32::MAX))
         } else {
+            let cs = self.cells.nine(c);
             let mut best = (f64::INFINITY, u32::MAX);
-            self.scan_full(i, c, &mut best);
+            self.scan(i, &cs, &mut best);
             best
         };
         self.set_candidate(i, best);
@@ -626,9 +608,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     best = self.scan_mixed(i, to, r, best);
                 } else if row {
                     // Only the newly entered row of cells is new.
-                    self.scan_row(i, to, s.cross_axis, s.cross_dir, &mut best);
+                    let cs = self.cells.new_row(to, s.cross_axis, s.cross_dir);
+                    self.scan(i, &cs, &mut best);
                 } else {
-                    self.scan_full(i, to, &mut best);
+                    let cs = self.cells.nine(to);
+                    self.scan(i, &cs, &mut best);
                 }
                 if best.1 != s.cand_j || !cand_valid {
                     self.set_candidate(i, best);

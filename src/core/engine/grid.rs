@@ -43,9 +43,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             })
     }
 
-    /// [`Engine::scan_full`] (`row` `None`) or [`Engine::scan_row`] (`row` the cell left,
-    /// axis and direction of the crossing into `c`) on a mixture's two-level grid:
-    /// returns `best` improved.
+    /// The two-level scan for the earliest collision of `i` in home cell `c`: everything
+    /// in range (`row` `None`), or what a crossing into `c` (`row`: the cell left, the axis
+    /// and the direction) brought newly in range; returns `best` improved.
     #[inline(never)]
     pub(super) fn scan_mixed(
         &mut self,

@@ -1,0 +1,137 @@
+//! The one place where a scene's effects become types ([`dispatch`]).
+
+use super::Effects;
+use crate::effects::{
+    Ballistic, Baths, Boundary, Constant, Elastic, Flight, Ghost, Gravity, Lines, NoBaths,
+    PairRule, Periodic, Tc, Walls, dynamics_rng, walls_rng,
+};
+use crate::io::scene::Scene;
+
+/// Work done with a scene's effects as static types (see [`dispatch`]).
+pub trait WithEffects {
+    /// What the work returns.
+    type Output;
+    /// Does the work with pair rule `P`, baths `B`, flight `F` and boundary `W`.
+    fn with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+        self,
+        scene: &Scene,
+        fx: Effects<P, B, F, W>,
+    ) -> Self::Output;
+}
+
+/// The one place where a scene's effects become types: periodic or walled, elastic,
+/// constant `r` or the TC model, with or without bath lines. Each combination is its own
+/// monomorphised engine, so an effect the scene does not name is not in the compiled
+/// loop.
+pub fn dispatch<V: WithEffects>(scene: &Scene, v: V) -> V::Output {
+    match scene.gravity {
+        None => with_flight(scene, v, Ballistic),
+        Some(g) => with_flight(scene, v, Gravity { g }),
+    }
+}
+
+fn with_flight<V: WithEffects, F: Flight>(scene: &Scene, v: V, flight: F) -> V::Output {
+    if scene.walls.iter().all(Option::is_none) {
+        with_boundary(scene, v, flight, Periodic)
+    } else {
+        let mut walls = Walls::new(scene.walls, scene.box_l, walls_rng(scene.seed));
+        if let Some(tc) = scene.tc {
+            walls = walls.with_tc(tc, scene.n());
+        }
+        with_boundary(scene, v, flight, walls)
+    }
+}
+
+fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
+    scene: &Scene,
+    v: V,
+    flight: F,
+    boundary: W,
+) -> V::Output {
+    let n = scene.n();
+    let r = scene.restitution;
+    let (f, w) = (&flight, &boundary);
+    fn fx<P, B, F: Clone, W: Clone>(rule: P, baths: B, f: &F, w: &W) -> Effects<P, B, F, W> {
+        Effects {
+            rule,
+            baths,
+            flight: f.clone(),
+            boundary: w.clone(),
+        }
+    }
+    if !scene.collisions_enabled {
+        // An ideal gas: no pair predictions compiled in, no rough disks (the scene
+        // refuses them), walls and lines as in any scene.
+        return if scene.lines.is_empty() {
+            v.with(scene, fx(Ghost, NoBaths, f, w))
+        } else {
+            v.with(scene, fx(Ghost, scene_lines(scene), f, w))
+        };
+    }
+    if scene.lines.is_empty() {
+        match (r < 1.0, scene.tc) {
+            (false, _) => with_rule(scene, v, fx(Elastic, NoBaths, f, w)),
+            (true, None) => with_rule(scene, v, fx(Constant(r), NoBaths, f, w)),
+            (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, n), NoBaths, f, w)),
+        }
+    } else {
+        let lines = scene_lines(scene);
+        match (r < 1.0, scene.tc) {
+            (false, _) => with_rule(scene, v, fx(Elastic, lines, f, w)),
+            (true, None) => with_rule(scene, v, fx(Constant(r), lines, f, w)),
+            (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, n), lines, f, w)),
+        }
+    }
+}
+
+/// The bath lines of a scene, on the dynamics stream of its seed.
+fn scene_lines(scene: &Scene) -> Lines {
+    Lines::new(
+        scene.lines.clone(),
+        scene.box_l[1],
+        scene.reset_distance,
+        dynamics_rng(scene.seed),
+    )
+}
+
+/// Smooth disks, or the same normal rule with rough disks on top.
+fn with_rule<V: WithEffects, P: PairRule, B: Baths, F: Flight, W: Boundary>(
+    scene: &Scene,
+    v: V,
+    fx: Effects<P, B, F, W>,
+) -> V::Output {
+    match &scene.rough {
+        None => v.with(scene, fx),
+        Some(spec) => {
+            let spin = if spec.thermal_spin {
+                crate::effects::rough::Spin::Thermal {
+                    temperature: scene.init_temperature,
+                    seed: scene.seed,
+                }
+            } else {
+                crate::effects::rough::Spin::Zero
+            };
+            let line_spin = if spec.line_spin {
+                crate::effects::rough::LineSpin::Thermal { seed: scene.seed }
+            } else {
+                crate::effects::rough::LineSpin::Keep
+            };
+            let rule = crate::effects::Rough::with_lines(
+                fx.rule,
+                spec.beta.clone(),
+                spec.inertia.clone(),
+                spin,
+                line_spin,
+            );
+            v.with(
+                scene,
+                Effects {
+                    rule,
+                    baths: fx.baths,
+                    flight: fx.flight,
+                    boundary: fx.boundary,
+                },
+            )
+        }
+    }
+}
