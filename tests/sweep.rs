@@ -395,3 +395,77 @@ fn the_n_parameter_scales_counts_box_and_lines_at_fixed_area_fraction() {
         assert_eq!(s.lines[0].temperature, 2.0 * s.lines[1].temperature);
     }
 }
+
+#[test]
+fn any_scene_key_is_a_grid_axis_by_its_dotted_path() {
+    // A table's key (restitution), an array element by index (the first line's
+    // temperature), an integer key kept an integer (run.collisions) and a key the scene
+    // does not have yet (init.temperature).
+    let text = r#"
+version = 1
+[sweep]
+scenes = ["bath-pair.toml"]
+[grid]
+collisions.restitution = [0.9, 0.7]
+"baths.line.0.temperature" = [2.0, 4.0]
+run.collisions = [20000]
+init.temperature = [1.5]
+"#;
+    let sw = Sweep::from_toml(text, "paths", Path::new("tests/sweeps")).unwrap();
+    assert_eq!(sw.len(), 4);
+    let names: Vec<&str> = sw.grid.iter().map(|g| g.0.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "baths.line.0.temperature",
+            "collisions.restitution",
+            "init.temperature",
+            "run.collisions"
+        ]
+    );
+    let tasks = sw.tasks();
+    let (scene, written) = sw.task_scene(&tasks[3]).unwrap();
+    assert_eq!(scene.restitution, 0.7);
+    assert_eq!(scene.lines[0].temperature, 4.0);
+    assert_eq!(scene.lines[1].temperature, 1.0);
+    assert_eq!(scene.collisions, 20_000);
+    assert_eq!(scene.init_temperature, 1.5);
+    assert!(written.contains("collisions = 20000"), "{written}");
+    // The named parameters and the paths give the same scenes.
+    let named =
+        "version = 1\n[sweep]\nscenes = [\"bath-pair.toml\"]\n[grid]\nrestitution = [0.7]\n";
+    let path = "version = 1\n[sweep]\nscenes = [\"bath-pair.toml\"]\n[grid]\ncollisions.restitution = [0.7]\n";
+    let scene_of = |t: &str| {
+        let sw = Sweep::from_toml(t, "x", Path::new("tests/sweeps")).unwrap();
+        let task = &sw.tasks()[0];
+        sw.task_scene(task).unwrap().1
+    };
+    assert_eq!(scene_of(named), scene_of(path));
+    // Bad paths name the grid key.
+    for (grid, what) in [
+        (
+            "\"baths.line.5.temperature\" = [2.0]",
+            "grid.baths.line.5.temperature",
+        ),
+        ("collisions.restitutio = [0.9]", "restitutio"),
+        (
+            "collisions.restitution = 0.9",
+            "grid.collisions.restitution",
+        ),
+        (
+            "collisions.restitution = [\"a\"]",
+            "grid.collisions.restitution[0]",
+        ),
+        ("run.collisions = [2.5]", "grid.run.collisions"),
+        (
+            "restitution = [0.9]\ncollisions.restitution = [0.8]",
+            "the same scene key as grid.restitution",
+        ),
+    ] {
+        let t = format!("version = 1\n[sweep]\nscenes = [\"bath-pair.toml\"]\n[grid]\n{grid}\n");
+        let e = Sweep::from_toml(&t, "bad", Path::new("tests/sweeps"))
+            .expect_err(grid)
+            .to_string();
+        assert!(e.contains(what), "{grid}: `{what}` not in {e}");
+    }
+}

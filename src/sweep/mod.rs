@@ -17,9 +17,13 @@
 //! n = [1296, 5184]                     # total disks; counts, box and line heights scaled, ν kept
 //! collisions = [1e7]                   # run.collisions
 //! warmup = [1e6]                       # run.warmup_collisions
+//! rough.beta = [0.0, 0.5]              # any scene key by its dotted path
+//! "baths.line.0.temperature" = [2.0]   # an array's elements by index
 //! ```
-//! Tasks are the product `scenes × grid (in the order written above) × replicas`, the
-//! last factor varying fastest. Task `k` gets the seed `derive_seed(base_seed, k)`: the
+//! Tasks are the product `scenes × grid (the named parameters in the order written above,
+//! then the dotted paths in sorted order) × replicas`, the last factor varying fastest. A
+//! path writes an integer where the scene has one, else a float; tables it names are
+//! created, so a mistyped key is refused by the scene's own check, naming the task. Task `k` gets the seed `derive_seed(base_seed, k)`: the
 //! first word of ChaCha8 seeded by `base_seed` on stream `k`. Seeds depend on the task
 //! index only, never on how tasks are distributed.
 

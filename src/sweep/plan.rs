@@ -22,7 +22,7 @@ pub const PARAMS: [&str; 6] = [
 struct RawSweepFile {
     version: u32,
     sweep: RawSweep,
-    grid: Option<RawGrid>,
+    grid: Option<toml::Table>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -34,15 +34,77 @@ struct RawSweep {
     replicas: Option<u64>,
 }
 
-#[derive(Debug, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-struct RawGrid {
-    restitution: Option<Vec<f64>>,
-    temperature_ratio: Option<Vec<f64>>,
-    tc: Option<Vec<f64>>,
-    n: Option<Vec<f64>>,
-    collisions: Option<Vec<f64>>,
-    warmup: Option<Vec<f64>>,
+/// The scene key each named parameter writes (`temperature_ratio` and `n` write several).
+const NAMED_KEYS: [(&str, &str); 4] = [
+    ("restitution", "collisions.restitution"),
+    ("tc", "collisions.tc"),
+    ("collisions", "run.collisions"),
+    ("warmup", "run.warmup_collisions"),
+];
+
+/// The grid's axes: the named parameters of [`PARAMS`] and any scene key by its dotted
+/// path (`rough.beta = [0, 0.5]`, `"baths.line.0.temperature" = [2, 3]`, an array's
+/// elements by index), each a list of numbers. Named axes come first, in [`PARAMS`]
+/// order, then the paths in sorted order.
+fn grid_axes(g: &toml::Table) -> Result<Vec<(String, Vec<f64>)>, SceneError> {
+    fn leaves(
+        prefix: &str,
+        t: &toml::Table,
+        out: &mut Vec<(String, toml::Value)>,
+    ) -> Result<(), SceneError> {
+        for (k, v) in t {
+            let path = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match v {
+                toml::Value::Table(sub) => leaves(&path, sub, out)?,
+                _ => out.push((path, v.clone())),
+            }
+        }
+        Ok(())
+    }
+    let mut all = Vec::new();
+    leaves("", g, &mut all)?;
+    let mut named = Vec::new();
+    let mut paths = Vec::new();
+    for (path, v) in all {
+        let f = format!("grid.{path}");
+        let list = v.as_array().ok_or_else(|| {
+            SceneError::field(&f, "a list of values, e.g. [0.9, 0.8] (one task per value)")
+        })?;
+        if list.is_empty() {
+            return Err(SceneError::field(
+                f,
+                "an empty list would make no tasks; remove the key instead",
+            ));
+        }
+        let mut vals = Vec::with_capacity(list.len());
+        for (k, x) in list.iter().enumerate() {
+            let x = num(x).ok_or_else(|| {
+                SceneError::field(format!("{f}[{k}]"), format!("must be a number, got {x}"))
+            })?;
+            vals.push(x);
+        }
+        if PARAMS.contains(&path.as_str()) {
+            named.push((path, vals));
+        } else {
+            if let Some((name, _)) = NAMED_KEYS.iter().find(|(_, key)| *key == path)
+                && g.get(*name).is_some_and(toml::Value::is_array)
+            {
+                return Err(SceneError::field(
+                    f,
+                    format!("the same scene key as grid.{name}: give one of them"),
+                ));
+            }
+            paths.push((path, vals));
+        }
+    }
+    named.sort_by_key(|(n, _)| PARAMS.iter().position(|p| p == n));
+    paths.sort_by(|a, b| a.0.cmp(&b.0));
+    named.extend(paths);
+    Ok(named)
 }
 
 /// A validated sweep.
@@ -138,40 +200,23 @@ impl Sweep {
         if replicas == 0 {
             return Err(SceneError::field("sweep.replicas", "must be at least 1"));
         }
-        let g = raw.grid.unwrap_or_default();
-        let mut grid = Vec::new();
-        for (name, vals) in [
-            ("restitution", g.restitution),
-            ("temperature_ratio", g.temperature_ratio),
-            ("tc", g.tc),
-            ("n", g.n),
-            ("collisions", g.collisions),
-            ("warmup", g.warmup),
-        ] {
-            if let Some(v) = vals {
-                if v.is_empty() {
+        let grid = grid_axes(&raw.grid.unwrap_or_default())?;
+        for (name, v) in &grid {
+            for (k, x) in v.iter().enumerate() {
+                let f = format!("grid.{name}[{k}]");
+                if !x.is_finite() {
+                    return Err(SceneError::field(f, format!("must be finite, got {x}")));
+                }
+                let integral = matches!(name.as_str(), "n" | "collisions" | "warmup");
+                if integral && (x.fract() != 0.0 || *x < 0.0 || *x > 1e15) {
                     return Err(SceneError::field(
-                        format!("grid.{name}"),
-                        "an empty list would make no tasks; remove the key instead",
+                        f,
+                        format!("must be a whole number ≥ 0, got {x}"),
                     ));
                 }
-                for (k, x) in v.iter().enumerate() {
-                    let f = format!("grid.{name}[{k}]");
-                    if !x.is_finite() {
-                        return Err(SceneError::field(f, format!("must be finite, got {x}")));
-                    }
-                    let integral = matches!(name, "n" | "collisions" | "warmup");
-                    if integral && (x.fract() != 0.0 || *x < 0.0 || *x > 1e15) {
-                        return Err(SceneError::field(
-                            f,
-                            format!("must be a whole number ≥ 0, got {x}"),
-                        ));
-                    }
-                    if name == "n" && *x < 1.0 {
-                        return Err(SceneError::field(f, "must be at least 1"));
-                    }
+                if name == "n" && *x < 1.0 {
+                    return Err(SceneError::field(f, "must be at least 1"));
                 }
-                grid.push((name.to_string(), v));
             }
         }
         let mut scenes = Vec::new();
@@ -377,15 +422,78 @@ fn apply(text: &str, params: &[(String, f64)]) -> Result<String, SceneError> {
                     .insert("temperature".into(), (v * t1).into());
             }
             "n" => scale_n(&mut t, *v as u64)?,
-            other => {
-                return Err(SceneError::field(
-                    format!("grid.{other}"),
-                    "unknown parameter",
-                ));
-            }
+            path => set_path(&mut t, path, *v)?,
         }
     }
     Ok(toml::to_string(&t).expect("a TOML table serialises"))
+}
+
+/// Writes `v` at the dotted `path` of a scene (tables created as needed, array elements
+/// by index); an integer where the scene has an integer, else a float.
+fn set_path(t: &mut toml::Table, path: &str, v: f64) -> Result<(), SceneError> {
+    let f = || format!("grid.{path}");
+    let parts: Vec<&str> = path.split('.').collect();
+    let (last, inner) = parts.split_last().expect("split gives one part at least");
+    let mut cur: &mut toml::Value = t
+        .entry(parts[0].to_string())
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    if inner.is_empty() {
+        // A top-level key: `cur` is the value itself.
+        *cur = value_like(cur, v).ok_or_else(|| {
+            SceneError::field(f(), format!("the scene's value is an integer, got {v}"))
+        })?;
+        return Ok(());
+    }
+    for part in &inner[1..] {
+        cur = step(cur, part).ok_or_else(|| SceneError::field(f(), no_such(part)))?;
+    }
+    match cur {
+        toml::Value::Table(tab) => {
+            let slot = tab.entry(last.to_string()).or_insert(toml::Value::Float(v));
+            *slot = value_like(slot, v).ok_or_else(|| {
+                SceneError::field(f(), format!("the scene's value is an integer, got {v}"))
+            })?;
+        }
+        toml::Value::Array(a) => {
+            let slot = last
+                .parse::<usize>()
+                .ok()
+                .and_then(|k| a.get_mut(k))
+                .ok_or_else(|| SceneError::field(f(), no_such(last)))?;
+            *slot = value_like(slot, v).ok_or_else(|| {
+                SceneError::field(f(), format!("the scene's value is an integer, got {v}"))
+            })?;
+        }
+        _ => return Err(SceneError::field(f(), no_such(last))),
+    }
+    Ok(())
+}
+
+/// One step of a dotted path: a table's key (created if missing) or an array's index.
+fn step<'a>(cur: &'a mut toml::Value, part: &str) -> Option<&'a mut toml::Value> {
+    match cur {
+        toml::Value::Table(tab) => Some(
+            tab.entry(part.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new())),
+        ),
+        toml::Value::Array(a) => part.parse::<usize>().ok().and_then(|k| a.get_mut(k)),
+        _ => None,
+    }
+}
+
+fn no_such(part: &str) -> String {
+    format!("the scene has no `{part}` here (an array's elements are named by index: 0, 1, …)")
+}
+
+/// `v` as the scene writes the value it replaces: an integer for an integer (if `v` is
+/// whole), else a float.
+fn value_like(old: &toml::Value, v: f64) -> Option<toml::Value> {
+    match old {
+        toml::Value::Integer(_) => {
+            (v.fract() == 0.0 && v.abs() < 9e15).then_some(toml::Value::Integer(v as i64))
+        }
+        _ => Some(toml::Value::Float(v)),
+    }
 }
 
 fn num(v: &toml::Value) -> Option<f64> {
