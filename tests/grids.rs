@@ -119,5 +119,15 @@ fn which_scenes_get_two_levels() {
     }
     let big = paper("");
     let sys = build_system(&big, Elastic, NoBaths).unwrap();
-    assert!(Engine::new(sys, Checker::Off).coarse_grid().is_some());
+    let coarse = Engine::new(sys, Checker::Off).coarse_grid();
+    assert!(coarse.is_some());
+    // What `edmd check` reports is what the engine takes.
+    let (cells, plan) = granular_edmd::run::grid_plan(&big).unwrap();
+    assert_eq!((cells, plan), ([76, 76], coarse));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_edmd"))
+        .args(["check", "scenes/fig2-r0.95.toml"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("cells: one grid of 39×39"), "{text}");
 }

@@ -350,6 +350,15 @@ impl MixGrid {
         }
     }
 
+    /// The coarse grid, for summaries.
+    pub fn describe(&self) -> CoarseCells {
+        CoarseCells {
+            cells: self.large.nc,
+            fine_per_coarse: self.k,
+            split_radius: self.split,
+        }
+    }
+
     /// Bytes used by the coarse grids.
     pub fn bytes(&self) -> usize {
         self.small.bytes() + self.large.bytes() + 4 * (self.col.len() + self.row.len())

@@ -21,6 +21,23 @@ pub(crate) use production::new_production;
 use production::{Production, effective_schedule};
 use std::time::Instant;
 
+/// The cells a scene's engine will use: the grid's cells per direction and, for a mixture
+/// on a two-level grid, the coarse grid (from the scene's initial radii and `run.grid`, as
+/// the engine chooses them; see [`crate::core::mixgrid::plan_with`]).
+///
+/// # Errors
+/// [`RunError`] if the initial state cannot be built.
+pub fn grid_plan(
+    scene: &Scene,
+) -> Result<([usize; 2], Option<crate::core::mixgrid::CoarseCells>), RunError> {
+    let radii: Vec<f64> = initial_particles(scene)?.iter().map(|p| p.radius).collect();
+    let g = crate::core::mixgrid::plan_with(scene.box_l, &radii, scene.grid);
+    Ok((
+        g.fine.nc,
+        g.mix.as_ref().map(crate::core::mixgrid::MixGrid::describe),
+    ))
+}
+
 /// The crate version.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The git commit the binary was built from (with `-dirty` if the tree had changes).

@@ -241,6 +241,15 @@ fn cmd_check(path: &Path) -> Result<(), ExitError> {
         s.area_fraction(),
         granular_edmd::run::effect_names(&s).join(", ")
     );
+    let (cells, coarse) =
+        granular_edmd::run::grid_plan(&s).map_err(|e| ExitError::Failure(e.into()))?;
+    match coarse {
+        None => println!("cells: one grid of {}×{}", cells[0], cells[1]),
+        Some(c) => println!(
+            "cells: two levels, {}×{} coarse cells for pairs with a particle of radius above {}, {}×{} fine ones for the rest",
+            c.cells[0], c.cells[1], c.split_radius, cells[0], cells[1]
+        ),
+    }
     Ok(())
 }
 

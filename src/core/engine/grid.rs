@@ -36,11 +36,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     pub fn coarse_grid(&self) -> Option<crate::core::mixgrid::CoarseCells> {
         self.mix
             .as_ref()
-            .map(|m| crate::core::mixgrid::CoarseCells {
-                cells: m.coarse().nc,
-                fine_per_coarse: m.k,
-                split_radius: m.split,
-            })
+            .map(crate::core::mixgrid::MixGrid::describe)
     }
 
     /// The two-level scan for the earliest collision of `i` in home cell `c`: everything
