@@ -2,6 +2,7 @@
 //! the performance targets, each warmed up, then timed over a fixed number of collisions.
 
 use crate::core::engine::{Control, Engine, EventCounts, NoObserver, Observer, Stop};
+use crate::core::mixgrid::GridChoice;
 use crate::effects::{
     Baths, Boundary, Constant, Elastic, Flight, Lines, NoBaths, PairRule, Tc, dynamics_rng,
 };
@@ -228,6 +229,21 @@ fn standard_once(scale: f64, max_n: usize) -> Vec<BenchResult> {
         k(5e6),
         &mut NoObserver,
     ));
+    // Size ratio 6: the paper's large-disk area in 13 disks of radius 6, elastic, on the
+    // two-level grid the engine takes for it and on one grid.
+    let t = "version = 1\nseed = 1\n[box]\nlx = 160.0\nly = 160.0\n[[species]]\nname = \"small\"\nradius = 1.0\ncount = 1176\n[[species]]\nname = \"large\"\nradius = 6.0\nmass = 36.0\ncount = 13\n";
+    for (name, grid) in [
+        (
+            "mixture, size ratio 6, elastic: two-level grid",
+            GridChoice::Auto,
+        ),
+        ("the same on one grid", GridChoice::One),
+    ] {
+        let s = Scene::from_toml(t, "bench").expect("valid");
+        let sys = build_system(&s, Elastic, NoBaths).expect("placement");
+        let mut e = Engine::with_grid(sys, Checker::Off, grid);
+        out.push(time_engine(name, &mut e, w(5e5), k(5e6), &mut NoObserver));
+    }
     {
         let t = FIG2_SCENE;
         let s = Scene::from_toml(t, "bench").expect("valid");
