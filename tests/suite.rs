@@ -18,6 +18,7 @@ mod restart;
 mod rough;
 mod scenes;
 mod seams;
+mod shear;
 mod sizes;
 mod sweep;
 mod theory;

@@ -23,6 +23,7 @@ mod check;
 mod checkpoint;
 mod grid;
 mod observer;
+mod shear;
 pub use observer::{NoObserver, Observer};
 
 const KIND_COLLISION: u8 = 0;
@@ -69,6 +70,14 @@ pub enum Physical {
     },
     /// Bath-line crossing of `i` at `t`.
     Line {
+        /// Particle.
+        i: usize,
+        /// Time.
+        t: f64,
+    },
+    /// Crossing of the sliding plane of a sheared box by `i` at `t` (position and
+    /// velocity mapped; the peculiar motion unchanged).
+    Crossing {
         /// Particle.
         i: usize,
         /// Time.
@@ -215,6 +224,8 @@ pub struct Engine<P, B, F = Ballistic, W = Periodic> {
     ids: Vec<u32>,
     /// Scratch: their pair coefficients.
     pre: Vec<crate::core::system::PairPre>,
+    /// Scratch: the cells a sheared box's scan lists.
+    cs: Vec<usize>,
     /// The state is larger than the caches ([`crate::core::mem::PREFETCH_MIN`] particles
     /// or more): prefetch what each event will touch. Below, everything is in the caches
     /// and the prefetches would only cost instructions.
@@ -231,6 +242,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// levels): the same physical events with either, bit for bit.
     pub fn with_grid(sys: System<P, B, F, W>, checker: Checker, choice: GridChoice) -> Self {
         let radii: Vec<f64> = sys.p.iter().map(|q| q.radius).collect();
+        // A sheared box scans across the sliding plane on one grid.
+        let choice = if W::SHEAR { GridChoice::One } else { choice };
         let grids = crate::core::mixgrid::plan_with(sys.l, &radii, choice);
         Self::with_grids(sys, checker, grids)
     }
@@ -264,6 +277,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             since_collision: 0,
             ids: Vec::new(),
             pre: Vec::new(),
+            cs: Vec::new(),
             far: n >= crate::core::mem::PREFETCH_MIN,
         };
         for i in 0..n {
@@ -347,6 +361,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             return self.predict_full_mixed(i);
         }
         let c = self.ev[i].cell as usize;
+        if W::SHEAR {
+            let mut best = (f64::INFINITY, u32::MAX);
+            self.scan_sheared(i, c, None, &mut best);
+            self.set_candidate(i, best);
+            self.predict_other(i);
+            return self.schedule(i);
+        }
         let cs = self.cells.nine(c);
         let mut best = (f64::INFINITY, u32::MAX);
         self.scan(i, &cs, &mut best);
@@ -389,7 +410,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// Re-scans all nine cells for a collision candidate only (trajectory unchanged).
     fn predict_candidate(&mut self, i: usize) {
         let c = self.ev[i].cell as usize;
-        let best = if self.mix.is_some() {
+        let best = if W::SHEAR {
+            let mut best = (f64::INFINITY, u32::MAX);
+            self.scan_sheared(i, c, None, &mut best);
+            best
+        } else if self.mix.is_some() {
             self.scan_mixed(i, c, None, (f64::INFINITY, u32::MAX))
         } else {
             let cs = self.cells.nine(c);
@@ -431,7 +456,16 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             // Offset from the lower bound, taken at the image nearest the cell centre.
             let mut d = pos[axis] - lo;
             d += l * crate::core::kinematics::image_shift(d - 0.5 * w, l);
-            let (dt, dir) = self.sys.flight.exit_time(axis, v[axis], d, w - d);
+            let (dt, dir) = if W::SHEAR && axis == 1 {
+                // Out of a boundary row through the sliding plane is the boundary's
+                // crossing event, never a cell crossing.
+                let ny = grid.nc[1];
+                let below = if cy == 0 { f64::INFINITY } else { d };
+                let above = if cy + 1 == ny { f64::INFINITY } else { w - d };
+                self.sys.flight.exit_time(axis, v[axis], below, above)
+            } else {
+                self.sys.flight.exit_time(axis, v[axis], d, w - d)
+            };
             if dt < best.0 {
                 best = (dt, axis as u8, dir);
             }
@@ -539,6 +573,15 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 self.after_physical(e, obs)?;
                 Ok(Some(e))
             }
+            KIND_BOUNDARY if W::SHEAR => {
+                obs.before_event(i, &self.sys.p[i], &self.sys.flight, t);
+                self.sys.boundary_contact(i, t);
+                self.recell(i);
+                self.predict_full(i);
+                let e = Physical::Crossing { i, t };
+                self.after_physical(e, obs)?;
+                Ok(Some(e))
+            }
             KIND_BOUNDARY if W::CONTACTS => {
                 obs.before_event(i, &self.sys.p[i], &self.sys.flight, t);
                 let hit = self.sys.boundary_contact(i, t);
@@ -603,7 +646,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     (f64::INFINITY, u32::MAX)
                 };
                 let row = cand_valid || s.cand_j == u32::MAX;
-                if self.mix.is_some() {
+                if W::SHEAR {
+                    let r = row.then_some((s.cross_axis, s.cross_dir));
+                    self.scan_sheared(i, to, r, &mut best);
+                } else if self.mix.is_some() {
                     let r = row.then_some((from, s.cross_axis, s.cross_dir));
                     best = self.scan_mixed(i, to, r, best);
                 } else if row {
@@ -636,7 +682,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     self.check_local(i)?;
                     self.check_local(j)?;
                 }
-                Physical::Line { i, .. } | Physical::Boundary { i, .. } => self.check_local(i)?,
+                Physical::Line { i, .. }
+                | Physical::Boundary { i, .. }
+                | Physical::Crossing { i, .. } => self.check_local(i)?,
             }
             if self.checker == Checker::Full {
                 self.check_all()?;

@@ -23,6 +23,44 @@ pub fn image_shift(d: f64, l: f64) -> f64 {
     }
 }
 
+/// The sheared image of a pair: from the separation `d = x_i − x_j` and relative velocity
+/// `dv` at a reference time where the image row is offset by `offset`, with `dn` the time
+/// from there to `now` (where the image is chosen), the shift `s` in rows
+/// (`s = −round(d_z(now)/l_z)`), and the separation and relative velocity through that
+/// image: `d + s (Δx, l_z)`, `dv + s (U, 0)`, then the minimum image along x at `now`
+/// (PHYSICS-SHEAR.md §1, "Pair geometry").
+#[inline(always)]
+pub fn sheared_image(
+    d: [f64; 2],
+    dv: [f64; 2],
+    dn: f64,
+    l: [f64; 2],
+    offset: f64,
+    u: f64,
+) -> (f64, [f64; 2], [f64; 2]) {
+    let s = image_shift(d[1] + dv[1] * dn, l[1]);
+    let (mut dx, dz) = (d[0], d[1]);
+    let (mut dvx, dvz) = (dv[0], dv[1]);
+    let dz = if s != 0.0 {
+        dx += s * offset;
+        dvx += s * u;
+        dz + s * l[1]
+    } else {
+        dz
+    };
+    dx += l[0] * image_shift(dx + dvx * dn, l[0]);
+    (s, [dx, dz], [dvx, dvz])
+}
+
+/// The kinetic momentum flux of one straight flight: `∫ m V_x v_z dt` over a flight of
+/// `tau` from height `z` with velocity `v`, `m v_z (V_x τ − γ̇ v_z τ²/2)` with
+/// `V_x = v_x − γ̇ z` (PHYSICS-SHEAR.md §2: the peculiar energy falls by `γ̇` times it).
+#[inline(always)]
+pub fn flight_flux(m: f64, z: f64, v: [f64; 2], rate: f64, tau: f64) -> f64 {
+    let vx = v[0] - rate * z;
+    m * v[1] * (vx * tau - 0.5 * rate * v[1] * tau * tau)
+}
+
 /// Time until two disks with relative position `r = r_i − r_j`, relative velocity
 /// `v = v_i − v_j` and contact distance `sigma` touch, by the numerically stable rule of
 /// Bannerman, Strobl, Formella & Pöschel (Comput. Part. Mech. 1, 191 (2014)):

@@ -55,6 +55,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
             if vmax == 0.0 {
                 return Ok(None);
             }
+            // A sheared box: images across the sliding plane move at `U` besides.
+            let vmax = vmax + self.sys.boundary.image_row(self.now).1.abs();
             let horizon = self.now + self.sys.l[0].min(self.sys.l[1]) / (8.0 * vmax);
             match self.step_within(horizon, obs)? {
                 Some(e) => return Ok(Some(e)),
@@ -82,6 +84,25 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
                 break;
             }
             for j in i + 1..n {
+                if W::SHEAR {
+                    // The nine images around the nearest sheared image: rows above and
+                    // below, each at the x-image nearest in that row, and its neighbours.
+                    let (s0, _) = self.sys.sheared_image_at(i, j, self.now);
+                    for ds in -1..=1 {
+                        let s = s0 + ds as f64;
+                        let m0 = self.sys.sheared_x_image_at(i, j, self.now, s);
+                        for dm in -1..=1 {
+                            let t = self
+                                .sys
+                                .pair_time_sheared_image(i, j, s, m0 + dm as f64)
+                                .max(self.now);
+                            if t < best.0 {
+                                best = (t, i, j);
+                            }
+                        }
+                    }
+                    continue;
+                }
                 let k0 = self.sys.image_at(i, j, self.now);
                 for kx in images(0) {
                     for ky in images(1) {
@@ -126,7 +147,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
         self.events += 1;
         let e = if let Some((i, wall)) = one {
             obs.before_event(i, &self.sys.p[i], &self.sys.flight, t);
-            if wall {
+            if wall && W::SHEAR {
+                self.sys.boundary_contact(i, t);
+                Physical::Crossing { i, t }
+            } else if wall {
                 let Some(hit) = self.sys.boundary_contact(i, t) else {
                     // A moving wall's search bound, not a contact: predict afresh.
                     return self.step_within(horizon, obs);

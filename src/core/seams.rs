@@ -7,7 +7,7 @@
 //! | [`PairRule`] | what a collision does to the pair | (always present) | `effects::restitution`, `effects::rough` |
 //! | [`Baths`] | one-particle events at fixed heights | [`NoBaths`] | `effects::lines` |
 //! | [`Flight`] | motion between events; one-particle crossing times | [`Ballistic`] | `effects::gravity` |
-//! | [`Boundary`] | images and wrapping per axis; wall contacts | [`Periodic`] | `effects::walls` |
+//! | [`Boundary`] | images and wrapping per axis; wall contacts | [`Periodic`] | `effects::walls`, `effects::shear` |
 //!
 //! Pair predictions never ask the flight for a root: under any uniform field the
 //! relative motion of two disks stays linear, so the pair rule of
@@ -300,8 +300,25 @@ pub trait Boundary: Clone + std::fmt::Debug {
     /// Whether both axes are periodic (then [`Boundary::image_shift`] must be the minimum
     /// image, [`kinematics::image_shift`], and the pair scan calls that directly).
     const ALL_PERIODIC: bool = false;
+    /// Whether the box is sheared (Lees–Edwards: the image rows above and below slide
+    /// along x; PHYSICS-SHEAR.md §1). Then pairs take their images from
+    /// [`Boundary::image_row`], the contacts are crossings of the sliding plane that map
+    /// position and velocity, and the engines scan a boundary row's whole opposite row;
+    /// every such path is compiled only where this is `true`.
+    const SHEAR: bool = false;
     /// Whether `axis` is periodic (the reference engine looks through images only there).
     fn periodic(&self, axis: usize) -> bool;
+    /// The image row above the box at time `t` (rebased frame): its offset `Δx(t)` along
+    /// x in `[0, l_x)` and its velocity `U = γ̇ l_z`; `(0, 0)` unless sheared.
+    #[inline(always)]
+    fn image_row(&self, _t: f64) -> (f64, f64) {
+        (0.0, 0.0)
+    }
+    /// The shear rate `γ̇` of the mean flow `u = γ̇ z x̂` (zero unless sheared).
+    #[inline(always)]
+    fn shear_rate(&self) -> f64 {
+        0.0
+    }
     /// Image shift `k` (in box lengths `l`) making `d + k l` the separation to use along
     /// `axis`: the minimum image on a periodic axis, zero between walls.
     fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64;

@@ -45,9 +45,23 @@ pub struct Tally {
     /// Work done by the field (gravity) on the particles over their flights (zero
     /// without a field).
     pub field_work: NeumaierSum,
+    /// Crossings of the sliding plane (a sheared box; zero otherwise).
+    pub crossings: u64,
+    /// A sheared box: `K = Σ ∫ m V_x V_z dt` over every flight, the kinetic part of
+    /// `A t P_xz` (PHYSICS-SHEAR.md §2).
+    pub shear_kinetic: NeumaierSum,
+    /// A sheared box: `C = Σ z_ij Δp_{i,x}` over every collision, through the image the
+    /// pair met in: the collisional part of `A t P_xz`.
+    pub shear_collisional: NeumaierSum,
 }
 
 impl Tally {
+    /// The work of the shear on the peculiar motion, `−γ̇ (K + C)` (PHYSICS-SHEAR.md §2:
+    /// with the collision loss it is the whole change of `Σ ½ m V²`).
+    pub fn shear_work(&self, rate: f64) -> f64 {
+        -rate * (self.shear_kinetic.value() + self.shear_collisional.value())
+    }
+
     /// Books the energy change `de` of one bath event.
     #[inline]
     pub fn add_bath(&mut self, de: f64) {
@@ -154,6 +168,12 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
                 let m = q.mass;
                 self.tally.field_work.add(self.flight.work(m, d));
             }
+            if W::SHEAR {
+                let rate = self.boundary.shear_rate();
+                let k = kinematics::flight_flux(q.mass, q.x[1], q.v, rate, dt);
+                self.tally.shear_kinetic.add(k);
+                self.tally.gross_flux.add((rate * k).abs());
+            }
             let x = self.boundary.wrap(0, q.x[0] + d[0], self.l[0]);
             let y = self.boundary.wrap(1, q.x[1] + d[1], self.l[1]);
             q.x = [x, y];
@@ -189,6 +209,17 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// beat it is rejected before the square root (the result is then infinite).
     #[inline(always)]
     pub fn pair_time(&self, i: usize, j: usize, now: f64, bound: f64) -> f64 {
+        if W::SHEAR {
+            return sheared_pair_time(
+                &self.p[i],
+                &self.p[j],
+                self.l,
+                now,
+                &self.flight,
+                &self.boundary,
+                bound,
+            );
+        }
         let s = pair_pre(
             &self.p[i],
             &self.p[j],
@@ -223,6 +254,28 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         prefetch: bool,
     ) {
         let pi = self.p[i];
+        if W::SHEAR {
+            // A pair across the sliding plane can meet through any x-image as the rows
+            // slide: no first-pass filter on the nearest one (`sheared_pair_time`).
+            for &j in ids {
+                if j as usize != i {
+                    let q = &self.p[j as usize];
+                    let t = sheared_pair_time(
+                        &pi,
+                        q,
+                        self.l,
+                        now,
+                        &self.flight,
+                        &self.boundary,
+                        best.0,
+                    );
+                    if t < best.0 {
+                        *best = (t, j);
+                    }
+                }
+            }
+            return;
+        }
         if pre.len() < ids.len() + 1 {
             pre.resize(ids.len() + 1, PairPre::default());
         }
@@ -267,6 +320,36 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         pair_time_core(dx, dy, dv[0], dv[1], sigma, tref, f64::INFINITY)
     }
 
+    /// A sheared box: collision time through `s` rows down and `m` box lengths along x
+    /// (the reference engine's images); `s (Δx, l_z) + (m l_x, 0)` added to the
+    /// separation and `s (U, 0)` to the relative velocity at the pair's reference time.
+    pub fn pair_time_sheared_image(&self, i: usize, j: usize, s: f64, m: f64) -> f64 {
+        let ([dx, dy], dv, sigma, tref) = self.pair_at_reference(i, j);
+        let (off, u) = self.boundary.image_row(tref);
+        let dx = dx + s * off + m * self.l[0];
+        let dy = dy + s * self.l[1];
+        pair_time_core(dx, dy, dv[0] + s * u, dv[1], sigma, tref, f64::INFINITY)
+    }
+
+    /// A sheared box: the row shift and the x shift (box lengths) of the nearest image of
+    /// the pair `(min(i,j), max(i,j))` at time `now`, for `s` rows down.
+    pub fn sheared_image_at(&self, i: usize, j: usize, now: f64) -> (f64, f64) {
+        let ([dx, dy], dv, _, tref) = self.pair_at_reference(i, j);
+        let (off, u) = self.boundary.image_row(tref);
+        let dn = now - tref;
+        let s = kinematics::image_shift(dy + dv[1] * dn, self.l[1]);
+        let m = kinematics::image_shift(dx + s * off + (dv[0] + s * u) * dn, self.l[0]);
+        (s, m)
+    }
+
+    /// A sheared box: the x shift (box lengths) of the nearest image at `now` of the pair
+    /// `(min(i,j), max(i,j))` seen `s` rows down.
+    pub fn sheared_x_image_at(&self, i: usize, j: usize, now: f64, s: f64) -> f64 {
+        let ([dx, _], dv, _, tref) = self.pair_at_reference(i, j);
+        let (off, u) = self.boundary.image_row(tref);
+        kinematics::image_shift(dx + s * off + (dv[0] + s * u) * (now - tref), self.l[0])
+    }
+
     /// Image shift (in box lengths) of the pair `(min(i,j), max(i,j))` at time `now`.
     pub fn image_at(&self, i: usize, j: usize, now: f64) -> [f64; 2] {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
@@ -299,11 +382,24 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
         self.advance(a, t);
         self.advance(b, t);
-        let (pa, pb) = (self.p[a], self.p[b]);
-        let n = [
-            self.min_image(0, pa.x[0] - pb.x[0]),
-            self.min_image(1, pa.x[1] - pb.x[1]),
-        ];
+        let (pa, mut pb) = (self.p[a], self.p[b]);
+        // A sheared box: `b` as the image `a` meets, `s` rows down (its velocity shifted
+        // by `−s U`); the rule acts on that image and the shift is undone after.
+        let mut shift = 0.0;
+        let n = if W::SHEAR {
+            let (off, u) = self.boundary.image_row(t);
+            let d = [pa.x[0] - pb.x[0], pa.x[1] - pb.x[1]];
+            let dv = [pa.v[0] - pb.v[0], pa.v[1] - pb.v[1]];
+            let (s, r, _) = kinematics::sheared_image(d, dv, 0.0, self.l, off, u);
+            shift = s * u;
+            pb.v[0] -= shift;
+            r
+        } else {
+            [
+                self.min_image(0, pa.x[0] - pb.x[0]),
+                self.min_image(1, pa.x[1] - pb.x[1]),
+            ]
+        };
         let (sa, sb) = (pa.species as usize, pb.species as usize);
         let (ma, mb) = (pa.mass, pb.mass);
         let vn = (pa.v[0] - pb.v[0]) * n[0] + (pa.v[1] - pb.v[1]) * n[1];
@@ -333,6 +429,14 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         let impulse = [ma * (out.v1[0] - pa.v[0]), ma * (out.v1[1] - pa.v[1])];
         self.p[a].v = out.v1;
         self.p[b].v = out.v2;
+        if W::SHEAR {
+            self.p[b].v[0] += shift;
+            let c = n[1] * impulse[0];
+            self.tally.shear_collisional.add(c);
+            self.tally
+                .gross_flux
+                .add((self.boundary.shear_rate() * c).abs());
+        }
         self.tally.collision_loss.add(out.energy_loss);
         let mu = ma * mb / (ma + mb);
         self.tally
@@ -392,12 +496,29 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         }
         q.count = q.count.wrapping_add(1);
         self.p[i] = q;
+        if W::SHEAR {
+            // A crossing of the sliding plane: the peculiar motion is unchanged, nothing
+            // is injected.
+            self.tally.crossings += 1;
+            return hit;
+        }
         if let Some(hit) = hit {
             self.tally.boundary_contacts += 1;
             self.tally.boundary_input.add(hit.energy);
             self.tally.gross_flux.add(hit.energy.abs());
         }
         hit
+    }
+
+    /// Velocity of `q` relative to the mean flow at its stored position: the peculiar
+    /// velocity `V = v − γ̇ z x̂` in a sheared box, `v` otherwise.
+    #[inline(always)]
+    pub fn peculiar(&self, q: &Particle) -> [f64; 2] {
+        if W::SHEAR {
+            [q.v[0] - self.boundary.shear_rate() * q.x[1], q.v[1]]
+        } else {
+            q.v
+        }
     }
 
     /// Separation `d` along `axis` in the image the boundary prescribes.
@@ -416,11 +537,12 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         self.time_offset += offset;
     }
 
-    /// Total kinetic energy.
+    /// Total kinetic energy (of the peculiar motion in a sheared box), from the stored
+    /// states.
     pub fn kinetic_energy(&self) -> f64 {
         let mut s = NeumaierSum::default();
         for q in &self.p {
-            s.add(kinetic_energy(q.mass, q.v));
+            s.add(kinetic_energy(q.mass, self.peculiar(q)));
         }
         s.value()
     }
@@ -429,19 +551,20 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     pub fn kinetic_energy_by_species(&self) -> Vec<f64> {
         let mut e = vec![0.0; self.mass.len()];
         for q in &self.p {
-            e[q.species as usize] += kinetic_energy(q.mass, q.v);
+            e[q.species as usize] += kinetic_energy(q.mass, self.peculiar(q));
         }
         e
     }
 
-    /// Total momentum.
+    /// Total momentum (of the peculiar motion in a sheared box, `Σ m V`).
     pub fn momentum(&self) -> [f64; 2] {
         let mut px = NeumaierSum::default();
         let mut py = NeumaierSum::default();
         for q in &self.p {
             let m = q.mass;
-            px.add(m * q.v[0]);
-            py.add(m * q.v[1]);
+            let v = self.peculiar(q);
+            px.add(m * v[0]);
+            py.add(m * v[1]);
         }
         [px.value(), py.value()]
     }
@@ -451,8 +574,17 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     pub fn overlap(&self, i: usize, j: usize, now: f64, tol: f64) -> Option<String> {
         let xa = self.position_at(i, now);
         let xb = self.position_at(j, now);
-        let dx = self.min_image(0, xa[0] - xb[0]);
-        let dy = self.min_image(1, xa[1] - xb[1]);
+        let (dx, dy) = if W::SHEAR {
+            let (off, u) = self.boundary.image_row(now);
+            let d = [xa[0] - xb[0], xa[1] - xb[1]];
+            let (_, r, _) = kinematics::sheared_image(d, [0.0, 0.0], 0.0, self.l, off, u);
+            (r[0], r[1])
+        } else {
+            (
+                self.min_image(0, xa[0] - xb[0]),
+                self.min_image(1, xa[1] - xb[1]),
+            )
+        };
         let d = (dx * dx + dy * dy).sqrt();
         let sigma = self.p[i].radius + self.p[j].radius;
         if d < sigma * (1.0 - tol) {
@@ -476,7 +608,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
                 q.x, q.v, q.t
             ));
         }
-        if !(0.0..self.l[0]).contains(&q.x[0]) || !(0.0..self.l[1]).contains(&q.x[1]) {
+        // A sheared box puts a disk leaving through the bottom at z = l_z exactly.
+        let z_in = if W::SHEAR {
+            (0.0..=self.l[1]).contains(&q.x[1])
+        } else {
+            (0.0..self.l[1]).contains(&q.x[1])
+        };
+        if !(0.0..self.l[0]).contains(&q.x[0]) || !z_in {
             return Some(format!("particle {i} is outside the box: x = {:?}", q.x));
         }
         None
@@ -534,6 +672,123 @@ fn pair_pre<F: Flight, W: Boundary>(
         tref,
         j,
     }
+}
+
+/// A sheared box: the predicted collision time of `pi` and `q` (infinite if none, or not
+/// before `bound`), until one of them has an event. Both disks lie in `0 ≤ z ≤ l_z`, so
+/// before either crosses the sliding plane their separation `d_z` stays within `±l_z` and
+/// only three row images can come within `σ`: the same row (`s = 0`, moving as in a
+/// periodic box, at the x-image nearest `now`) and the rows above and below (`s = ±1`).
+/// The nearest row at `now` is not enough: a pair `l_z/2` apart may meet through either.
+/// Across the sliding plane the x-images pass at the speed `U`, so the partner may be met
+/// through any of them: the images are tried in the order the relative motion reaches
+/// them, over the stretch of x it covers while `|d_z| ≤ σ`, and the first contact is the
+/// earliest (the x-bands `|d_x + m l_x| ≤ σ` of different images are disjoint, since
+/// `l_x > 2σ`).
+#[inline(always)]
+fn sheared_pair_time<F: Flight, W: Boundary>(
+    pi: &Particle,
+    q: &Particle,
+    l: [f64; 2],
+    now: f64,
+    flight: &F,
+    boundary: &W,
+    bound: f64,
+) -> f64 {
+    let tref = pi.t.max(q.t);
+    let (xi, vi) = flight.advance(pi.x, pi.v, tref - pi.t);
+    let (xj, vj) = flight.advance(q.x, q.v, tref - q.t);
+    let (off, u) = boundary.image_row(tref);
+    let dn = now - tref;
+    let sigma = pi.radius + q.radius;
+    let (dx, dz, dvx, dvz) = (xi[0] - xj[0], xi[1] - xj[1], vi[0] - vj[0], vi[1] - vj[1]);
+    let m0 = kinematics::image_shift(dx + dvx * dn, l[0]);
+    let same = pair_time_core(dx + m0 * l[0], dz, dvx, dvz, sigma, tref, bound);
+    let mut best = same;
+    for rows in [-1.0, 1.0] {
+        let t = across_plane(
+            dx + rows * off,
+            dz + rows * l[1],
+            dvx + rows * u,
+            dvz,
+            sigma,
+            tref,
+            dn,
+            l[0],
+        );
+        if t < best {
+            best = t;
+        }
+    }
+    if best < bound { best } else { f64::INFINITY }
+}
+
+/// The first contact of a pair seen through one row image across the sliding plane, at
+/// separation `(base + m l_x, dz)` and relative velocity `(dvx, dvz)` at `tref`: the
+/// x-images `m` the motion reaches while `|d_z| ≤ σ`, in the order it reaches them (the
+/// steps of [`kinematics::sheared_image`], the x-image kept apart, as the reference
+/// engine forms each image). Runs without a bound, which would hide a contact behind it.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn across_plane(
+    base: f64,
+    dz: f64,
+    dvx: f64,
+    dvz: f64,
+    sigma: f64,
+    tref: f64,
+    dn: f64,
+    lx: f64,
+) -> f64 {
+    // The stretch of time (from `tref`) with |d_z| ≤ σ, and of x it covers.
+    let (s0, s1) = if dvz == 0.0 {
+        if dz.abs() > sigma {
+            return f64::INFINITY;
+        }
+        (0.0, f64::INFINITY)
+    } else {
+        let a = (-sigma - dz) / dvz;
+        let b = (sigma - dz) / dvz;
+        (a.min(b).max(0.0), a.max(b))
+    };
+    if s1 < 0.0 {
+        return f64::INFINITY;
+    }
+    let m0 = kinematics::image_shift(base + dvx * dn, lx);
+    let dx = base + m0 * lx;
+    let x0 = dx + dvx * s0;
+    // Past the first image ahead, an unbounded stretch adds nothing: with |d_z| ≤ σ for
+    // ever, the next image is met for sure.
+    let x1 = if s1.is_finite() {
+        dx + dvx * s1
+    } else {
+        x0 + dvx.signum() * 2.0 * lx
+    };
+    let (lo, hi) = (x0.min(x1) - sigma, x0.max(x1) + sigma);
+    // Images m0 + k with −k l_x in [lo, hi], in the order the motion reaches them.
+    let k_hi = (-lo / lx).floor();
+    let k_lo = (-hi / lx).ceil();
+    let count = (k_hi - k_lo) as i64;
+    for step in 0..=count {
+        let k = if dvx >= 0.0 {
+            k_hi - step as f64
+        } else {
+            k_lo + step as f64
+        };
+        let t = pair_time_core(
+            base + (m0 + k) * lx,
+            dz,
+            dvx,
+            dvz,
+            sigma,
+            tref,
+            f64::INFINITY,
+        );
+        if t < f64::INFINITY {
+            return t;
+        }
+    }
+    f64::INFINITY
 }
 
 /// A pair's coefficients as the first pass of [`System::scan_pairs`] computed them.
@@ -614,6 +869,12 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Persist for System<P, B, F, 
             w.tag(b"FELD");
             t.field_work.save(w);
         }
+        if W::SHEAR {
+            w.tag(b"SHRT");
+            w.u64(t.crossings);
+            t.shear_kinetic.save(w);
+            t.shear_collisional.save(w);
+        }
     }
 
     fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
@@ -629,6 +890,12 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Persist for System<P, B, F, 
         if F::ACTIVE {
             r.tag(b"FELD")?;
             self.tally.field_work.load(r)?;
+        }
+        if W::SHEAR {
+            r.tag(b"SHRT")?;
+            self.tally.crossings = r.u64()?;
+            self.tally.shear_kinetic.load(r)?;
+            self.tally.shear_collisional.load(r)?;
         }
         Ok(())
     }

@@ -71,6 +71,9 @@ pub fn same_event(e: &Physical, r: &Physical) -> bool {
                 wall: wb,
             },
         ) => i == a && t.to_bits() == tb.to_bits() && bits(*impulse, *ib) && wall == wb,
+        (Physical::Crossing { i, t }, Physical::Crossing { i: a, t: tb }) => {
+            i == a && t.to_bits() == tb.to_bits()
+        }
         _ => false,
     }
 }

@@ -9,6 +9,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// Checks particle `i` against its neighbours and its cell.
     pub fn check_local(&self, i: usize) -> Result<(), RunError> {
         if W::CONTACTS
+            && !W::SHEAR
             && let Some(w) = self.sys.boundary.violation(
                 self.sys.position_at(i, self.now),
                 self.sys.p[i].radius,
@@ -41,6 +42,20 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         }
         let mut around = Vec::new();
         let k = match &self.mix {
+            None if W::SHEAR => {
+                // Every disk of the rows around: across the sliding plane any column may
+                // hold a neighbour.
+                let [nx, ny] = self.cells.nc;
+                let cy = c / nx;
+                let cs: Vec<usize> = [ny - 1, 0, 1]
+                    .iter()
+                    .flat_map(|&d| {
+                        let y = (cy + d) % ny;
+                        (0..nx).map(move |x| y * nx + x)
+                    })
+                    .collect();
+                self.cells.gather(&cs, &mut around)
+            }
             None => self.cells.gather(&self.cells.nine(c), &mut around),
             Some(m) => m.gather_full(&self.cells, self.sys.p[i].radius, c, &mut around),
         };
