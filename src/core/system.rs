@@ -521,6 +521,62 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         }
     }
 
+    /// The disks carried to time `t` (positions wrapped into the box, `t` their own time),
+    /// each with its peculiar velocity `V = v − γ̇ z x̂` at `t` in a sheared box (the lab
+    /// velocity otherwise), into `out`: what observers of the peculiar motion sample.
+    pub fn peculiar_at(&self, t: f64, out: &mut Vec<Particle>) {
+        let rate = self.boundary.shear_rate();
+        out.clear();
+        out.extend(self.p.iter().map(|q| {
+            let x = seams::position_at(&self.flight, q, t);
+            let v = seams::velocity_at(&self.flight, q, t);
+            let x = [wrap(x[0], self.l[0]), x[1]];
+            Particle {
+                x,
+                v: [v[0] - rate * x[1], v[1]],
+                t,
+                ..*q
+            }
+        }));
+    }
+
+    /// The kinetic energy, its split by species and the momentum of the disks carried to
+    /// `t` ([`System::peculiar_at`]: of the peculiar motion in a sheared box, where both
+    /// change along every flight).
+    pub fn peculiar_totals_at(&self, t: f64) -> (f64, Vec<f64>, [f64; 2]) {
+        let mut p = Vec::new();
+        self.peculiar_at(t, &mut p);
+        let (mut e, mut px, mut pz) = (
+            NeumaierSum::default(),
+            NeumaierSum::default(),
+            NeumaierSum::default(),
+        );
+        let mut by = vec![0.0; self.mass.len()];
+        for q in &p {
+            let k = kinetic_energy(q.mass, q.v);
+            e.add(k);
+            by[q.species as usize] += k;
+            px.add(q.mass * q.v[0]);
+            pz.add(q.mass * q.v[1]);
+        }
+        (e.value(), by, [px.value(), pz.value()])
+    }
+
+    /// A sheared box: the work of the shear on the peculiar motion from the start of the
+    /// run to `t`, `−γ̇ (K + C)` with the flights still open at `t` included (zero in any
+    /// other box).
+    pub fn shear_work_at(&self, t: f64) -> f64 {
+        if !W::SHEAR {
+            return 0.0;
+        }
+        let rate = self.boundary.shear_rate();
+        let mut open = NeumaierSum::default();
+        for q in &self.p {
+            open.add(kinematics::flight_flux(q.mass, q.x[1], q.v, rate, t - q.t));
+        }
+        self.tally.shear_work(rate) - rate * open.value()
+    }
+
     /// Separation `d` along `axis` in the image the boundary prescribes.
     #[inline(always)]
     pub fn min_image(&self, axis: usize, d: f64) -> f64 {

@@ -5,6 +5,8 @@ pub mod output;
 pub mod rough;
 mod run_keys;
 pub mod scene;
+mod shear_keys;
+pub use shear_keys::ShearSpec;
 pub mod sizes;
 pub mod species;
 mod wall_keys;

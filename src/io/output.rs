@@ -32,10 +32,56 @@ pub struct EnergyBudget {
     pub field_work: f64,
     /// Energy lost in collisions.
     pub collision_loss: f64,
-    /// `final − initial − (bath_input + wall_input + field_work − collision_loss)`.
+    /// A sheared box: the work of the shear on the peculiar motion, `−γ̇ (K + C)`
+    /// (PHYSICS-SHEAR.md §2), a term of the budget (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_work: Option<f64>,
+    /// `final − initial − (bath_input + wall_input + field_work [+ shear_work] −
+    /// collision_loss)`.
     pub residual: f64,
     /// `|residual| / max(initial, final, Σ|ΔE|)`.
     pub relative_residual: f64,
+}
+
+/// What `summary.json` reports of a sheared box (PHYSICS-SHEAR.md): the imposed flow,
+/// the temperature of the peculiar motion and, for equal disks, the reduced rheology of
+/// §3 with block standard errors.
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct ShearSummary {
+    /// Shear rate `γ̇`.
+    pub rate: f64,
+    /// The image row's offset `Δx` at the end of the run.
+    pub offset: f64,
+    /// The image row's velocity `U = γ̇ l_z`.
+    pub image_velocity: f64,
+    /// Crossings of the sliding plane.
+    pub crossings: u64,
+    /// Temperature of the peculiar motion, `(P^kin_xx + P^kin_zz) A/(2N)`.
+    pub temperature: MeanSe,
+    /// Equal disks: `a* = γ̇/ν₀`, `T*`, `p/(nT)`, `P_xx/p`, `P_zz/p`, `μ = −P_xz/p` and
+    /// `η/η₀`, each the mean over blocks of the block's own value (absent for mixtures
+    /// and size distributions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reduced: Option<ReducedRheology>,
+}
+
+/// The reduced rheology of a sheared run of equal disks (see [`ShearSummary`]).
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct ReducedRheology {
+    /// `a* = γ̇/ν₀(T)`, `ν₀ = 2√π n σ √(T/m)`.
+    pub a_star: MeanSe,
+    /// `T* = T/(m γ̇² σ²)`.
+    pub t_star: MeanSe,
+    /// `p/(nT)`, `p = (P_xx + P_zz)/2`.
+    pub z: MeanSe,
+    /// `P_xx/p`.
+    pub pxx_p: MeanSe,
+    /// `P_zz/p`.
+    pub pzz_p: MeanSe,
+    /// `μ = −P_xz/p`.
+    pub mu: MeanSe,
+    /// `η/η₀`, `η = −P_xz/γ̇`, `η₀ = √(mT/π)/(2σ)`.
+    pub eta: MeanSe,
 }
 
 /// Everything a run produces: the data behind `summary.json`.
@@ -156,6 +202,9 @@ pub struct RunSummary {
     /// With `[msd]`: per species the diffusion summary (see [`MsdSummary`]).
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub msd: std::collections::BTreeMap<String, MsdSummary>,
+    /// A sheared box: the imposed flow and its rheology (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear: Option<ShearSummary>,
 }
 
 /// Self-diffusion of one species from `msd.csv`'s observer (PHYSICS.md §10.4).

@@ -14,6 +14,7 @@ use crate::io::observe_keys::{
 };
 pub use crate::io::rough::RoughSpec;
 use crate::io::run_keys::{RawLog, RawRun, RunKeys, run_keys};
+use crate::io::shear_keys::{Around, RawShear, ShearSpec, shear_key};
 use crate::io::sizes::RawSpecies;
 pub use crate::io::species::Species;
 pub(crate) use crate::io::species::finite_positive;
@@ -43,6 +44,7 @@ struct RawScene {
     walls: Option<RawWalls>,
     gravity: Option<toml::Value>,
     rough: Option<toml::Value>,
+    shear: Option<RawShear>,
     timeseries: Option<RawTimeseries>,
     rdf: Option<RawRdf>,
     velocities: Option<RawVelocities>,
@@ -128,6 +130,9 @@ pub struct Scene {
     pub gravity: Option<[f64; 2]>,
     /// Rough disks (PHYSICS.md §7); `None`: smooth.
     pub rough: Option<RoughSpec>,
+    /// Uniform shear flow through Lees–Edwards boundaries (PHYSICS-SHEAR.md §1);
+    /// `None`: an unsheared box.
+    pub shear: Option<ShearSpec>,
     /// The species.
     pub species: Vec<Species>,
     /// Normal restitution coefficient `r` in `[0, 1]`.
@@ -279,6 +284,7 @@ impl Scene {
             walls: None,
             gravity: None,
             rough: None,
+            shear: None,
             timeseries: None,
             rdf: None,
             velocities: None,
@@ -370,6 +376,7 @@ impl Scene {
                 z_unit: Some(self.z_unit),
             }),
             rough: self.rough.as_ref().map(|r| r.to_toml(&self.species)),
+            shear: self.shear.map(ShearSpec::to_raw),
             gravity: self.gravity.map(|g| {
                 let mut t = toml::Table::new();
                 t.insert(
@@ -670,6 +677,18 @@ impl Scene {
             None => None,
             Some(v) => Some(RoughSpec::from_toml(v, &species)?),
         };
+        let shear = shear_key(
+            raw.shear,
+            Around {
+                box_l: [lx, ly],
+                walls: &walls,
+                gravity: gravity.is_some(),
+                lines: !lines.is_empty(),
+                collisions: collisions_enabled,
+                rdf: raw.rdf.is_some(),
+                msd: raw.msd.is_some(),
+            },
+        )?;
         let init = raw.init.unwrap_or(RawInit {
             temperature: None,
             placement: None,
@@ -682,6 +701,7 @@ impl Scene {
         // A cooling scene (dissipative, nothing puts energy in) samples in collision
         // units by default: in time, its samples per collision grow as it cools.
         let input = !lines.is_empty()
+            || shear.is_some()
             || walls.iter().flatten().any(|p| {
                 [&p.low, &p.high]
                     .iter()
@@ -723,6 +743,7 @@ impl Scene {
             walls,
             gravity,
             rough,
+            shear,
             species,
             restitution,
             tc,

@@ -46,6 +46,9 @@ pub struct Profiles {
     rot_buf: Vec<f64>,
     /// The clustering index of the latest sample (NaN before the first).
     last_cluster: f64,
+    /// A sheared box: its rate `γ̇` and the sums of the lab-frame `v_x` by species and
+    /// slice (the mean flow `u_x(z)`; the samples carry peculiar velocities).
+    flow: Option<(f64, BlockAccumulator, Vec<f64>)>,
 }
 
 /// One row of a profile table.
@@ -82,6 +85,20 @@ pub struct ProfileRow {
     /// Standard error of `p_zz`.
     #[serde(default = "nan")]
     pub p_zz_se: f64,
+    /// A sheared box: `P_xz` of the whole mixture at the plane through the slice centre
+    /// (method of planes, in the peculiar velocity), the same in every species' row.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p_xz: Option<f64>,
+    /// Standard error of `p_xz`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p_xz_se: Option<f64>,
+    /// A sheared box: the species' mean flow `⟨v_x⟩` in the slice (lab frame; the
+    /// imposed profile is `γ̇ z`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u_x: Option<f64>,
+    /// Standard error of `u_x`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u_x_se: Option<f64>,
     /// Rough disks: rotational temperature `I⟨ω²⟩` in the slice (absent for smooth ones).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rot_temperature: Option<f64>,
@@ -101,10 +118,16 @@ pub fn attach_pzz(rows: &mut [ProfileRow], pressure: &Pressure) {
     if planes.is_empty() {
         return;
     }
+    let xz = pressure.pxz_profile();
     for (i, r) in rows.iter_mut().enumerate() {
         let (p, _) = planes[i % planes.len()];
         r.p_zz = p.mean;
         r.p_zz_se = p.se;
+        if !xz.is_empty() {
+            let (p, _) = xz[i % xz.len()];
+            r.p_xz = Some(p.mean);
+            r.p_xz_se = Some(p.se);
+        }
     }
 }
 
@@ -137,7 +160,16 @@ impl Profiles {
             rot_acc: None,
             rot_buf: Vec::new(),
             last_cluster: f64::NAN,
+            flow: None,
         }
+    }
+
+    /// A sheared box at rate `γ̇`: also the mean flow `u_x` by species and slice (the
+    /// samples it is given carry peculiar velocities, [`System::peculiar_at`]).
+    pub fn with_shear(mut self, rate: f64) -> Self {
+        let dim = self.mass.len() * self.slices;
+        self.flow = Some((rate, BlockAccumulator::new(dim, 16), vec![0.0; dim]));
+        self
     }
 
     /// The clustering index of the latest sample alone (see [`Profiles::clustering`]);
@@ -249,9 +281,26 @@ impl Profiles {
                     n_t_se: nt.se,
                     p_zz: f64::NAN,
                     p_zz_se: f64::NAN,
+                    p_xz: None,
+                    p_xz_se: None,
+                    u_x: None,
+                    u_x_se: None,
                     rot_temperature: None,
                     rot_temperature_se: None,
                 });
+                if let Some((_, acc, _)) = &self.flow {
+                    let fb = acc.blocks();
+                    let sum: f64 = fb.iter().map(|f| f[k * self.slices + z]).sum();
+                    let per: Vec<f64> = fb
+                        .iter()
+                        .zip(blocks)
+                        .filter(|(_, b)| b[idx] > 0.0)
+                        .map(|(f, b)| f[k * self.slices + z] / b[idx])
+                        .collect();
+                    let row = rows.last_mut().expect("pushed above");
+                    row.u_x = Some(if c_tot > 0.0 { sum / c_tot } else { f64::NAN });
+                    row.u_x_se = Some(mean_se(&per).se);
+                }
                 if let Some(acc) = &self.rot_acc {
                     let rb = acc.blocks();
                     let e: f64 = rb.iter().map(|r| r[k * self.slices + z]).sum();
@@ -327,6 +376,9 @@ impl Observer for Profiles {
             if rot {
                 self.rot_buf[k * self.slices + z] += self.rot[i];
             }
+            if let Some((rate, _, fbuf)) = self.flow.as_mut() {
+                fbuf[k * self.slices + z] += v[0] + *rate * pos[1];
+            }
             let idx = (k * self.slices + z) * 2;
             self.buf[idx] += 1.0;
             self.buf[idx + 1] += 0.5 * q.mass * (v[0] * v[0] + v[1] * v[1]);
@@ -337,6 +389,10 @@ impl Observer for Profiles {
         self.acc.push(&self.buf);
         if let Some(acc) = &mut self.rot_acc {
             acc.push(&self.rot_buf);
+        }
+        if let Some((_, acc, fbuf)) = self.flow.as_mut() {
+            acc.push(fbuf);
+            fbuf.iter_mut().for_each(|x| *x = 0.0);
         }
         let area = gx * gy;
         let m = self.cells.iter().sum::<f64>() / (area * self.cells.len() as f64);
@@ -368,6 +424,10 @@ impl crate::core::persist::Persist for Profiles {
             w.tag(b"PROR");
             acc.save(w);
         }
+        if let Some((_, acc, _)) = &self.flow {
+            w.tag(b"PROU");
+            acc.save(w);
+        }
     }
     fn load(
         &mut self,
@@ -387,6 +447,10 @@ impl crate::core::persist::Persist for Profiles {
         self.cluster.load(r)?;
         if let Some(acc) = &mut self.rot_acc {
             r.tag(b"PROR")?;
+            acc.load(r)?;
+        }
+        if let Some((_, acc, _)) = &mut self.flow {
+            r.tag(b"PROU")?;
             acc.load(r)?;
         }
         Ok(())

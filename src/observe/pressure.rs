@@ -60,6 +60,12 @@ pub struct Pressure {
     buf: Vec<f64>,
     /// `[P_xx, P_zz, P_xz]` of the interval the latest sample closed (NaN before).
     last_tensor: [f64; 3],
+    /// A sheared box's rate `γ̇` (zero otherwise): the kinetic parts use the peculiar
+    /// `V_x = v_x − γ̇ z`.
+    rate: f64,
+    /// A sheared box: `P_xz` at the planes too, kinetic `Σ m V_x sign(v_z)` of the
+    /// crossings and collisional `Σ J_x^{upper}`, since the previous sample.
+    xz: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 const KIN: usize = 0;
@@ -138,7 +144,43 @@ impl Pressure {
             acc: BlockAccumulator::new(dim, 16),
             buf: vec![0.0; dim],
             last_tensor: [f64::NAN; 3],
+            rate: 0.0,
+            xz: None,
         }
+    }
+
+    /// A sheared box at rate `γ̇`: kinetic parts in the peculiar velocity
+    /// `V = v − γ̇ z x̂`, and `P_xz` at the planes beside `P_zz`
+    /// ([`Pressure::pxz_profile`]).
+    pub fn with_shear(mut self, rate: f64) -> Self {
+        let s = self.slices;
+        self.rate = rate;
+        self.xz = Some((vec![0.0; s], vec![0.0; s]));
+        let dim = self.buf.len() + 2 * s;
+        self.acc = BlockAccumulator::new(dim, 16);
+        self.buf = vec![0.0; dim];
+        self
+    }
+
+    fn xz_base(&self) -> usize {
+        self.walls_base() + 4
+    }
+
+    /// A sheared box: `P_xz` at the plane through the centre of each slice, total and
+    /// kinetic part (empty otherwise).
+    pub fn pxz_profile(&self) -> Vec<(MeanSe, MeanSe)> {
+        if self.xz.is_none() {
+            return Vec::new();
+        }
+        let (s, b0) = (self.slices, self.xz_base());
+        (0..s)
+            .map(|k| {
+                (
+                    self.component(|b| b[b0 + k] + b[b0 + s + k]),
+                    self.component(|b| b[b0 + k]),
+                )
+            })
+            .collect()
     }
 
     /// `[P_xx, P_zz, P_xz]` (kinetic at the latest sample plus collisional over the
@@ -229,6 +271,21 @@ impl Pressure {
             .collect()
     }
 
+    /// Each block's mean kinetic and total tensors `[xx, zz, xz]` (the values behind
+    /// [`Pressure::summary`]), for quantities that are ratios of its components.
+    pub fn block_tensors(&self) -> Vec<([f64; 3], [f64; 3])> {
+        let bs = self.acc.block_size() as f64;
+        self.acc
+            .blocks()
+            .iter()
+            .map(|b| {
+                let kin = [0, 1, 2].map(|k| b[KIN + k] / bs);
+                let tot = [0, 1, 2].map(|k| (b[KIN + k] + b[COLL + k]) / bs);
+                (kin, tot)
+            })
+            .collect()
+    }
+
     /// Collision frequencies: `[a][b]` is how often one `a`-disk meets a `b`-disk, per
     /// unit time (a collision of two `a`-disks counts for both).
     pub fn frequencies(&self) -> Vec<Vec<MeanSe>> {
@@ -280,6 +337,12 @@ impl Pressure {
         let g = flight.acceleration(1);
         if g == 0.0 {
             let w = q.mass * v0.abs();
+            if self.xz.is_some() {
+                // A sheared box (straight flights): x-momentum `m V_x` at the plane,
+                // carried up or down.
+                let (m, vx, rate) = (q.mass * v0.signum(), q.v[0], self.rate);
+                self.pass_xz(z0, z1, |z| m * (vx - rate * z));
+            }
             self.pass(z0, z1, |_| w);
         } else {
             // `v_z² = v0² + 2 g (z − z0)` along the whole parabola; split at the turn.
@@ -308,11 +371,35 @@ impl Pressure {
     /// brought it there ends a rounding error away, on either side.
     #[inline]
     fn pass(&mut self, za: f64, zb: f64, w: impl Fn(f64) -> f64) {
+        let (n, inv) = (self.slices, self.inv_dz);
+        pass_planes(&mut self.flux, n, inv, za, zb, w);
+    }
+
+    /// As [`Pressure::pass`], into the `P_xz` crossings of a sheared box.
+    fn pass_xz(&mut self, za: f64, zb: f64, w: impl Fn(f64) -> f64) {
+        let (n, inv) = (self.slices, self.inv_dz);
+        if let Some((flux, _)) = self.xz.as_mut() {
+            pass_planes(flux, n, inv, za, zb, w);
+        }
+    }
+}
+
+/// The body of [`Pressure::pass`] on the per-plane sums `flux`.
+#[inline(always)]
+fn pass_planes(
+    flux: &mut [f64],
+    slices: usize,
+    inv_dz: f64,
+    za: f64,
+    zb: f64,
+    w: impl Fn(f64) -> f64,
+) {
+    {
         let snap = |u: f64| {
             let k = floor_i64(u + 0.5) as f64;
             if (u - k).abs() < 1e-9 { k } else { u }
         };
-        let (ua, ub) = (snap(za * self.inv_dz - 0.5), snap(zb * self.inv_dz - 0.5));
+        let (ua, ub) = (snap(za * inv_dz - 0.5), snap(zb * inv_dz - 0.5));
         let (lo, hi) = if ua < ub {
             (ua, ub)
         } else if ub < ua {
@@ -324,8 +411,8 @@ impl Pressure {
         if first > last {
             return;
         }
-        let n = self.slices as i64;
-        let dz = 1.0 / self.inv_dz;
+        let n = slices as i64;
+        let dz = 1.0 / inv_dz;
         // The slot of plane `first` (no integer division: a flight spans few boxes).
         let mut slot = first;
         while slot < 0 {
@@ -338,7 +425,7 @@ impl Pressure {
             let upper = 2 * slot >= n;
             let kf = k as f64;
             if !((kf == lo && upper) || (kf == hi && !upper)) {
-                self.flux[slot as usize] += w((kf + 0.5) * dz);
+                flux[slot as usize] += w((kf + 0.5) * dz);
             }
             slot += 1;
             if slot == n {
@@ -346,7 +433,9 @@ impl Pressure {
             }
         }
     }
+}
 
+impl Pressure {
     /// Books a wall's normal impulse `j` on the planes between its face and the centre
     /// of the disk it touches (the force acts across them), `low` for the wall at
     /// `z = 0`: with the crossings counted by [`Pressure::pass`], `P_zz` is the wall
@@ -393,6 +482,10 @@ impl Observer for Pressure {
             self.flux.iter_mut().for_each(|x| *x = 0.0);
             self.pairs.iter_mut().for_each(|x| *x = 0.0);
             self.walls = [0.0; 4];
+            if let Some((flux, planes)) = self.xz.as_mut() {
+                flux.iter_mut().for_each(|x| *x = 0.0);
+                planes.iter_mut().for_each(|x| *x = 0.0);
+            }
             return;
         }
         let s = self.slices;
@@ -402,7 +495,10 @@ impl Observer for Pressure {
         let last = self.last;
         for q in p {
             let m = q.mass;
-            let v = velocity_at(flight, q, t);
+            let mut v = velocity_at(flight, q, t);
+            if self.rate != 0.0 {
+                v[0] -= self.rate * position_at(flight, q, t)[1];
+            }
             let (mx, mz) = (m * v[0], m * v[1]);
             kxx += mx * v[0];
             kzz += mz * v[1];
@@ -439,6 +535,15 @@ impl Observer for Pressure {
             self.buf[wb + w] = self.walls[w] / (self.l[1 - w / 2] * dt);
         }
         self.walls = [0.0; 4];
+        let xb = self.xz_base();
+        if let Some((flux, planes)) = self.xz.as_mut() {
+            for k in 0..s {
+                self.buf[xb + k] = flux[k] / (self.l[0] * dt);
+                self.buf[xb + s + k] = planes[k] / (self.l[0] * dt);
+            }
+            flux.iter_mut().for_each(|x| *x = 0.0);
+            planes.iter_mut().for_each(|x| *x = 0.0);
+        }
         self.last_tensor = [0, 1, 2].map(|k| self.buf[KIN + k] + self.buf[COLL + k]);
         self.acc.push(&self.buf);
         self.last = t;
@@ -446,6 +551,21 @@ impl Observer for Pressure {
         self.planes.iter_mut().for_each(|x| *x = 0.0);
         self.flux.iter_mut().for_each(|x| *x = 0.0);
         self.pairs.iter_mut().for_each(|x| *x = 0.0);
+    }
+
+    /// The stored states, never a peculiar snapshot: the flights open at the sample
+    /// still have plane crossings to book.
+    fn sample_system<
+        P: crate::core::seams::PairRule,
+        B: crate::core::seams::Baths,
+        F: Flight,
+        W: crate::core::seams::Boundary,
+    >(
+        &mut self,
+        sys: &crate::core::system::System<P, B, F, W>,
+        t: f64,
+    ) {
+        self.sample(&sys.p, &sys.flight, t);
     }
 
     #[inline]
@@ -512,7 +632,11 @@ impl Observer for Pressure {
                 } else {
                     k
                 };
-                self.planes[m.clamp(0, n - 1) as usize] += up;
+                let m = m.clamp(0, n - 1) as usize;
+                self.planes[m] += up;
+                if let Some((_, planes)) = self.xz.as_mut() {
+                    planes[m] += if r[1] >= 0.0 { g[0] } else { -g[0] };
+                }
                 k += 1;
             }
         }

@@ -37,6 +37,8 @@ pub struct TimeSeries {
     e0: f64,
     columns: Vec<String>,
     rows: Vec<Vec<f64>>,
+    /// A sheared box: the shear work is a column and a term of the budget.
+    sheared: bool,
 }
 
 /// The state of one row's instant that the series does not compute itself.
@@ -109,7 +111,23 @@ impl TimeSeries {
             e0,
             columns,
             rows: Vec::new(),
+            sheared: false,
         }
+    }
+
+    /// A sheared box: temperatures, `a2` and the flow-removed temperature of the peculiar
+    /// motion, and a `shear_work` column before `energy_residual`, the work of the shear
+    /// on the peculiar motion, which the budget books
+    /// (`E(t) − E(0) = bath + walls + field + shear − loss`, PHYSICS-SHEAR.md §2).
+    pub fn with_shear(mut self) -> Self {
+        let k = self
+            .columns
+            .iter()
+            .position(|c| c == "energy_residual")
+            .expect("the series has a residual column");
+        self.columns.insert(k, "shear_work".into());
+        self.sheared = true;
+        self
     }
 
     /// Column names, in order.
@@ -144,8 +162,15 @@ impl TimeSeries {
             wall: sys.tally.boundary_input.value(),
             loss: sys.tally.collision_loss.value(),
             field: sys.tally.field_work.value(),
+            shear: sys.shear_work_at(t),
         };
-        self.record_row(&sys.p, &sys.flight, &facts, t, ctx);
+        if W::SHEAR {
+            let mut p = Vec::new();
+            sys.peculiar_at(t, &mut p);
+            self.record_row(&p, &sys.flight, &facts, t, ctx);
+        } else {
+            self.record_row(&sys.p, &sys.flight, &facts, t, ctx);
+        }
     }
 
     /// [`TimeSeries::record`] from the disks, their flight and the system's other
@@ -204,7 +229,12 @@ impl TimeSeries {
         row.extend(ctx.pressure);
         row.push(ctx.clustering);
         row.extend([bath, wall, field, loss]);
-        row.push((energy - self.e0) - (bath + wall + field - loss));
+        if self.sheared {
+            row.push(facts.shear);
+            row.push((energy - self.e0) - (bath + wall + field + facts.shear - loss));
+        } else {
+            row.push((energy - self.e0) - (bath + wall + field - loss));
+        }
         if let Some(modes) = self.flow_modes {
             let l = facts.l;
             let x: Vec<[f64; 2]> = p
@@ -299,6 +329,7 @@ struct RowFacts {
     wall: f64,
     loss: f64,
     field: f64,
+    shear: f64,
 }
 
 #[cfg(test)]

@@ -2,8 +2,8 @@
 
 use super::Effects;
 use crate::effects::{
-    Ballistic, Baths, Boundary, Constant, Elastic, Flight, Ghost, Gravity, Lines, NoBaths,
-    PairRule, Periodic, Tc, Walls, dynamics_rng, walls_rng,
+    Ballistic, Baths, Boundary, Constant, Elastic, Flight, Ghost, Gravity, LeesEdwards, Lines,
+    NoBaths, PairRule, Periodic, Tc, Walls, dynamics_rng, walls_rng,
 };
 use crate::io::scene::Scene;
 
@@ -20,10 +20,13 @@ pub trait WithEffects {
 }
 
 /// The one place where a scene's effects become types: periodic or walled, elastic,
-/// constant `r` or the TC model, with or without bath lines. Each combination is its own
-/// monomorphised engine, so an effect the scene does not name is not in the compiled
-/// loop.
+/// constant `r` or the TC model, with or without bath lines, or sheared. Each combination
+/// is its own monomorphised engine, so an effect the scene does not name is not in the
+/// compiled loop.
 pub fn dispatch<V: WithEffects>(scene: &Scene, v: V) -> V::Output {
+    if let Some(sh) = scene.shear {
+        return with_shear(scene, v, LeesEdwards::new(sh.rate, scene.box_l, sh.offset));
+    }
     match scene.gravity {
         None => with_flight(scene, v, Ballistic),
         Some(g) => with_flight(scene, v, Gravity { g }),
@@ -81,6 +84,25 @@ fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
             (true, None) => with_rule(scene, v, fx(Constant(r), lines, f, w)),
             (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, n), lines, f, w)),
         }
+    }
+}
+
+/// A sheared box: free flight, no bath lines, colliding disks (the scene refuses the
+/// rest), smooth or rough.
+fn with_shear<V: WithEffects>(scene: &Scene, v: V, w: LeesEdwards) -> V::Output {
+    fn fx<P>(rule: P, w: LeesEdwards) -> Effects<P, NoBaths, Ballistic, LeesEdwards> {
+        Effects {
+            rule,
+            baths: NoBaths,
+            flight: Ballistic,
+            boundary: w,
+        }
+    }
+    let r = scene.restitution;
+    match (r < 1.0, scene.tc) {
+        (false, _) => with_rule(scene, v, fx(Elastic, w)),
+        (true, None) => with_rule(scene, v, fx(Constant(r), w)),
+        (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, scene.n()), w)),
     }
 }
 

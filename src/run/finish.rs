@@ -21,6 +21,8 @@ pub(super) struct EndState {
     pub(super) coarse_cells: Option<crate::core::mixgrid::CoarseCells>,
     pub(super) bytes_per_particle: f64,
     pub(super) final_particles: Vec<crate::core::system::Particle>,
+    /// A sheared box: the shear work to the end and the image row's offset there.
+    pub(super) shear: Option<(f64, f64)>,
 }
 
 /// The summary and tables of a finished run.
@@ -40,7 +42,11 @@ pub(super) fn finish(
     let loss = t.collision_loss.value();
     let wall_in = t.boundary_input.value();
     let field = t.field_work.value();
-    let residual = (e1 - e0) - (bath + wall_in + field - loss);
+    let shear_work = end.shear.map(|(w, _)| w);
+    let residual = match shear_work {
+        Some(w) => (e1 - e0) - (bath + wall_in + field + w - loss),
+        None => (e1 - e0) - (bath + wall_in + field - loss),
+    };
     let scale = e0.max(e1).max(t.gross_flux.value()).max(f64::MIN_POSITIVE);
     let ns = scene.species.len();
     let mut pair = std::collections::BTreeMap::new();
@@ -107,6 +113,7 @@ pub(super) fn finish(
             bath_removed: t.bath_removed.value(),
             wall_input: wall_in,
             field_work: field,
+            shear_work,
             collision_loss: loss,
             residual,
             relative_residual: residual.abs() / scale,
@@ -159,6 +166,9 @@ pub(super) fn finish(
             .map(|v| v.slice_a2(names))
             .unwrap_or_default(),
         msd: std::collections::BTreeMap::new(),
+        shear: end
+            .shear
+            .map(|(_, offset)| shear_summary(scene, &prod, offset, t.crossings)),
     };
     let (msd_rows, msd_summary) = production::msd_outputs(scene, &prod, names);
     let mut summary = summary;
@@ -181,5 +191,54 @@ pub(super) fn finish(
             .unwrap_or_default(),
         msd: msd_rows,
         timeseries: prod.series,
+    }
+}
+
+/// The `shear` block of `summary.json`: per block of the pressure tensor, the
+/// temperature and (equal disks) the reduced rheology of [`crate::theory::shear`].
+fn shear_summary(
+    scene: &Scene,
+    prod: &Production,
+    offset: f64,
+    crossings: u64,
+) -> crate::io::output::ShearSummary {
+    use crate::observe::stats::mean_se;
+    let sh = scene.shear.expect("a sheared scene");
+    let [lx, lz] = scene.box_l;
+    let (n, area) = (scene.n() as f64, lx * lz);
+    let blocks = prod.press.block_tensors();
+    let temps: Vec<f64> = blocks
+        .iter()
+        .map(|(k, _)| (k[0] + k[1]) * area / (2.0 * n))
+        .collect();
+    let equal = scene.species.len() == 1 && scene.species[0].radii.is_empty();
+    let reduced = (equal && !blocks.is_empty()).then(|| {
+        let s = &scene.species[0];
+        let per: Vec<crate::theory::shear::Rheology> = blocks
+            .iter()
+            .map(|&(k, tot)| {
+                crate::theory::shear::rheology(k, tot, sh.rate, n, area, s.mass, 2.0 * s.radius)
+            })
+            .collect();
+        let f = |g: fn(&crate::theory::shear::Rheology) -> f64| {
+            mean_se(&per.iter().map(g).collect::<Vec<_>>())
+        };
+        crate::io::output::ReducedRheology {
+            a_star: f(|r| r.a_star),
+            t_star: f(|r| r.t_star),
+            z: f(|r| r.z),
+            pxx_p: f(|r| r.pxx_p),
+            pzz_p: f(|r| r.pzz_p),
+            mu: f(|r| r.mu),
+            eta: f(|r| r.eta),
+        }
+    });
+    crate::io::output::ShearSummary {
+        rate: sh.rate,
+        offset,
+        image_velocity: sh.rate * lz,
+        crossings,
+        temperature: mean_se(&temps),
+        reduced,
     }
 }

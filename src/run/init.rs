@@ -49,6 +49,8 @@ fn spatial_order(p: &mut [([f64; 2], Disk)], l: [f64; 2]) {
 /// `init.temperature` per species; with `zero_momentum` (and `N > 1`) the total momentum
 /// is removed; then all velocities are scaled so that the kinetic energy is exactly
 /// `(d.o.f./2)·T`, with `2N − 2` degrees of freedom when momentum is removed, else `2N`.
+/// In a sheared box these are the peculiar velocities, and the mean flow `γ̇ z x̂` is
+/// added.
 ///
 /// # Errors
 /// [`RunError::Init`] when the packing cannot be placed, naming the species and the
@@ -108,6 +110,13 @@ pub fn initial_particles(scene: &Scene) -> Result<Vec<Particle>, RunError> {
         for q in &mut particles {
             q.v[0] *= s;
             q.v[1] *= s;
+        }
+    }
+    if let Some(sh) = scene.shear {
+        // A sheared box starts in its mean flow: the Maxwellian above is the peculiar
+        // velocity `V`, and `v = V + γ̇ z x̂`.
+        for q in &mut particles {
+            q.v[0] += sh.rate * q.x[1];
         }
     }
     Ok(particles)

@@ -146,6 +146,9 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
             "rough disks, β by pair".into()
         });
     }
+    if let Some(sh) = &scene.shear {
+        e.push(format!("Lees–Edwards shear γ̇ = {}", sh.rate));
+    }
     if let Some(r) = &scene.rough
         && !r.line_spin
     {
@@ -604,18 +607,31 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     }
     let sys = &eng.sys;
     let now = eng.now;
+    // A sheared box: the peculiar energy and momentum change along every flight, so
+    // they are taken with every disk carried to `now`.
+    let (e1, ke_by_species, momentum) = if W::SHEAR {
+        let (e, by, m) = sys.peculiar_totals_at(now);
+        (e + sys.rule.internal_energy(), by, m)
+    } else {
+        (
+            sys.kinetic_energy() + sys.rule.internal_energy(),
+            sys.kinetic_energy_by_species(),
+            sys.momentum(),
+        )
+    };
     let end = EndState {
-        e1: sys.kinetic_energy() + sys.rule.internal_energy(),
+        shear: W::SHEAR.then(|| (sys.shear_work_at(now), sys.boundary.image_row(now).0)),
+        e1,
         tally: sys.tally.clone(),
         counts: eng.counts,
         sim_time: eng.time(),
         tc_elastic: sys.rule.elastic_overrides(),
         rotational_energy: sys.rule.rotational_energy_by_species(),
         tc_elastic_walls: sys.boundary.elastic_overrides(),
-        kinetic_energy: sys.kinetic_energy_by_species(),
+        kinetic_energy: ke_by_species,
         line_energies: sys.baths.line_energies(),
         line_dt_end: eng.now + sys.time_offset,
-        momentum: sys.momentum(),
+        momentum,
         cells: eng.cell_grid(),
         coarse_cells: eng.coarse_grid(),
         bytes_per_particle: eng.bytes_per_particle(),

@@ -41,6 +41,9 @@ pub(crate) struct Production {
     stop: bool,
     /// Wall time spent taking samples (profiles, pressure, rows, frames).
     pub sampling: Duration,
+    /// A sheared box: the disks at the sample with their peculiar velocities
+    /// ([`System::peculiar_at`]), what every observer but the pressure's samples.
+    peculiar: Vec<Particle>,
 }
 
 impl Production {
@@ -65,6 +68,7 @@ impl Production {
             stop_temperature,
             stop: false,
             sampling: Duration::ZERO,
+            peculiar: Vec::new(),
         }
     }
 
@@ -137,17 +141,26 @@ impl Observer for Production {
         t: f64,
     ) {
         let start = Instant::now();
+        // The peculiar motion in a sheared box (the stored states otherwise); the
+        // pressure takes the stored states, whose open flights cross its planes.
+        let mut snapshot = std::mem::take(&mut self.peculiar);
+        let p: &[Particle] = if W::SHEAR {
+            sys.peculiar_at(t, &mut snapshot);
+            &snapshot
+        } else {
+            &sys.p
+        };
         if self.clock.next_due() <= t {
             if let Some((w, i)) = sys.rule.spins() {
                 self.prof.spins(t, w, i);
             }
-            self.prof.sample(&sys.p, &sys.flight, t);
+            self.prof.sample(p, &sys.flight, t);
             self.press.sample(&sys.p, &sys.flight, t);
             if let Some(g) = self.rdf.as_mut() {
-                g.sample(&sys.p, &sys.flight, t);
+                g.sample(p, &sys.flight, t);
             }
             if let Some(v) = self.velocities.as_mut() {
-                v.sample(&sys.p, &sys.flight, t);
+                v.sample(p, &sys.flight, t);
             }
             self.series.record(
                 sys,
@@ -176,6 +189,7 @@ impl Observer for Production {
         {
             m.sample(&sys.p, &sys.flight, t);
         }
+        self.peculiar = snapshot;
         self.refresh();
         self.sampling += start.elapsed();
     }
@@ -226,6 +240,10 @@ fn new_profiles(scene: &Scene, start: f64) -> Profiles {
         scene.sample_interval,
     )
     .with_geometry(scene.box_l[0], 16);
+    let p = match scene.shear {
+        Some(sh) => p.with_shear(sh.rate),
+        None => p,
+    };
     if scene.rough.is_some() {
         p.with_rotation()
     } else {
@@ -234,7 +252,7 @@ fn new_profiles(scene: &Scene, start: f64) -> Profiles {
 }
 
 fn new_pressure(scene: &Scene, start: f64) -> Pressure {
-    Pressure::new(
+    let p = Pressure::new(
         scene.box_l,
         scene.slices,
         scene.species.iter().map(|s| s.mass).collect(),
@@ -242,7 +260,11 @@ fn new_pressure(scene: &Scene, start: f64) -> Pressure {
         start,
         scene.sample_interval,
     )
-    .with_walls([scene.walls[0].is_some(), scene.walls[1].is_some()])
+    .with_walls([scene.walls[0].is_some(), scene.walls[1].is_some()]);
+    match scene.shear {
+        Some(sh) => p.with_shear(sh.rate),
+        None => p,
+    }
 }
 
 /// The schedule a run samples on: the scene's, a time schedule at `sample_interval`
@@ -273,6 +295,11 @@ pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64
         scene.flow_modes,
         e0,
     );
+    let series = if scene.shear.is_some() {
+        series.with_shear()
+    } else {
+        series
+    };
     let mut p = Production::new(
         clock,
         new_profiles(scene, start),

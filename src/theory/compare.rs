@@ -219,6 +219,10 @@ mod tests {
                     n_t_se: 0.0,
                     p_zz: 0.0,
                     p_zz_se: 0.0,
+                    p_xz: None,
+                    p_xz_se: None,
+                    u_x: None,
+                    u_x_se: None,
                     rot_temperature: None,
                     rot_temperature_se: None,
                 }

@@ -10,6 +10,7 @@ pub mod kinetic;
 pub mod mixture;
 pub mod periodic;
 pub mod rough;
+pub mod shear;
 pub mod sizes;
 pub mod steady;
 pub mod thermophoresis;

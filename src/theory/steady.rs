@@ -137,6 +137,10 @@ pub fn profile_rows(
         n_t_se: 0.0,
         p_zz: sol.p,
         p_zz_se: 0.0,
+        p_xz: None,
+        p_xz_se: None,
+        u_x: None,
+        u_x_se: None,
         rot_temperature: None,
         rot_temperature_se: None,
     };

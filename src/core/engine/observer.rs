@@ -21,7 +21,9 @@ pub trait Observer {
     fn spins(&mut self, _t: f64, _omega: &[f64], _inertia: &[f64]) {}
     /// Takes the sample due at `t` with the whole system at hand (its tallies, its
     /// pair rule): what the engine calls. The default hands the spins of rough disks to
-    /// [`Observer::spins`] and the particles to [`Observer::sample`].
+    /// [`Observer::spins`] and the particles to [`Observer::sample`]; in a sheared box,
+    /// the particles at `t` with their peculiar velocities ([`System::peculiar_at`]), so
+    /// that every observer measures the motion relative to the mean flow.
     fn sample_system<P: PairRule, B: Baths, F: Flight, W: Boundary>(
         &mut self,
         sys: &System<P, B, F, W>,
@@ -30,7 +32,13 @@ pub trait Observer {
         if let Some((w, i)) = sys.rule.spins() {
             self.spins(t, w, i);
         }
-        self.sample(&sys.p, &sys.flight, t);
+        if W::SHEAR {
+            let mut p = Vec::new();
+            sys.peculiar_at(t, &mut p);
+            self.sample(&p, &sys.flight, t);
+        } else {
+            self.sample(&sys.p, &sys.flight, t);
+        }
     }
     /// Whether the observer asks the run to end (checked after each event; a criterion
     /// met at a sample, such as a temperature reached).
