@@ -104,3 +104,267 @@ fn a_pair_across_the_sliding_plane_meets_the_image_the_motion_reaches() {
     }
     fast_against_reference(sys, 3);
 }
+
+/// A deliberately broken Lees–Edwards boundary for the identity checks: `shift_v`
+/// false drops the velocity shift at a crossing (positions still mapped); `pair_u`
+/// false hides the image velocity `U` from pairs across the plane (predictions and
+/// collisions use the unshifted relative velocity).
+#[derive(Clone, Copy, Debug)]
+struct Broken {
+    le: LeesEdwards,
+    shift_v: bool,
+    pair_u: bool,
+}
+
+impl granular_edmd::core::seams::Boundary for Broken {
+    const CONTACTS: bool = true;
+    const SHEAR: bool = true;
+    fn periodic(&self, axis: usize) -> bool {
+        self.le.periodic(axis)
+    }
+    fn image_row(&self, t: f64) -> (f64, f64) {
+        let (off, u) = self.le.image_row(t);
+        (off, if self.pair_u { u } else { 0.0 })
+    }
+    fn shear_rate(&self) -> f64 {
+        self.le.shear_rate()
+    }
+    fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
+        self.le.image_shift(axis, d, l)
+    }
+    fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
+        self.le.wrap(axis, x, l)
+    }
+    fn contact_time<F: granular_edmd::core::seams::Flight>(
+        &self,
+        i: usize,
+        q: &granular_edmd::core::system::Particle,
+        flight: &F,
+    ) -> f64 {
+        self.le.contact_time(i, q, flight)
+    }
+    fn contact<F: granular_edmd::core::seams::Flight>(
+        &mut self,
+        i: usize,
+        mass: f64,
+        q: &mut granular_edmd::core::system::Particle,
+        flight: &F,
+    ) -> Option<granular_edmd::core::seams::BoundaryContact> {
+        let vx = q.v[0];
+        let hit = self.le.contact(i, mass, q, flight);
+        if !self.shift_v {
+            q.v[0] = vx;
+        }
+        hit
+    }
+    fn rebase(&mut self, offset: f64) {
+        self.le.rebase(offset);
+    }
+}
+
+/// What the identities of PHYSICS-SHEAR.md §2 leave over after a run: the peculiar
+/// energy's change against the shear work and the collision loss, relative to
+/// `max(E_p(0), E_p(t)) + Q`, and the x-momentum of the peculiar motion against `−γ̇ t Σ m v_z`,
+/// relative to `Σ m |V_x|`.
+struct Identities {
+    energy: f64,
+    momentum: f64,
+    crossings: u64,
+    collisions: u64,
+}
+
+fn identities<P: PairRule + Clone, W: granular_edmd::core::seams::Boundary + Clone>(
+    s: &Scene,
+    rule: P,
+    boundary: W,
+    events: usize,
+    rebase_every: u64,
+) -> Identities {
+    use granular_edmd::core::engine::{Checker, Engine, NoObserver};
+    let fx = Effects {
+        rule,
+        baths: NoBaths,
+        flight: Ballistic,
+        boundary,
+    };
+    let sys = build_system_with(s, fx).unwrap();
+    let (e0, _, p0) = sys.peculiar_totals_at(0.0);
+    let pz: f64 = sys.p.iter().map(|q| q.mass * q.v[1]).sum();
+    let scale_p: f64 = sys
+        .p
+        .iter()
+        .map(|q| q.mass * sys.peculiar(q)[0].abs())
+        .sum();
+    let rate = sys.boundary.shear_rate();
+    let mut eng = Engine::new(sys, Checker::Off);
+    eng.rebase_every = rebase_every;
+    for _ in 0..events {
+        eng.step(&mut NoObserver).unwrap();
+    }
+    let now = eng.now;
+    let (e1, _, p1) = eng.sys.peculiar_totals_at(now);
+    let q = eng.sys.tally.collision_loss.value();
+    let w = eng.sys.shear_work_at(now);
+    Identities {
+        energy: ((e1 - e0) - (w - q)).abs() / (e0.max(e1) + q),
+        momentum: ((p1[0] - p0[0]) + rate * eng.time() * pz).abs() / scale_p,
+        crossings: eng.sys.tally.crossings,
+        collisions: eng.sys.tally.collisions,
+    }
+}
+
+/// A gas of 100 disks at area fraction 0.2 in a box of 40 × 40 radii, sheared hard
+/// (a* of order 1 at the start), started with net momentum along z so that the
+/// momentum identity has a term to test.
+fn identity_gas() -> Scene {
+    let mut s = gas(100, 0, [39.63, 39.63], 21);
+    s.zero_momentum = false;
+    s.check().unwrap()
+}
+
+/// The peculiar-energy identity `E_p(t) − E_p(0) = −γ̇ (K + C) − Q` and the momentum
+/// identity `Σ m V_x(t) − Σ m V_x(0) = −γ̇ t Σ m v_z` close to round-off (relative
+/// 1e-11 after 2·10⁵ events; round-off alone is of order 1e-14), elastic and at
+/// r = 0.9, with the time rebased every 97 events and every 10 007.
+#[test]
+fn the_shear_identities_close_to_round_off_with_rebasing() {
+    let s = identity_gas();
+    for rebase in [97, 10_007] {
+        let le = LeesEdwards::new(0.5, s.box_l, 3.0);
+        for (name, id) in [
+            ("r = 1", identities(&s, Elastic, le, 200_000, rebase)),
+            (
+                "r = 0.9",
+                identities(&s, Constant(0.9), le, 200_000, rebase),
+            ),
+        ] {
+            assert!(
+                id.crossings > 1000 && id.collisions > 20_000,
+                "{name}: {} crossings, {} collisions",
+                id.crossings,
+                id.collisions
+            );
+            eprintln!(
+                "{name}, rebase {rebase}: energy {:e}, momentum {:e}",
+                id.energy, id.momentum
+            );
+            assert!(
+                id.energy < 1e-11,
+                "{name}, rebase {rebase}: energy {:e}",
+                id.energy
+            );
+            assert!(
+                id.momentum < 1e-11,
+                "{name}, rebase {rebase}: momentum {:e}",
+                id.momentum
+            );
+        }
+    }
+}
+
+/// The identities catch the two broken rules of PHYSICS-SHEAR.md §2: no velocity shift
+/// at a crossing, and no image velocity in the cross-boundary pair velocity (each off
+/// by far more than 1e-3 after 10⁴ events).
+#[test]
+fn the_shear_identities_catch_the_broken_rules() {
+    let s = identity_gas();
+    let le = LeesEdwards::new(0.5, s.box_l, 3.0);
+    let no_shift = Broken {
+        le,
+        shift_v: false,
+        pair_u: true,
+    };
+    let no_u = Broken {
+        le,
+        shift_v: true,
+        pair_u: false,
+    };
+    let a = identities(&s, Constant(0.9), no_shift, 10_000, 0);
+    assert!(
+        a.energy > 1e-3 && a.momentum > 1e-3,
+        "{} {}",
+        a.energy,
+        a.momentum
+    );
+    let b = identities(&s, Constant(0.9), no_u, 10_000, 0);
+    eprintln!(
+        "no shift: {:e} {:e}; no U: {:e} {:e}",
+        a.energy, a.momentum, b.energy, b.momentum
+    );
+    assert!(b.energy > 1e-3, "{}", b.energy);
+    let ok = identities(&s, Constant(0.9), le, 10_000, 0);
+    assert!(ok.energy < 1e-12 && ok.momentum < 1e-12);
+}
+
+/// The sheared scene, shortened: 160 disks at φ = 0.2, r = 0.9, `collisions` after a
+/// warm-up of 50 000.
+fn short_shear(collisions: u64) -> Scene {
+    let mut s = Scene::from_file(std::path::Path::new("scenes/shear-r0.90.toml")).unwrap();
+    s.warmup_collisions = 50_000;
+    s.collisions = collisions;
+    s.check().unwrap()
+}
+
+/// A sheared run stopped half-way with a checkpoint and resumed ends in the straight
+/// run's state: the image row's phase is part of the checkpoint.
+#[test]
+fn a_sheared_run_restarts_bit_identically() {
+    use granular_edmd::core::engine::Control;
+    use granular_edmd::run::{RunOptions, run_scene};
+    let s = short_shear(40_000);
+    let straight = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    let rest = common::stop_and_resume(&s, 30_000, "shear");
+    assert_eq!(straight.final_particles, rest.final_particles);
+    let (a, b) = (
+        straight.summary.shear.clone().unwrap(),
+        rest.summary.shear.clone().unwrap(),
+    );
+    assert_eq!(a.offset.to_bits(), b.offset.to_bits());
+    assert_eq!(
+        straight.summary.energy.shear_work.unwrap().to_bits(),
+        rest.summary.energy.shear_work.unwrap().to_bits()
+    );
+    let (ra, rb) = (straight.timeseries.rows(), rest.timeseries.rows());
+    assert_eq!(ra.len(), rb.len());
+    for (x, y) in ra.iter().zip(rb) {
+        assert!(x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits()));
+    }
+}
+
+/// A homogeneous sheared run (the scene, 2·10⁵ collisions): the budget closes with the
+/// shear work to round-off, the mean flow is the imposed `u_x = γ̇ z` in every slice,
+/// and `P_xz` and `P_zz` at every plane (method of planes) equal the box's, each within
+/// 4.5 of its block SEs (10 slices × 3 checks: false-alarm rate 2e-4 for the run); the
+/// time series carries the shear work and closes row by row.
+#[test]
+fn a_sheared_run_has_the_imposed_flow_and_flat_stresses() {
+    use granular_edmd::core::engine::Control;
+    use granular_edmd::run::{RunOptions, run_scene};
+    let s = short_shear(200_000);
+    let rate = s.shear.unwrap().rate;
+    let out = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    assert!(out.summary.energy.relative_residual < 1e-13);
+    let res = out.timeseries.column("energy_residual").unwrap();
+    let work = out.timeseries.column("shear_work").unwrap();
+    let scale = out.summary.energy.collision_loss;
+    assert!(res.iter().all(|r| r.abs() < 1e-12 * scale), "{res:?}");
+    assert!(work.last().unwrap() > &0.0);
+    let p = &out.summary.pressure.total;
+    let slice = s.box_l[1] / s.slices as f64;
+    for row in &out.profiles {
+        let z = row.z_paper * s.z_unit;
+        let (u, se) = (row.u_x.unwrap(), row.u_x_se.unwrap());
+        assert!((u - rate * z).abs() < 4.5 * se, "u_x {u} ± {se} at z = {z}");
+        assert!(((z / slice) - (z / slice).floor() - 0.5).abs() < 1e-9);
+        let (xz, xz_se) = (row.p_xz.unwrap(), row.p_xz_se.unwrap());
+        assert!(
+            (xz - p.xz.mean).abs() < 4.5 * xz_se.hypot(p.xz.se),
+            "P_xz {xz} at {z}"
+        );
+        assert!(
+            (row.p_zz - p.zz.mean).abs() < 4.5 * row.p_zz_se.hypot(p.zz.se),
+            "P_zz {} at {z}",
+            row.p_zz
+        );
+    }
+}
