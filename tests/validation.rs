@@ -42,7 +42,8 @@ quick_groups!(
     quick_long_run = "long-run",
     quick_walls = "walls",
     quick_rough = "rough",
-    quick_sizes = "sizes"
+    quick_sizes = "sizes",
+    quick_shear = "shear"
 );
 
 /// The kinetic group, and the theory without its heat-flux terms failing the same run.

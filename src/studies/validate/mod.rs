@@ -20,6 +20,7 @@ mod equilibrium;
 mod kinetic;
 mod long_runs;
 mod rough;
+mod shear;
 mod sizes;
 mod structure;
 mod transients;
@@ -45,6 +46,7 @@ pub use rough::{
     boltzmann_check, rough_checks, rough_cooling_curves, rough_cooling_curves_seeded,
     rough_shear_length, settle,
 };
+pub use shear::{SHEAR_SEED, USF_STATES, VISCOSITY_SEED, shear_checks, usf_scene};
 pub use sizes::{EQUIPARTITION_SEED, POLY_SEED, equipartition_scene, poly_scene, size_checks};
 pub use structure::{STRUCTURE_SEED, contact_routes, msd_checks, rdf_scene};
 pub use transients::{
@@ -223,6 +225,9 @@ pub struct Size {
     pub kinetic_collisions: u64,
     /// Collisions of each radial-distribution run.
     pub structure_collisions: u64,
+    /// Collisions of each inelastic shear state (three times as many for each elastic
+    /// viscosity run).
+    pub shear_collisions: u64,
 }
 
 impl Size {
@@ -238,6 +243,7 @@ impl Size {
             knudsen_time: 40_000.0,
             kinetic_collisions: 40_000_000,
             structure_collisions: 20_000_000,
+            shear_collisions: 4_000_000,
         }
     }
     /// Shortened runs for `cargo test`: each tolerance follows from the run's own SE,
@@ -253,6 +259,7 @@ impl Size {
             knudsen_time: 2_000.0,
             kinetic_collisions: 6_000_000,
             structure_collisions: 500_000,
+            shear_collisions: 200_000,
         }
     }
 }
@@ -345,7 +352,7 @@ fn virial_block<P: PairRule, B: Baths>(
 }
 
 /// The check groups, in the order the suite runs and reports them.
-pub const GROUPS: [&str; 10] = [
+pub const GROUPS: [&str; 11] = [
     "equilibrium",
     "structure",
     "cooling",
@@ -355,6 +362,7 @@ pub const GROUPS: [&str; 10] = [
     "walls",
     "rough",
     "sizes",
+    "shear",
     "kinetic",
 ];
 
@@ -375,6 +383,7 @@ pub fn run_group(group: &str, size: Size, raw: &mut Raw) -> Option<Vec<Check>> {
         "walls" => walls::wall_checks(size),
         "rough" => rough_checks(size),
         "sizes" => sizes::size_checks(size),
+        "shear" => shear_checks(size),
         "kinetic" => {
             let [td, without] =
                 thermal_diffusion_checks(size.kinetic_collisions, THERMAL_DIFFUSION_SEED);
