@@ -409,6 +409,27 @@ fn effects_once(scale: f64) -> Vec<BenchResult> {
         k,
         &mut NoObserver,
     ));
+    // A sheared box: γ̇ = 0.002 heats the elastic gas by under 1 % over the timed part
+    // (a* ≈ 0.01), so the cost is the boundary's (whole-row scans across the sliding
+    // plane, crossing events, the sheared image in predictions), not a hotter gas.
+    let ts = t.clone() + "[shear]\nrate = 0.002\n";
+    let ss = Scene::from_toml(&ts, "bench").expect("valid");
+    let fx = crate::run::Effects {
+        rule: Elastic,
+        baths: NoBaths,
+        flight: crate::effects::Ballistic,
+        boundary: crate::effects::LeesEdwards::new(0.002, ss.box_l, 0.0),
+    };
+    out.push(time_engine(
+        "+ Lees–Edwards shear γ̇ = 0.002 (sliding images along z: crossing events, whole-row scans across the plane)",
+        &mut Engine::new(
+            crate::run::build_system_with(&ss, fx).expect("placement"),
+            Checker::Off,
+        ),
+        warm,
+        k,
+        &mut NoObserver,
+    ));
     let tb = paper_scene(1.0, true, None);
     out.push(time_engine(
         "+ two bath lines",
