@@ -225,9 +225,11 @@ pub struct Size {
     pub kinetic_collisions: u64,
     /// Collisions of each radial-distribution run.
     pub structure_collisions: u64,
-    /// Collisions of each inelastic shear state (three times as many for each elastic
-    /// viscosity run).
+    /// Collisions of each inelastic shear state.
     pub shear_collisions: u64,
+    /// Disks of each elastic viscosity run (500 collisions per disk each: the shear
+    /// heats the gas and `a*` falls as it does, so precision comes from more disks).
+    pub viscosity_disks: usize,
 }
 
 impl Size {
@@ -244,6 +246,7 @@ impl Size {
             kinetic_collisions: 40_000_000,
             structure_collisions: 20_000_000,
             shear_collisions: 4_000_000,
+            viscosity_disks: 16_000,
         }
     }
     /// Shortened runs for `cargo test`: each tolerance follows from the run's own SE,
@@ -260,6 +263,7 @@ impl Size {
             kinetic_collisions: 6_000_000,
             structure_collisions: 500_000,
             shear_collisions: 200_000,
+            viscosity_disks: 1_000,
         }
     }
 }

@@ -9,9 +9,11 @@
 //! its SEs. Tolerances: `a*`, `P_xx/p` and `μ` 3 %, `T*` 6 % of the table (the sheet's
 //! judgement of Enskog's accuracy), plus 4.5 block SEs.
 //!
-//! Elastic (φ = 0.05, 0.1, 0.2): 1000 disks heated by the shear from `T = 1` at
-//! `a* = 0.04`, which falls as the gas heats (`a* ∝ 1/√T`), so `a* ≤ 0.05` throughout
-//! and the Burnett correction (`≈ 1.5 a*²`) stays below 0.3 %. `η/η₀` per block from
+//! Elastic (φ = 0.05, 0.1, 0.2): disks heated by the shear from `T = 1` at `a* = 0.04`
+//! for 500 collisions per disk. `a*` falls as the gas heats (`ln √T` grows by about
+//! `η* a*²/2` per `1/ν₀`, so `a* ∝ 1/√T` ends near 0.025): `a* ≤ 0.05` throughout, the
+//! Burnett correction (`≈ 1.5 a*²`) stays below 0.3 %, and a longer run would only
+//! add blocks of weaker signal, so the precision comes from the number of disks. `η/η₀` per block from
 //! `−P_xz/γ̇` at the block's own temperature, and from the heating rate: exactly
 //! `dT/dt = η γ̇²/n` (2D), so `√T` grows linearly at the slope
 //! `η* √m γ̇²/(4σ n √π)`, fitted in eight stretches of the run. Theory: Enskog's η*
@@ -172,11 +174,11 @@ pub fn shear_checks(size: Size) -> Vec<Check> {
     // Elastic viscosity.
     let (fe, fe_err) = SONINE_ETA;
     for (k, phi) in [0.05, 0.1, 0.2].into_iter().enumerate() {
-        let n = 1000;
+        let n = size.viscosity_disks;
         let (sigma, mass) = (2.0, 1.0);
         let dens = phi / std::f64::consts::PI;
         let rate = 0.04 * theory::shear::nu0(dens, sigma, 1.0, mass);
-        let collisions = 3 * size.shear_collisions;
+        let collisions = 250 * n as u64;
         let interval = 0.5 / theory::shear::nu0(dens, sigma, 1.0, mass);
         let seed = VISCOSITY_SEED + k as u64;
         let text = usf_scene(
