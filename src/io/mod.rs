@@ -1,5 +1,6 @@
 //! Input and output: scenes, checkpoints, output files.
 pub mod checkpoint;
+mod gravity_keys;
 mod observe_keys;
 pub mod output;
 pub mod rough;

@@ -8,6 +8,7 @@ pub use crate::core::engine::Checker;
 pub use crate::effects::lines::{BathLine, SignMode};
 pub use crate::effects::walls::{Wall, WallPair};
 use crate::error::SceneError;
+use crate::io::gravity_keys::gravity_key;
 pub use crate::io::observe_keys::{MsdSpec, RdfSpec, VelocitySpec};
 use crate::io::observe_keys::{
     RawMsd, RawRdf, RawTimeseries, RawVelocities, flow_modes_key, msd_key, rdf_key, velocities_key,
@@ -49,12 +50,6 @@ struct RawScene {
     rdf: Option<RawRdf>,
     velocities: Option<RawVelocities>,
     msd: Option<RawMsd>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawGravity {
-    g: [f64; 2],
 }
 
 #[derive(Debug, Deserialize)]
@@ -634,45 +629,7 @@ impl Scene {
                 ));
             }
         }
-        let gravity = match &raw.gravity {
-            None => None,
-            Some(v) => {
-                let shape = || {
-                    SceneError::field(
-                        "gravity",
-                        "must be a table with one key, g = [g_x, g_z] (numbers), e.g. [gravity] g = [0.0, -1.0]",
-                    )
-                };
-                let t = v.as_table().ok_or_else(shape)?;
-                if let Some(k) = t.keys().find(|k| k.as_str() != "g") {
-                    return Err(SceneError::field(
-                        format!("gravity.{k}"),
-                        "unknown key (the only key is g = [g_x, g_z])",
-                    ));
-                }
-                let arr = t.get("g").and_then(|g| g.as_array()).ok_or_else(shape)?;
-                let num =
-                    |x: &toml::Value| x.as_float().or_else(|| x.as_integer().map(|i| i as f64));
-                let g: Vec<f64> = arr
-                    .iter()
-                    .map(num)
-                    .collect::<Option<_>>()
-                    .ok_or_else(shape)?;
-                if g.len() != 2 {
-                    return Err(shape());
-                }
-                let g = RawGravity { g: [g[0], g[1]] };
-                for (k, x) in g.g.iter().enumerate() {
-                    if !x.is_finite() {
-                        return Err(SceneError::field(
-                            format!("gravity.g[{k}]"),
-                            format!("must be a finite number, got {x}"),
-                        ));
-                    }
-                }
-                Some(g.g)
-            }
-        };
+        let gravity = gravity_key(raw.gravity.as_ref())?;
         let rough = match &raw.rough {
             None => None,
             Some(v) => Some(RoughSpec::from_toml(v, &species)?),

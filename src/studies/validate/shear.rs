@@ -38,6 +38,7 @@ pub const USF_STATES: [(f64, f64, usize); 4] = [
 ];
 
 /// A sheared scene of `n` equal disks (a = 1, m = 1) at area fraction `phi`.
+#[allow(clippy::too_many_arguments)]
 pub fn usf_scene(
     phi: f64,
     r: f64,

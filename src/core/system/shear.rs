@@ -1,0 +1,213 @@
+//! The sheared box's part of the system (Lees–Edwards, PHYSICS-SHEAR.md §1–§2): pair
+//! predictions through the sliding images, the reference engine's image helpers, and
+//! the peculiar motion the observers and the energy budget use.
+
+use super::{Particle, System, pair_time_core, wrap};
+use crate::core::kinematics::{self, kinetic_energy};
+use crate::core::seams::{self, Baths, Boundary, Flight, PairRule};
+use crate::core::sum::NeumaierSum;
+
+impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
+    /// A sheared box: collision time through `s` rows down and `m` box lengths along x
+    /// (the reference engine's images); `s (Δx, l_z) + (m l_x, 0)` added to the
+    /// separation and `s (U, 0)` to the relative velocity at the pair's reference time.
+    pub fn pair_time_sheared_image(&self, i: usize, j: usize, s: f64, m: f64) -> f64 {
+        let ([dx, dy], dv, sigma, tref) = self.pair_at_reference(i, j);
+        let (off, u) = self.boundary.image_row(tref);
+        let dx = dx + s * off + m * self.l[0];
+        let dy = dy + s * self.l[1];
+        pair_time_core(dx, dy, dv[0] + s * u, dv[1], sigma, tref, f64::INFINITY)
+    }
+
+    /// A sheared box: the row shift and the x shift (box lengths) of the nearest image of
+    /// the pair `(min(i,j), max(i,j))` at time `now`, for `s` rows down.
+    pub fn sheared_image_at(&self, i: usize, j: usize, now: f64) -> (f64, f64) {
+        let ([dx, dy], dv, _, tref) = self.pair_at_reference(i, j);
+        let (off, u) = self.boundary.image_row(tref);
+        let dn = now - tref;
+        let s = kinematics::image_shift(dy + dv[1] * dn, self.l[1]);
+        let m = kinematics::image_shift(dx + s * off + (dv[0] + s * u) * dn, self.l[0]);
+        (s, m)
+    }
+
+    /// A sheared box: the x shift (box lengths) of the nearest image at `now` of the pair
+    /// `(min(i,j), max(i,j))` seen `s` rows down.
+    pub fn sheared_x_image_at(&self, i: usize, j: usize, now: f64, s: f64) -> f64 {
+        let ([dx, _], dv, _, tref) = self.pair_at_reference(i, j);
+        let (off, u) = self.boundary.image_row(tref);
+        kinematics::image_shift(dx + s * off + (dv[0] + s * u) * (now - tref), self.l[0])
+    }
+
+    /// The disks carried to time `t` (positions wrapped into the box, `t` their own time),
+    /// each with its peculiar velocity `V = v − γ̇ z x̂` at `t` in a sheared box (the lab
+    /// velocity otherwise), into `out`: what observers of the peculiar motion sample.
+    pub fn peculiar_at(&self, t: f64, out: &mut Vec<Particle>) {
+        let rate = self.boundary.shear_rate();
+        out.clear();
+        out.extend(self.p.iter().map(|q| {
+            let x = seams::position_at(&self.flight, q, t);
+            let v = seams::velocity_at(&self.flight, q, t);
+            let x = [wrap(x[0], self.l[0]), x[1]];
+            Particle {
+                x,
+                v: [v[0] - rate * x[1], v[1]],
+                t,
+                ..*q
+            }
+        }));
+    }
+
+    /// The kinetic energy, its split by species and the momentum of the disks carried to
+    /// `t` ([`System::peculiar_at`]: of the peculiar motion in a sheared box, where both
+    /// change along every flight).
+    pub fn peculiar_totals_at(&self, t: f64) -> (f64, Vec<f64>, [f64; 2]) {
+        let mut p = Vec::new();
+        self.peculiar_at(t, &mut p);
+        let (mut e, mut px, mut pz) = (
+            NeumaierSum::default(),
+            NeumaierSum::default(),
+            NeumaierSum::default(),
+        );
+        let mut by = vec![0.0; self.mass.len()];
+        for q in &p {
+            let k = kinetic_energy(q.mass, q.v);
+            e.add(k);
+            by[q.species as usize] += k;
+            px.add(q.mass * q.v[0]);
+            pz.add(q.mass * q.v[1]);
+        }
+        (e.value(), by, [px.value(), pz.value()])
+    }
+
+    /// A sheared box: the work of the shear on the peculiar motion from the start of the
+    /// run to `t`, `−γ̇ (K + C)` with the flights still open at `t` included (zero in any
+    /// other box).
+    pub fn shear_work_at(&self, t: f64) -> f64 {
+        if !W::SHEAR {
+            return 0.0;
+        }
+        let rate = self.boundary.shear_rate();
+        let mut open = NeumaierSum::default();
+        for q in &self.p {
+            open.add(kinematics::flight_flux(q.mass, q.x[1], q.v, rate, t - q.t));
+        }
+        self.tally.shear_work(rate) - rate * open.value()
+    }
+}
+
+/// A sheared box: the predicted collision time of `pi` and `q` (infinite if none, or not
+/// before `bound`), until one of them has an event. Both disks lie in `0 ≤ z ≤ l_z`, so
+/// before either crosses the sliding plane their separation `d_z` stays within `±l_z` and
+/// only three row images can come within `σ`: the same row (`s = 0`, moving as in a
+/// periodic box, at the x-image nearest `now`) and the rows above and below (`s = ±1`).
+/// The nearest row at `now` is not enough: a pair `l_z/2` apart may meet through either.
+/// Across the sliding plane the x-images pass at the speed `U`, so the partner may be met
+/// through any of them: the images are tried in the order the relative motion reaches
+/// them, over the stretch of x it covers while `|d_z| ≤ σ`, and the first contact is the
+/// earliest (the x-bands `|d_x + m l_x| ≤ σ` of different images are disjoint, since
+/// `l_x > 2σ`).
+#[inline(always)]
+pub(super) fn sheared_pair_time<F: Flight, W: Boundary>(
+    pi: &Particle,
+    q: &Particle,
+    l: [f64; 2],
+    now: f64,
+    flight: &F,
+    boundary: &W,
+    bound: f64,
+) -> f64 {
+    let tref = pi.t.max(q.t);
+    let (xi, vi) = flight.advance(pi.x, pi.v, tref - pi.t);
+    let (xj, vj) = flight.advance(q.x, q.v, tref - q.t);
+    let (off, u) = boundary.image_row(tref);
+    let dn = now - tref;
+    let sigma = pi.radius + q.radius;
+    let (dx, dz, dvx, dvz) = (xi[0] - xj[0], xi[1] - xj[1], vi[0] - vj[0], vi[1] - vj[1]);
+    let m0 = kinematics::image_shift(dx + dvx * dn, l[0]);
+    let same = pair_time_core(dx + m0 * l[0], dz, dvx, dvz, sigma, tref, bound);
+    let mut best = same;
+    for rows in [-1.0, 1.0] {
+        let t = across_plane(
+            dx + rows * off,
+            dz + rows * l[1],
+            dvx + rows * u,
+            dvz,
+            sigma,
+            tref,
+            dn,
+            l[0],
+        );
+        if t < best {
+            best = t;
+        }
+    }
+    if best < bound { best } else { f64::INFINITY }
+}
+
+/// The first contact of a pair seen through one row image across the sliding plane, at
+/// separation `(base + m l_x, dz)` and relative velocity `(dvx, dvz)` at `tref`: the
+/// x-images `m` the motion reaches while `|d_z| ≤ σ`, in the order it reaches them (the
+/// steps of [`kinematics::sheared_image`], the x-image kept apart, as the reference
+/// engine forms each image). Runs without a bound, which would hide a contact behind it.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn across_plane(
+    base: f64,
+    dz: f64,
+    dvx: f64,
+    dvz: f64,
+    sigma: f64,
+    tref: f64,
+    dn: f64,
+    lx: f64,
+) -> f64 {
+    // The stretch of time (from `tref`) with |d_z| ≤ σ, and of x it covers.
+    let (s0, s1) = if dvz == 0.0 {
+        if dz.abs() > sigma {
+            return f64::INFINITY;
+        }
+        (0.0, f64::INFINITY)
+    } else {
+        let a = (-sigma - dz) / dvz;
+        let b = (sigma - dz) / dvz;
+        (a.min(b).max(0.0), a.max(b))
+    };
+    if s1 < 0.0 {
+        return f64::INFINITY;
+    }
+    let m0 = kinematics::image_shift(base + dvx * dn, lx);
+    let dx = base + m0 * lx;
+    let x0 = dx + dvx * s0;
+    // Past the first image ahead, an unbounded stretch adds nothing: with |d_z| ≤ σ for
+    // ever, the next image is met for sure.
+    let x1 = if s1.is_finite() {
+        dx + dvx * s1
+    } else {
+        x0 + dvx.signum() * 2.0 * lx
+    };
+    let (lo, hi) = (x0.min(x1) - sigma, x0.max(x1) + sigma);
+    // Images m0 + k with −k l_x in [lo, hi], in the order the motion reaches them.
+    let k_hi = (-lo / lx).floor();
+    let k_lo = (-hi / lx).ceil();
+    let count = (k_hi - k_lo) as i64;
+    for step in 0..=count {
+        let k = if dvx >= 0.0 {
+            k_hi - step as f64
+        } else {
+            k_lo + step as f64
+        };
+        let t = pair_time_core(
+            base + (m0 + k) * lx,
+            dz,
+            dvx,
+            dvz,
+            sigma,
+            tref,
+            f64::INFINITY,
+        );
+        if t < f64::INFINITY {
+            return t;
+        }
+    }
+    f64::INFINITY
+}
