@@ -368,3 +368,17 @@ fn a_sheared_run_has_the_imposed_flow_and_flat_stresses() {
         );
     }
 }
+
+/// The steady-state checks can fail: a run with the restitution applied twice
+/// (r = 0.81 in the dynamics) against the table's r = 0.9 state, at the quick suite's
+/// length, fails a*, T* and μ (the correct run passing them is the quick suite's own
+/// row, `validation::quick_shear`).
+#[test]
+fn the_steady_shear_checks_catch_restitution_applied_twice() {
+    use granular_edmd::studies::validate::{SHEAR_SEED, usf_state_checks};
+    let checks = usf_state_checks(0.2, 0.81, 0.9, 160, 200_000, SHEAR_SEED + 1);
+    for name in ["a*", "T*", "μ"] {
+        let c = checks.iter().find(|c| c.name.contains(name)).unwrap();
+        assert!(!c.pass, "{c:?}");
+    }
+}

@@ -46,7 +46,9 @@ pub use rough::{
     boltzmann_check, rough_checks, rough_cooling_curves, rough_cooling_curves_seeded,
     rough_shear_length, settle,
 };
-pub use shear::{SHEAR_SEED, USF_STATES, VISCOSITY_SEED, shear_checks, usf_scene};
+pub use shear::{
+    SHEAR_SEED, USF_STATES, VISCOSITY_SEED, shear_checks, usf_scene, usf_state_checks,
+};
 pub use sizes::{EQUIPARTITION_SEED, POLY_SEED, equipartition_scene, poly_scene, size_checks};
 pub use structure::{STRUCTURE_SEED, contact_routes, msd_checks, rdf_scene};
 pub use transients::{

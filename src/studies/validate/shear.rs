@@ -81,95 +81,14 @@ fn largest_z(
 pub fn shear_checks(size: Size) -> Vec<Check> {
     let g = "shear";
     let mut out = vec![];
-    let m = |x: &crate::observe::stats::MeanSe| *x;
     for (k, &(phi, r, n)) in USF_STATES.iter().enumerate() {
-        let th = enskog_usf(phi, r).expect("a tabulated state");
-        // T from the table at γ̇ = 0.1 (m = 1, σ = 2): the run starts near its state.
-        let rate = 0.1;
-        let t0 = th.t_star * rate * rate * 4.0;
-        let interval = 2.0 / (rate * 10.0);
-        let text = usf_scene(
+        out.extend(usf_state_checks(
             phi,
             r,
+            r,
             n,
-            rate,
-            t0,
+            size.shear_collisions,
             SHEAR_SEED + k as u64,
-            200 * n as u64,
-            size.shear_collisions,
-            interval,
-        );
-        let o = run_text(&text);
-        let red = o
-            .summary
-            .shear
-            .as_ref()
-            .and_then(|s| s.reduced.clone())
-            .expect("equal disks");
-        let note = format!(
-            "{n} disks, φ = {phi}, r = {r}, γ̇ = {rate}, {} collisions after {} (seed {})",
-            size.shear_collisions,
-            200 * n,
-            SHEAR_SEED + k as u64
-        );
-        let src = "Enskog Monte Carlo, PHYSICS-SHEAR.md §3.3";
-        let (acc, acc_t) = ENSKOG_USF_ACCURACY;
-        let state = format!("φ = {phi}, r = {r}");
-        out.push(check(
-            g,
-            &format!("USF a* = γ̇/ν₀, {state}"),
-            m(&red.a_star),
-            th.a_star,
-            acc * th.a_star,
-            src,
-            note.clone(),
-        ));
-        out.push(check(
-            g,
-            &format!("USF T* = T/(mγ̇²σ²), {state}"),
-            m(&red.t_star),
-            th.t_star,
-            acc_t * th.t_star,
-            src,
-            note.clone(),
-        ));
-        out.push(check(
-            g,
-            &format!("USF P_xx/p, {state}"),
-            m(&red.pxx_p),
-            th.pxx_p,
-            acc * th.pxx_p,
-            src,
-            note.clone(),
-        ));
-        out.push(check(
-            g,
-            &format!("USF μ = −P_xz/p, {state}"),
-            m(&red.mu),
-            th.mu,
-            acc * th.mu,
-            src,
-            note.clone(),
-        ));
-        // Homogeneity monitors: 10 slices each, Bonferroni 4.5 SE per slice at 1e-4
-        // for the pair.
-        let z_flow = largest_z(&o.profiles, |p| {
-            (
-                p.u_x.unwrap_or(f64::NAN),
-                p.u_x_se.unwrap_or(f64::NAN),
-                rate * p.z_paper * 2.0,
-            )
-        });
-        let z_dens = largest_z(&o.profiles, |p| (p.density, p.density_se, 0.1));
-        out.push(bound(
-            g,
-            &format!(
-                "USF homogeneous: largest |u_x − γ̇z|/SE and |n(z) − n|/SE over 10 slices, {state}"
-            ),
-            z_flow.max(z_dens),
-            K_SIGMA,
-            "u_x = γ̇ z, n uniform (PHYSICS-SHEAR.md §3.4)",
-            format!("{note}; u_x {z_flow:.2}, n {z_dens:.2}"),
         ));
     }
     // Elastic viscosity.
@@ -244,5 +163,110 @@ pub fn shear_checks(size: Size) -> Vec<Check> {
             note,
         ));
     }
+    out
+}
+
+/// The checks of one inelastic steady state: a run at restitution `r_run` against the
+/// table's state at `(phi, r_table)` (the same `r` in the suite; another one shows that
+/// the checks can fail: a run at `r = 0.81`, the restitution applied twice, fails the
+/// `r = 0.9` row).
+pub fn usf_state_checks(
+    phi: f64,
+    r_run: f64,
+    r_table: f64,
+    n: usize,
+    collisions: u64,
+    seed: u64,
+) -> Vec<Check> {
+    let g = "shear";
+    let mut out = vec![];
+    let m = |x: &crate::observe::stats::MeanSe| *x;
+    let r = r_table;
+    let th = enskog_usf(phi, r).expect("a tabulated state");
+    // T from the table at γ̇ = 0.1 (m = 1, σ = 2): the run starts near its state.
+    let rate = 0.1;
+    let t0 = th.t_star * rate * rate * 4.0;
+    let interval = 2.0 / (rate * 10.0);
+    let text = usf_scene(
+        phi,
+        r_run,
+        n,
+        rate,
+        t0,
+        seed,
+        200 * n as u64,
+        collisions,
+        interval,
+    );
+    let o = run_text(&text);
+    let red = o
+        .summary
+        .shear
+        .as_ref()
+        .and_then(|s| s.reduced.clone())
+        .expect("equal disks");
+    let note = format!(
+        "{n} disks, φ = {phi}, r = {r_run}, γ̇ = {rate}, {collisions} collisions after {} (seed {seed})",
+        200 * n
+    );
+    let src = "Enskog Monte Carlo, PHYSICS-SHEAR.md §3.3";
+    let (acc, acc_t) = ENSKOG_USF_ACCURACY;
+    let state = format!("φ = {phi}, r = {r}");
+    out.push(check(
+        g,
+        &format!("USF a* = γ̇/ν₀, {state}"),
+        m(&red.a_star),
+        th.a_star,
+        acc * th.a_star,
+        src,
+        note.clone(),
+    ));
+    out.push(check(
+        g,
+        &format!("USF T* = T/(mγ̇²σ²), {state}"),
+        m(&red.t_star),
+        th.t_star,
+        acc_t * th.t_star,
+        src,
+        note.clone(),
+    ));
+    out.push(check(
+        g,
+        &format!("USF P_xx/p, {state}"),
+        m(&red.pxx_p),
+        th.pxx_p,
+        acc * th.pxx_p,
+        src,
+        note.clone(),
+    ));
+    out.push(check(
+        g,
+        &format!("USF μ = −P_xz/p, {state}"),
+        m(&red.mu),
+        th.mu,
+        acc * th.mu,
+        src,
+        note.clone(),
+    ));
+    // Homogeneity monitors: 10 slices each, Bonferroni 4.5 SE per slice at 1e-4
+    // for the pair.
+    let z_flow = largest_z(&o.profiles, |p| {
+        (
+            p.u_x.unwrap_or(f64::NAN),
+            p.u_x_se.unwrap_or(f64::NAN),
+            rate * p.z_paper * 2.0,
+        )
+    });
+    let z_dens = largest_z(&o.profiles, |p| (p.density, p.density_se, 0.1));
+    out.push(bound(
+        g,
+        &format!(
+            "USF homogeneous: largest |u_x − γ̇z|/SE and |n(z) − n|/SE over 10 slices, {state}"
+        ),
+        z_flow.max(z_dens),
+        K_SIGMA,
+        "u_x = γ̇ z, n uniform (PHYSICS-SHEAR.md §3.4)",
+        format!("{note}; u_x {z_flow:.2}, n {z_dens:.2}"),
+    ));
     out
 }
