@@ -8,7 +8,7 @@
 //! - Crossing the plane z = 0 ≡ l_z is an event (the seam's contact): out the top the disk
 //!   goes to z = 0 with `x ← x − Δx`, `v_x ← v_x − U`; out the bottom to z = l_z with
 //!   `x ← x + Δx`, `v_x ← v_x + U`. The peculiar velocity `V = v − γ̇ z x̂` is unchanged.
-//! - A pair sees its partner `s` rows down ([`sheared_image`]): separation and relative
+//! - A pair sees its partner `s` rows down ([`kinematics::sheared_image`]): separation and relative
 //!   velocity shift by `s (Δx, l_z)` and `s (U, 0)`; the relative motion stays linear, so
 //!   the collision rule and the stable root are those of the periodic box. The image is
 //!   recomputed at every prediction and at the collision, never stored. The geometry is
