@@ -224,8 +224,10 @@ pub struct Engine<P, B, F = Ballistic, W = Periodic> {
     ids: Vec<u32>,
     /// Scratch: their pair coefficients.
     pre: Vec<crate::core::system::PairPre>,
-    /// Scratch: the cells a sheared box's scan lists.
+    /// Scratch: the cells a sheared box's scan lists on this side of the sliding plane,
+    /// and in the opposite boundary row.
     cs: Vec<usize>,
+    cs_across: Vec<usize>,
     /// The state is larger than the caches ([`crate::core::mem::PREFETCH_MIN`] particles
     /// or more): prefetch what each event will touch. Below, everything is in the caches
     /// and the prefetches would only cost instructions.
@@ -278,6 +280,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             ids: Vec::new(),
             pre: Vec::new(),
             cs: Vec::new(),
+            cs_across: Vec::new(),
             far: n >= crate::core::mem::PREFETCH_MIN,
         };
         for i in 0..n {

@@ -279,6 +279,25 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
             }
             return;
         }
+        self.scan_pairs_same_row(i, ids, now, best, pre, prefetch);
+    }
+
+    /// [`System::scan_pairs`] through the nearest image only, with its branch-free first
+    /// pass: every pair of a periodic box, and in a sheared box the pairs on the same side
+    /// of the sliding plane (their row image is `s = 0` until one of them crosses it; an
+    /// across-plane contact of theirs is found when the second disk enters its boundary
+    /// row and scans the opposite one).
+    #[inline(always)]
+    pub fn scan_pairs_same_row(
+        &self,
+        i: usize,
+        ids: &[u32],
+        now: f64,
+        best: &mut (f64, u32),
+        pre: &mut Vec<PairPre>,
+        prefetch: bool,
+    ) {
+        let pi = self.p[i];
         if pre.len() < ids.len() + 1 {
             pre.resize(ids.len() + 1, PairPre::default());
         }

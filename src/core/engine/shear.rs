@@ -17,19 +17,21 @@ use crate::core::seams::{Baths, Boundary, Flight, PairRule};
 
 impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// The cells around `c` (all of them with `row = None`; else those newly in reach
-    /// after crossing into `c` along `axis` in direction `dir`), into the scratch list.
+    /// after crossing into `c` along `axis` in direction `dir`), into the scratch lists:
+    /// those on this side of the sliding plane, and those of the opposite boundary row.
     pub(super) fn sheared_cells(&mut self, c: usize, row: Option<(u8, i8)>) {
         let [nx, ny] = self.cells.nc;
         let (cx, cy) = self.cells.split(c);
-        let out = &mut self.cs;
+        let (out, across) = (&mut self.cs, &mut self.cs_across);
         out.clear();
+        across.clear();
         let step = |k: usize, d: isize, n: usize| ((k + n) as isize + d) as usize % n;
-        let rows = |dy: isize, columns: &[isize], out: &mut Vec<usize>| {
+        let mut rows = |dy: isize, columns: &[isize], out: &mut Vec<usize>| {
             let y = cy as isize + dy;
             if y < 0 || y >= ny as isize {
                 // Across the sliding plane: the whole opposite row.
                 let y = step(cy, dy, ny);
-                out.extend((0..nx).map(|x| y * nx + x));
+                across.extend((0..nx).map(|x| y * nx + x));
             } else {
                 let y = y as usize;
                 out.extend(columns.iter().map(|&dx| y * nx + step(cx, dx, nx)));
@@ -75,10 +77,17 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             pre,
             now,
             cs,
+            cs_across,
             ..
         } = self;
+        // This side of the plane: the nearest image, the periodic box's scan.
         let k = cells.gather(cs, ids);
-        sys.scan_pairs(i, &ids[..k], *now, best, pre, false);
+        sys.scan_pairs_same_row(i, &ids[..k], *now, best, pre, false);
+        // The opposite boundary row: through the sliding images.
+        if !cs_across.is_empty() {
+            let k = cells.gather(cs_across, ids);
+            sys.scan_pairs(i, &ids[..k], *now, best, pre, false);
+        }
     }
 
     /// After a crossing of the sliding plane moved `i` to the other boundary row: its new
