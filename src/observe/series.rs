@@ -153,6 +153,25 @@ impl TimeSeries {
         t: f64,
         ctx: RowContext,
     ) {
+        if W::SHEAR {
+            let mut p = Vec::new();
+            sys.peculiar_at(t, &mut p);
+            self.record_from(sys, &p, t, ctx);
+        } else {
+            self.record_from(sys, &sys.p, t, ctx);
+        }
+    }
+
+    /// [`TimeSeries::record`] from disks `p` already at hand: the stored states, or in a
+    /// sheared box the peculiar snapshot at `t` ([`System::peculiar_at`]) the caller
+    /// made for its other observers.
+    pub fn record_from<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+        &mut self,
+        sys: &System<P, B, F, W>,
+        p: &[Particle],
+        t: f64,
+        ctx: RowContext,
+    ) {
         let facts = RowFacts {
             l: sys.l,
             time_offset: sys.time_offset,
@@ -164,13 +183,7 @@ impl TimeSeries {
             field: sys.tally.field_work.value(),
             shear: sys.shear_work_at(t),
         };
-        if W::SHEAR {
-            let mut p = Vec::new();
-            sys.peculiar_at(t, &mut p);
-            self.record_row(&p, &sys.flight, &facts, t, ctx);
-        } else {
-            self.record_row(&sys.p, &sys.flight, &facts, t, ctx);
-        }
+        self.record_row(p, &sys.flight, &facts, t, ctx);
     }
 
     /// [`TimeSeries::record`] from the disks, their flight and the system's other

@@ -162,8 +162,9 @@ impl Observer for Production {
             if let Some(v) = self.velocities.as_mut() {
                 v.sample(p, &sys.flight, t);
             }
-            self.series.record(
+            self.series.record_from(
                 sys,
+                p,
                 t,
                 RowContext {
                     collisions_per_particle: self.clock.collisions_per_particle(),
