@@ -49,6 +49,53 @@ pub fn grad_dilute(r: f64) -> (f64, f64, f64, f64, f64) {
     (a, 1.0 + (d - 1.0) * zeta / beta, q, -a * q / beta, q / beta)
 }
 
+/// One row of the sheet's dilute DSMC table of steady uniform shear flow in 2D
+/// (PHYSICS-SHEAR.md §3.2, computed for the sheet): the reduced shear rate
+/// `a* = γ̇/ν₀`, `P_xx/p`, `P_xz/p`, `η* = η/η₀` and the cumulant `a₂` at restitution `r`.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct DiluteUsf {
+    /// Restitution.
+    pub r: f64,
+    /// Reduced shear rate `a* = γ̇/ν₀`.
+    pub a_star: f64,
+    /// `P_xx/p`.
+    pub pxx_p: f64,
+    /// `P_xz/p` (negative).
+    pub pxz_p: f64,
+    /// `η/η₀`.
+    pub eta: f64,
+    /// Fourth cumulant of the velocity distribution.
+    pub a2: f64,
+}
+
+/// The dilute DSMC table of PHYSICS-SHEAR.md §3.2 (2D, `P_zz/p = 2 − P_xx/p`).
+pub const DILUTE_USF: [DiluteUsf; 4] = [
+    dilute(0.95, 0.2302, 1.0491, -0.2147, 0.932, 0.034),
+    dilute(0.9, 0.3333, 1.0954, -0.2925, 0.877, 0.073),
+    dilute(0.8, 0.4943, 1.1801, -0.3841, 0.777, 0.160),
+    dilute(0.7, 0.6301, 1.2572, -0.4374, 0.694, 0.245),
+];
+
+const fn dilute(r: f64, a_star: f64, pxx_p: f64, pxz_p: f64, eta: f64, a2: f64) -> DiluteUsf {
+    DiluteUsf {
+        r,
+        a_star,
+        pxx_p,
+        pxz_p,
+        eta,
+        a2,
+    }
+}
+
+/// The DSMC row at restitution `r`, if tabulated.
+pub fn dilute_usf(r: f64) -> Option<DiluteUsf> {
+    DILUTE_USF.iter().copied().find(|s| (s.r - r).abs() < 1e-9)
+}
+
+/// The sheet's stated accuracy of a dilute extrapolation against the DSMC table
+/// (PHYSICS-SHEAR.md §4.5): 1 % relative.
+pub const DILUTE_USF_ACCURACY: f64 = 0.01;
+
 /// One state of the sheet's dense Enskog table (PHYSICS-SHEAR.md §3.3, Enskog Monte Carlo
 /// with Henderson's χ): `T* = T/(m γ̇² σ²)`, `μ = −P_xz/p`.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -188,5 +235,21 @@ mod tests {
         assert!((pzz - (2.0 - pxx)).abs() < 1e-12);
         assert!((pxz + 0.2905).abs() < 2e-4);
         assert!((eta - 0.888).abs() < 1e-3);
+    }
+
+    #[test]
+    fn the_dsmc_table_is_consistent_with_itself() {
+        // Dilute: p = nT, so η* = −P_xz/(p a*) in every row (to the table's digits),
+        // and the DSMC a* lies above Grad's by 1–6 % (§3.2).
+        for row in DILUTE_USF {
+            assert!(
+                (-row.pxz_p / row.a_star - row.eta).abs() < 1.5e-3,
+                "{}",
+                row.r
+            );
+            let grad = grad_dilute(row.r).0;
+            assert!(row.a_star > grad && row.a_star < 1.07 * grad, "{}", row.r);
+        }
+        assert_eq!(dilute_usf(0.8).map(|d| d.a_star), Some(0.4943));
     }
 }

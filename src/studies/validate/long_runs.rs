@@ -140,3 +140,120 @@ pub(super) fn gravity_long_run_checks(collisions: u64) -> Vec<Check> {
         ),
     ]
 }
+
+/// One long sheared run: the relative residuals of the peculiar-energy identity
+/// `E_p(t) − E_p(0) = −γ̇ (K + C) − Q` and of the momentum identity
+/// `Σ m V_x(t) − Σ m V_x(0) = −γ̇ t Σ m v_z` (PHYSICS-SHEAR.md §2), with the state check.
+struct ShearIdentity {
+    energy: f64,
+    momentum: f64,
+    state: Option<String>,
+    note: String,
+}
+
+fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64) -> ShearIdentity {
+    let (n, phi, rate) = (400, 0.2, 0.2);
+    // Not zero momentum along z, so that the momentum identity has a term to test.
+    let text = super::shear::usf_scene(phi, r, n, rate, 4.0, 430, 0, collisions, 1.0).replacen(
+        "[init]\n",
+        "[init]\nzero_momentum = false\n",
+        1,
+    );
+    let s = Scene::from_toml(&text, "shear-identity").expect("validation scenes are valid");
+    let sh = s.shear.expect("a sheared scene");
+    let fx = crate::run::Effects {
+        rule,
+        baths: NoBaths,
+        flight: crate::effects::Ballistic,
+        boundary: crate::effects::LeesEdwards::new(sh.rate, s.box_l, sh.offset),
+    };
+    let sys = crate::run::build_system_with(&s, fx).expect("placement");
+    let (e0, _, p0) = sys.peculiar_totals_at(0.0);
+    let pz: f64 = sys.p.iter().map(|q| q.mass * q.v[1]).sum();
+    let scale_p: f64 = sys
+        .p
+        .iter()
+        .map(|q| q.mass * sys.peculiar(q)[0].abs())
+        .sum();
+    let mut e = Engine::new(sys, Checker::Off);
+    if rebase > 0 {
+        e.rebase_every = rebase;
+    }
+    let every = e.rebase_every;
+    let start = std::time::Instant::now();
+    run_to(&mut e, collisions);
+    let secs = start.elapsed().as_secs_f64();
+    let now = e.now;
+    let (e1, _, p1) = e.sys.peculiar_totals_at(now);
+    let q = e.sys.tally.collision_loss.value();
+    let w = e.sys.shear_work_at(now);
+    let energy = ((e1 - e0) - (w - q)).abs() / (e0.max(e1) + q);
+    let momentum = ((p1[0] - p0[0]) + rate * e.time() * pz).abs() / scale_p;
+    let note = format!(
+        "N = {n}, φ = {phi}, r = {r}, γ̇ = {rate}, {} collisions, {} crossings, rebasing every {every} events ({} rebasings), simulated time {:.4e}, {secs:.0} s; residuals {energy:.1e} (energy), {momentum:.1e} (momentum)",
+        e.sys.tally.collisions,
+        e.sys.tally.crossings,
+        e.counts.rebases,
+        e.time()
+    );
+    ShearIdentity {
+        energy,
+        momentum,
+        state: e.check_all().err().map(|x| x.to_string()),
+        note,
+    }
+}
+
+/// Long sheared runs (Lees–Edwards, PHYSICS-SHEAR.md §4.1–§4.2): elastic and at
+/// r = 0.9, each with the time rebased at the engine's default interval and every 97
+/// events, the identities of §2 within 1e-10 of `E_p + Q` (energy) and of `Σ m|V_x|`
+/// (momentum). Round-off alone grows like `ε √(n/N)·O(10)`: about 5e-13 for `n = 1e8`,
+/// `N = 400`; a systematic error of one ulp per collision or per crossing would exceed
+/// the bound, and each broken rule of §2 misses it by ten orders of magnitude
+/// (tests/shear.rs).
+pub(super) fn shear_long_run_checks(collisions: u64) -> Vec<Check> {
+    let g = "long-run";
+    let mut out = vec![];
+    for (r, label) in [(1.0, "r = 1"), (0.9, "r = 0.9")] {
+        for rebase in [0, 97] {
+            let id = if r == 1.0 {
+                shear_identity_run(Elastic, r, rebase, collisions)
+            } else {
+                shear_identity_run(Constant(r), r, rebase, collisions)
+            };
+            let every = if rebase == 0 { "default" } else { "97" };
+            let src = "PHYSICS-SHEAR.md §2, exact per trajectory; round-off bound in the docs";
+            out.push(bound(
+                g,
+                &format!("sheared, {label}, rebasing {every}: peculiar-energy identity, relative"),
+                id.energy,
+                1e-10,
+                src,
+                id.note.clone(),
+            ));
+            out.push(bound(
+                g,
+                &format!("sheared, {label}, rebasing {every}: momentum identity, relative"),
+                id.momentum,
+                1e-10,
+                src,
+                id.note.clone(),
+            ));
+            let ok = id.state.is_none();
+            out.push(Check {
+                pass: ok,
+                measured: if ok { 0.0 } else { 1.0 },
+                note: id.state.unwrap_or_else(|| id.note.clone()),
+                ..bound(
+                    g,
+                    &format!("sheared, {label}, rebasing {every}: state check at the end"),
+                    0.0,
+                    0.0,
+                    "exact",
+                    String::new(),
+                )
+            });
+        }
+    }
+    out
+}

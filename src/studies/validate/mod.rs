@@ -232,6 +232,8 @@ pub struct Size {
     /// Disks of each elastic viscosity run (500 collisions per disk each: the shear
     /// heats the gas and `a*` falls as it does, so precision comes from more disks).
     pub viscosity_disks: usize,
+    /// Collisions of each long sheared identity run (four of them).
+    pub shear_long_collisions: u64,
 }
 
 impl Size {
@@ -249,6 +251,7 @@ impl Size {
             structure_collisions: 20_000_000,
             shear_collisions: 4_000_000,
             viscosity_disks: 16_000,
+            shear_long_collisions: 100_000_000,
         }
     }
     /// Shortened runs for `cargo test`: each tolerance follows from the run's own SE,
@@ -266,6 +269,7 @@ impl Size {
             structure_collisions: 500_000,
             shear_collisions: 200_000,
             viscosity_disks: 1_000,
+            shear_long_collisions: 100_000,
         }
     }
 }
@@ -384,6 +388,7 @@ pub fn run_group(group: &str, size: Size, raw: &mut Raw) -> Option<Vec<Check>> {
         "long-run" => {
             let mut v = long_run_checks(size);
             v.extend(long_runs::gravity_long_run_checks(size.long_collisions));
+            v.extend(long_runs::shear_long_run_checks(size.shear_long_collisions));
             v
         }
         "walls" => walls::wall_checks(size),

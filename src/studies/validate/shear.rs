@@ -21,13 +21,24 @@
 //! tolerance 3 % (§4.4) plus 4.5 SEs.
 
 use super::*;
+use crate::io::output::ReducedRheology;
 use crate::run::{RunOptions, run_scene};
-use theory::shear::{ENSKOG_USF_ACCURACY, SONINE_ETA, enskog_eta_elastic, enskog_usf};
+use theory::shear::{
+    DILUTE_USF_ACCURACY, ENSKOG_USF_ACCURACY, SONINE_ETA, dilute_usf, enskog_eta_elastic,
+    enskog_usf,
+};
 
 /// Seed of the inelastic steady states (fixed before their data were seen).
 pub const SHEAR_SEED: u64 = 410;
 /// Seed of the elastic viscosity runs.
 pub const VISCOSITY_SEED: u64 = 420;
+/// Seed of the dilute runs extrapolated to `φ → 0`.
+pub const DILUTE_SEED: u64 = 440;
+
+/// The dilute extrapolation: restitutions, and the area fractions run at each.
+pub const DILUTE_RS: [f64; 2] = [0.9, 0.8];
+/// Area fractions of the dilute runs (800 disks each).
+pub const DILUTE_PHIS: [f64; 3] = [0.01, 0.02, 0.04];
 
 /// The inelastic steady states checked: `(φ, r, disks)`, box side from `φ`.
 pub const USF_STATES: [(f64, f64, usize); 4] = [
@@ -89,6 +100,15 @@ pub fn shear_checks(size: Size) -> Vec<Check> {
             n,
             size.shear_collisions,
             SHEAR_SEED + k as u64,
+        ));
+    }
+    for (k, &r) in DILUTE_RS.iter().enumerate() {
+        out.extend(dilute_usf_checks(
+            r,
+            r,
+            800,
+            size.shear_collisions,
+            DILUTE_SEED + 10 * k as u64,
         ));
     }
     // Elastic viscosity.
@@ -267,6 +287,125 @@ pub fn usf_state_checks(
         K_SIGMA,
         "u_x = γ̇ z, n uniform (PHYSICS-SHEAR.md §3.4)",
         format!("{note}; u_x {z_flow:.2}, n {z_dens:.2}"),
+    ));
+    out
+}
+
+/// Weighted least-squares line `y = c₀ + c₁ x` through points with standard errors:
+/// the intercept `c₀` with its SE, `√(S_xx/(S S_xx − S_x²))`, weights `1/SE²`.
+pub fn intercept(x: &[f64], y: &[MeanSe]) -> MeanSe {
+    let (mut s, mut sx, mut sxx, mut sy, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (&x, y) in x.iter().zip(y) {
+        let w = 1.0 / (y.se * y.se);
+        s += w;
+        sx += w * x;
+        sxx += w * x * x;
+        sy += w * y.mean;
+        sxy += w * x * y.mean;
+    }
+    let det = s * sxx - sx * sx;
+    MeanSe {
+        mean: (sxx * sy - sx * sxy) / det,
+        se: (sxx / det).sqrt(),
+    }
+}
+
+/// The dilute limit of steady shear flow (PHYSICS-SHEAR.md §3.2, §4.5): runs of `n`
+/// disks at restitution `r_run` and the area fractions [`DILUTE_PHIS`], each quantity
+/// extrapolated linearly to `φ → 0` (weighted by its block SEs) and checked against the
+/// DSMC row at `r_table` within the sheet's 1 % plus 4.5 SEs of the intercept.
+///
+/// Why these runs: 800 disks in every run, so that the `O(1/N)` finite-number effects
+/// are the same at each `φ` (and below 0.1 %); boxes of 4.5, 6.3 and 9 mean free paths,
+/// homogeneous (the monitors are checked); the steady state reached from the DSMC
+/// temperature in 50 collisions per disk. Curvature: the Enskog table's `a*(φ)` bends
+/// by about `−0.6 φ²` (between φ = 0.1 and 0.2), which biases a line through
+/// φ = 0.01–0.04 at `φ = 0` by about 0.1 %, well inside the 1 %. The homogeneity
+/// monitors: 10 slices × 2 profiles × 3 runs, each within 4.5 SEs (false alarm about
+/// 4e-4 for the bound).
+pub fn dilute_usf_checks(
+    r_run: f64,
+    r_table: f64,
+    n: usize,
+    collisions: u64,
+    seed: u64,
+) -> Vec<Check> {
+    let g = "shear";
+    let th = dilute_usf(r_table).expect("a tabulated restitution");
+    let (sigma, mass) = (2.0, 1.0);
+    let mut reds = vec![];
+    let mut worst: f64 = 0.0;
+    for (k, &phi) in DILUTE_PHIS.iter().enumerate() {
+        let dens = phi / std::f64::consts::PI;
+        // At T = 1 the DSMC a* fixes γ̇ = a* ν₀(T = 1): the run starts near its state.
+        let rate = th.a_star * theory::shear::nu0(dens, sigma, 1.0, mass);
+        let interval = 2.0 / theory::shear::nu0(dens, sigma, 1.0, mass);
+        let text = usf_scene(
+            phi,
+            r_run,
+            n,
+            rate,
+            1.0,
+            seed + k as u64,
+            50 * n as u64,
+            collisions,
+            interval,
+        );
+        let o = run_text(&text);
+        let red = o
+            .summary
+            .shear
+            .as_ref()
+            .and_then(|s| s.reduced.clone())
+            .expect("equal disks");
+        let z_flow = largest_z(&o.profiles, |p| {
+            (
+                p.u_x.unwrap_or(f64::NAN),
+                p.u_x_se.unwrap_or(f64::NAN),
+                rate * p.z_paper * 2.0,
+            )
+        });
+        let z_dens = largest_z(&o.profiles, |p| (p.density, p.density_se, 0.1));
+        worst = worst.max(z_flow).max(z_dens);
+        reds.push(red);
+    }
+    let note = format!(
+        "{n} disks at φ = {:?}, r = {r_run}, {collisions} collisions each after {} (seeds {seed}–{}); linear fit to φ → 0",
+        DILUTE_PHIS,
+        50 * n,
+        seed + DILUTE_PHIS.len() as u64 - 1
+    );
+    let src = "DSMC, PHYSICS-SHEAR.md §3.2";
+    let r = r_table;
+    let x = DILUTE_PHIS;
+    let fit = |f: &dyn Fn(&ReducedRheology) -> MeanSe| -> MeanSe {
+        intercept(&x, &reds.iter().map(f).collect::<Vec<_>>())
+    };
+    let acc = DILUTE_USF_ACCURACY;
+    let mut out = vec![];
+    for (name, m, want) in [
+        ("a* = γ̇/ν₀", fit(&|d| d.a_star), th.a_star),
+        ("P_xx/p", fit(&|d| d.pxx_p), th.pxx_p),
+        ("μ = −P_xz/p", fit(&|d| d.mu), -th.pxz_p),
+        ("η/η₀", fit(&|d| d.eta), th.eta),
+    ] {
+        out.push(check(
+            g,
+            &format!("dilute USF {name} at φ → 0, r = {r}"),
+            m,
+            want,
+            acc * want.abs(),
+            src,
+            note.clone(),
+        ));
+    }
+    out.push(bound(
+        g,
+        &format!("dilute USF homogeneous: largest |u_x − γ̇z|/SE and |n(z) − n|/SE, r = {r}"),
+        worst,
+        K_SIGMA,
+        "u_x = γ̇ z, n uniform (PHYSICS-SHEAR.md §3.4)",
+        note,
     ));
     out
 }
