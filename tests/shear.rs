@@ -331,6 +331,24 @@ fn a_sheared_run_restarts_bit_identically() {
     }
 }
 
+/// A sheared run with `[msd]` and `[rdf]` resumed from a checkpoint gives the straight
+/// run's rows to the last bit (the peculiar paths and open origins carried).
+#[test]
+fn a_sheared_run_with_msd_and_rdf_restarts_bit_identically() {
+    use granular_edmd::core::engine::Control;
+    use granular_edmd::run::{RunOptions, run_scene};
+    let mut s = shear_with_structure(false);
+    s.warmup_collisions = 5_000;
+    s.collisions = 30_000;
+    let straight = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    let rest = common::stop_and_resume(&s, 20_000, "shear-msd");
+    assert!(straight.msd.len() > 10 && !straight.rdf.is_empty());
+    // Debug text: the shortest round-trip digits, so equal text is equal bits (and NaN
+    // columns compare equal).
+    assert_eq!(format!("{:?}", straight.msd), format!("{:?}", rest.msd));
+    assert_eq!(straight.rdf, rest.rdf);
+}
+
 /// A homogeneous sheared run (the scene, 2·10⁵ collisions): the budget closes with the
 /// shear work to round-off, the mean flow is the imposed `u_x = γ̇ z` in every slice,
 /// and `P_xz` and `P_zz` at every plane (method of planes) equal the box's, each within
@@ -381,4 +399,62 @@ fn the_steady_shear_checks_catch_restitution_applied_twice() {
         let c = checks.iter().find(|c| c.name.contains(name)).unwrap();
         assert!(!c.pass, "{c:?}");
     }
+}
+
+/// The sheared scene, shortened, with `[msd]` (lags from 0.02 to 50 time units, about
+/// 20 mean free times) and `[rdf]` out to 8 radii beyond contact.
+fn shear_with_structure(wrapped: bool) -> Scene {
+    let text = std::fs::read_to_string("scenes/shear-r0.90.toml").unwrap()
+        + "[msd]\nlag_min = 0.025\nlag_max = 50.0\nper_decade = 20\norigin_interval = 5.0\n\
+           [rdf]\nrange = 8.0\nbins = 40\n";
+    let mut s = Scene::from_toml(&text, "shear-structure").unwrap();
+    s.warmup_collisions = 50_000;
+    s.collisions = 200_000;
+    let mut s = s.check().unwrap();
+    s.msd.as_mut().unwrap().wrapped = wrapped;
+    s
+}
+
+/// In a sheared box the MSD is the peculiar path `∫ V dt`, so the MSD–VACF identity
+/// holds as at rest: at the lags nearest 2.5 and 25 (about one and ten mean free times)
+/// within the quadrature allowance and 4.5 joint SEs (false alarm 1.4e-5 for the pair).
+/// Missing the plane's jumps (the crossings not unfolded) fails it at the long lag. And
+/// g(r) through the sliding images is 1 far from contact (6–8 radii beyond it, within
+/// 2 % plus 4.5 SEs): a scan that missed the pairs across the plane would lose a fifth
+/// of them there.
+#[test]
+fn sheared_msd_and_rdf_look_through_the_sliding_images() {
+    use granular_edmd::core::engine::Control;
+    use granular_edmd::run::{RunOptions, run_scene};
+    let identity = |o: &granular_edmd::run::RunOutput, at: f64| {
+        let r = o
+            .msd
+            .iter()
+            .skip(1)
+            .min_by(|a, b| (a.t / at).ln().abs().total_cmp(&(b.t / at).ln().abs()))
+            .unwrap();
+        let dev = (r.msd - r.msd_from_vacf).abs();
+        (dev, 4.5 * r.identity_se + r.quadrature_bias.abs(), r.t)
+    };
+    let s = shear_with_structure(false);
+    let o = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    for at in [2.5, 25.0] {
+        let (dev, tol, t) = identity(&o, at);
+        eprintln!("identity at {t:.3}: |MSD − MSD(VACF)| {dev:.4e}, allowed {tol:.4e}");
+        assert!(dev <= tol, "identity at τ = {t}: {dev} > {tol}");
+    }
+    let far: Vec<_> = o.rdf.iter().filter(|r| r.r_minus_sigma > 6.0).collect();
+    let g = far.iter().map(|r| r.g).sum::<f64>() / far.len() as f64;
+    let se = far.iter().map(|r| r.g_se * r.g_se).sum::<f64>().sqrt() / far.len() as f64;
+    eprintln!("g far from contact {g:.4} ± {se:.4}");
+    assert!((g - 1.0).abs() < 0.02 + 4.5 * se, "g far {g} ± {se}");
+    let bad = run_scene(
+        &shear_with_structure(true),
+        RunOptions::default(),
+        &mut Control::none(),
+    )
+    .unwrap();
+    let (dev, tol, t) = identity(&bad, 25.0);
+    eprintln!("crossings not unfolded, at {t:.3}: {dev:.4e} vs {tol:.4e}");
+    assert!(dev > tol, "the broken path passes: {dev} ≤ {tol}");
 }

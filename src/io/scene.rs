@@ -642,8 +642,6 @@ impl Scene {
                 gravity: gravity.is_some(),
                 lines: !lines.is_empty(),
                 collisions: collisions_enabled,
-                rdf: raw.rdf.is_some(),
-                msd: raw.msd.is_some(),
             },
         )?;
         let init = raw.init.unwrap_or(RawInit {

@@ -39,8 +39,6 @@ pub(crate) struct Around<'a> {
     pub(crate) gravity: bool,
     pub(crate) lines: bool,
     pub(crate) collisions: bool,
-    pub(crate) rdf: bool,
-    pub(crate) msd: bool,
 }
 
 /// Validates `[shear]`: a finite rate, an offset in `[0, l_x)`, both axes periodic, no
@@ -93,18 +91,6 @@ pub(crate) fn shear_key(
         return Err(SceneError::field(
             "shear",
             "collisions.enabled = false: an ideal gas carries no stress between the rows to shear",
-        ));
-    }
-    if at.rdf {
-        return Err(SceneError::field(
-            "rdf",
-            "g(r) is not yet measured through the sliding images of a sheared box: remove [rdf] or [shear]",
-        ));
-    }
-    if at.msd {
-        return Err(SceneError::field(
-            "msd",
-            "displacements in a sheared box include the mean flow's advection and the plane's jumps, which the MSD observer does not yet unfold: remove [msd] or [shear]",
         ));
     }
     Ok(Some(ShearSpec {

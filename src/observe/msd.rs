@@ -8,6 +8,15 @@
 //! [`wrap`]. The unwrapped position at any time is then the virtual position plus the
 //! image count times the side.
 //!
+//! **In a sheared box** ([`Msd::sheared`]) the displacement is the peculiar one,
+//! `Δr = ∫ V dt` with `V = v − γ̇ z x̂` (the motion relative to the mean flow), and the
+//! VACF is `⟨V(0)·V(τ)⟩`, so the identity below holds as it does at rest. Along a
+//! (ballistic) flight of length `τ` from the stored state, `∫ V_x = v_x τ − γ̇ τ (z + v_z τ/2)`;
+//! at each event the observer books the path's end minus the disk's new stored position
+//! (a plane crossing jumps x by the image offset and z by `l_z`, neither part of the
+//! peculiar path), so the path runs on continuously. The lab displacement along x would
+//! also hold the mean flow's advection (Taylor dispersion, `⟨Δx²⟩ ∝ γ̇² t³`).
+//!
 //! **Estimator.** Time origins every `origin_interval`; at each origin the unwrapped
 //! positions and velocities of all disks are kept, and at each lag `τ_k` after it
 //! (`τ_0 = 0`, then `lag_min·q^{k−1}` up to `lag_max`, `q = 10^{1/per_decade}`)
@@ -100,6 +109,31 @@ pub struct Msd {
     origins: u64,
     /// Deliberately broken (tests only): wrapped positions, the crossings missed.
     wrapped: bool,
+    /// A sheared box: the peculiar path (see the module docs).
+    sheared: Option<Sheared>,
+}
+
+/// The peculiar path's bookkeeping in a sheared box.
+struct Sheared {
+    rate: f64,
+    /// Per disk: the peculiar path minus the stored position's.
+    base: Vec<[f64; 2]>,
+    /// Path ends booked before an event, settled after it.
+    pending: Vec<(usize, [f64; 2])>,
+}
+
+/// The peculiar path of `q` at `t` (without the disk's base) and its peculiar velocity
+/// `V = v − γ̇ z x̂`, for a straight flight.
+#[inline(always)]
+fn peculiar_path<F: Flight>(q: &Particle, flight: &F, t: f64, rate: f64) -> ([f64; 2], [f64; 2]) {
+    let tau = t - q.t;
+    let d = flight.displacement(q.v, tau);
+    let z = q.x[1] + d[1];
+    let v = velocity_at(flight, q, t);
+    (
+        [q.x[0] + d[0] - rate * tau * (q.x[1] + 0.5 * d[1]), z],
+        [v[0] - rate * z, v[1]],
+    )
 }
 
 impl Msd {
@@ -135,7 +169,34 @@ impl Msd {
             live: VecDeque::new(),
             origins: 0,
             wrapped,
+            sheared: None,
         }
+    }
+
+    /// A sheared box at rate `γ̇` (Lees–Edwards along z): peculiar displacements and
+    /// velocities (see the module docs). The flights must be straight. With `wrapped`,
+    /// the deliberately broken estimator keeps the plane's jumps in the path.
+    pub fn sheared(mut self, rate: f64) -> Self {
+        self.sheared = Some(Sheared {
+            rate,
+            base: vec![[0.0; 2]; self.images.len()],
+            pending: Vec::with_capacity(2),
+        });
+        self
+    }
+
+    /// The peculiar position and velocity of `q` (disk `i`) at `t` in a sheared box.
+    #[inline]
+    fn peculiar<F: Flight>(
+        sh: &Sheared,
+        i: usize,
+        q: &Particle,
+        flight: &F,
+        t: f64,
+    ) -> ([f64; 2], [f64; 2]) {
+        let (x, v) = peculiar_path(q, flight, t, sh.rate);
+        let b = sh.base[i];
+        ([x[0] + b[0], x[1] + b[1]], v)
     }
 
     /// The lags, `0` first.
@@ -172,8 +233,11 @@ impl Msd {
             sums: vec![0.0; self.ns * nl * 2],
         };
         for (i, q) in p.iter().enumerate() {
-            let v = velocity_at(flight, q, t);
-            o.x.push(self.unwrapped(i, q, flight, t));
+            let (x, v) = match &self.sheared {
+                Some(sh) => Self::peculiar(sh, i, q, flight, t),
+                None => (self.unwrapped(i, q, flight, t), velocity_at(flight, q, t)),
+            };
+            o.x.push(x);
             o.v.push(v);
             let s = q.species as usize;
             o.sums[(s * nl) * 2 + 1] += v[0] * v[0] + v[1] * v[1];
@@ -191,6 +255,7 @@ impl Msd {
             periodic,
             wrapped,
             ns,
+            sheared,
             ..
         } = self;
         let o = &mut live[k];
@@ -198,9 +263,15 @@ impl Msd {
         // Per species Σ|Δr|² and Σ v(0)·v(τ), in disk order (each lag's slot starts at 0,
         // so adding the totals at the end gives the same bits as adding disk by disk).
         let mut acc = vec![0.0; 2 * *ns];
-        for (((q, x0), v0), &im) in p.iter().zip(&o.x).zip(&o.v).zip(images.iter()) {
-            let x = unwrapped_at(q, flight, t, im, *l, *periodic, *wrapped);
-            let v = velocity_at(flight, q, t);
+        for (i, (((q, x0), v0), &im)) in p.iter().zip(&o.x).zip(&o.v).zip(images.iter()).enumerate()
+        {
+            let (x, v) = match sheared {
+                Some(sh) => Self::peculiar(sh, i, q, flight, t),
+                None => (
+                    unwrapped_at(q, flight, t, im, *l, *periodic, *wrapped),
+                    velocity_at(flight, q, t),
+                ),
+            };
             let s = q.species as usize;
             let (dx, dy) = (x[0] - x0[0], x[1] - x0[1]);
             acc[2 * s] += dx * dx + dy * dy;
@@ -493,6 +564,11 @@ impl Observer for Msd {
 
     #[inline(always)]
     fn before_event<F: Flight>(&mut self, i: usize, q: &Particle, flight: &F, t: f64) {
+        if let Some(sh) = self.sheared.as_mut() {
+            let end = peculiar_path(q, flight, t, sh.rate).0;
+            sh.pending.push((i, end));
+            return;
+        }
         let d = flight.displacement(q.v, t - q.t);
         for (a, image) in self.images[i].iter_mut().enumerate() {
             if self.periodic[a] {
@@ -501,6 +577,21 @@ impl Observer for Msd {
                 if w != end {
                     *image += ((end - w) / self.l[a]).round() as i32;
                 }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn on_physical(&mut self, e: crate::core::engine::Physical, p: &[Particle]) {
+        if let Some(sh) = self.sheared.as_mut() {
+            if self.wrapped && matches!(e, crate::core::engine::Physical::Crossing { .. }) {
+                // Deliberately broken: the plane's jumps stay in the path.
+                sh.pending.clear();
+                return;
+            }
+            for (i, end) in sh.pending.drain(..) {
+                let b = &mut sh.base[i];
+                *b = [b[0] + (end[0] - p[i].x[0]), b[1] + (end[1] - p[i].x[1])];
             }
         }
     }
@@ -526,6 +617,9 @@ impl Msd {
             .flat_map(|m| [f64::from(m[0]), f64::from(m[1])])
             .collect();
         w.f64s(&im);
+        if let Some(sh) = &self.sheared {
+            w.f64s(&sh.base.iter().flatten().copied().collect::<Vec<_>>());
+        }
         w.u64(self.live.len() as u64);
         for o in &self.live {
             w.f64(o.t0);
@@ -558,6 +652,10 @@ impl Msd {
             .chunks_exact(2)
             .map(|c| [c[0] as i32, c[1] as i32])
             .collect();
+        if let Some(sh) = self.sheared.as_mut() {
+            let b = r.f64s("peculiar paths", Some(2 * n))?;
+            sh.base = b.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+        }
         let live = r.u64()? as usize;
         if live > 1 << 20 {
             return Err(CheckpointError::Mismatch(format!(

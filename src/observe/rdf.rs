@@ -62,6 +62,9 @@ pub struct Rdf {
     cell_of: Vec<usize>,
     heads: Vec<usize>,
     next: Vec<usize>,
+    /// Sheared box: the image row's offset `Δx` at the sample being taken (set by the
+    /// caller through [`Rdf::set_image_offset`]); `None` in an unsheared box.
+    sheared: Option<f64>,
 }
 
 /// Bins used for the contact extrapolation.
@@ -93,6 +96,24 @@ impl Rdf {
             cell_of: Vec::new(),
             heads: Vec::new(),
             next: Vec::new(),
+            sheared: None,
+        }
+    }
+
+    /// A sheared box (Lees–Edwards along z, flow along x): before each sample the caller
+    /// gives the image row's offset `Δx(t)` with [`Rdf::set_image_offset`]; a pair seen `k`
+    /// rows apart (`k = round(d_z/l_z)`) is then separated by `d − k (Δx, l_z)`, x taken
+    /// to its nearest image (PHYSICS-SHEAR.md §1), and a disk in a boundary row of the
+    /// sample's cells meets every cell of the opposite boundary row.
+    pub fn sheared(mut self) -> Self {
+        self.sheared = Some(0.0);
+        self
+    }
+
+    /// The image row's offset `Δx` at the coming sample (sheared boxes only).
+    pub fn set_image_offset(&mut self, dx: f64) {
+        if let Some(o) = self.sheared.as_mut() {
+            *o = dx;
         }
     }
 
@@ -248,12 +269,18 @@ impl Rdf {
                 .collect()
         };
         let (ax, az) = (around(0), around(1));
+        let every_x: Vec<usize> = (0..grid[0]).collect();
         for i in 0..p.len() {
             let c = self.cell_of[i];
-            let (zs, nzs) = az[c / grid[0]];
+            let cz = c / grid[0];
+            let (zs, nzs) = az[cz];
             let (xs, nxs) = ax[c % grid[0]];
             for &nz in &zs[..nzs] {
-                for &nx in &xs[..nxs] {
+                // Across the sliding plane the x-neighbours are shifted by Δx: scan the
+                // whole row there.
+                let across = self.sheared.is_some() && (grid[1] < 3 || nz.abs_diff(cz) > 1);
+                let row: &[usize] = if across { &every_x } else { &xs[..nxs] };
+                for &nx in row {
                     let mut j = self.heads[nz * grid[0] + nx];
                     while j != usize::MAX {
                         if j > i {
@@ -270,6 +297,11 @@ impl Rdf {
     #[inline]
     fn add_pair(&mut self, p: &[Particle], pos: &[[f64; 2]], i: usize, j: usize) {
         let mut d = [pos[i][0] - pos[j][0], pos[i][1] - pos[j][1]];
+        if let Some(dx) = self.sheared {
+            let k = (d[1] / self.l[1]).round();
+            d[1] -= k * self.l[1];
+            d[0] -= k * dx;
+        }
         for (k, dk) in d.iter_mut().enumerate() {
             if self.periodic[k] {
                 *dk -= self.l[k] * (*dk / self.l[k]).round();
@@ -378,5 +410,50 @@ mod tests {
         let i = g.pair_index(0, 1);
         assert_eq!(g.buf[i * 10 + 2], 1.0);
         assert_eq!(g.buf.iter().sum::<f64>(), 1.0);
+    }
+
+    #[test]
+    fn a_sheared_histogram_counts_every_pair_through_the_sliding_images() {
+        // 300 disks placed at random (overlaps allowed: only distances matter) in a
+        // 24 × 18 box, the image row shifted by Δx: the cell scan against every pair
+        // over the 3 × 3 sheared images, bin by bin.
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let l = [24.0, 18.0];
+        let p: Vec<Particle> = (0..300)
+            .map(|_| disk([rng.random::<f64>() * l[0], rng.random::<f64>() * l[1]], 0))
+            .collect();
+        for dx in [0.0, 3.7, 11.95, 23.2] {
+            let mut g = Rdf::new(2.0, 20, l, [true, true], vec![300], vec![0.5]).sheared();
+            g.set_image_offset(dx);
+            g.histogram(&p, &Ballistic, 0.0);
+            let mut want = vec![0.0; 20];
+            for i in 0..p.len() {
+                for j in i + 1..p.len() {
+                    let mut best = f64::INFINITY;
+                    for s in [-1.0, 0.0, 1.0] {
+                        for kx in [-2.0, -1.0, 0.0, 1.0, 2.0] {
+                            let d = [
+                                p[i].x[0] - p[j].x[0] - s * dx - kx * l[0],
+                                p[i].x[1] - p[j].x[1] - s * l[1],
+                            ];
+                            best = best.min(d[0].hypot(d[1]));
+                        }
+                    }
+                    let x = best - 1.0;
+                    if (0.0..2.0).contains(&x) {
+                        want[((x / 0.1) as usize).min(19)] += 1.0;
+                    }
+                }
+            }
+            assert!(want.iter().sum::<f64>() > 100.0);
+            assert_eq!(g.buf, want, "Δx = {dx}");
+            // The unsheared scan misses or misplaces the pairs across the plane.
+            if dx > 0.0 {
+                let mut h = Rdf::new(2.0, 20, l, [true, true], vec![300], vec![0.5]);
+                h.histogram(&p, &Ballistic, 0.0);
+                assert_ne!(h.buf, want, "Δx = {dx}");
+            }
+        }
     }
 }

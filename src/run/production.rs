@@ -157,6 +157,9 @@ impl Observer for Production {
             self.prof.sample(p, &sys.flight, t);
             self.press.sample(&sys.p, &sys.flight, t);
             if let Some(g) = self.rdf.as_mut() {
+                if W::SHEAR {
+                    g.set_image_offset(sys.boundary.image_row(t).0);
+                }
                 g.sample(p, &sys.flight, t);
             }
             if let Some(v) = self.velocities.as_mut() {
@@ -206,6 +209,9 @@ impl Observer for Production {
     #[inline(always)]
     fn on_physical(&mut self, e: Physical, p: &[Particle]) {
         self.press.on_physical(e, p);
+        if let Some(m) = self.msd.as_mut() {
+            m.on_physical(e, p);
+        }
         if let Physical::Collision { t, .. } = e {
             self.clock.collision(t);
             self.due = self.due.min(self.clock.next_due());
@@ -309,14 +315,19 @@ pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64
         scene.stop_temperature,
     );
     p.rdf = scene.rdf.map(|r| {
-        crate::observe::rdf::Rdf::new(
+        let g = crate::observe::rdf::Rdf::new(
             r.range,
             r.bins,
             scene.box_l,
             [scene.walls[0].is_none(), scene.walls[1].is_none()],
             scene.species.iter().map(|s| s.count).collect(),
             scene.species.iter().map(|s| s.radius).collect(),
-        )
+        );
+        if scene.shear.is_some() {
+            g.sheared()
+        } else {
+            g
+        }
     });
     p.velocities = scene.velocities.map(|v| {
         let h = crate::observe::velocities::Velocities::new(
@@ -331,7 +342,7 @@ pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64
         }
     });
     p.set_msd(scene.msd.map(|m| {
-        Msd::new(
+        let msd = Msd::new(
             m.lag_min,
             m.lag_max,
             m.per_decade,
@@ -341,7 +352,11 @@ pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64
             [scene.walls[0].is_none(), scene.walls[1].is_none()],
             scene.species.iter().map(|s| s.count).collect(),
             m.wrapped,
-        )
+        );
+        match &scene.shear {
+            Some(sh) => msd.sheared(sh.rate),
+            None => msd,
+        }
     }));
     p
 }
