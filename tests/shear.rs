@@ -56,6 +56,45 @@ fn a_sheared_inelastic_mixture_matches_the_reference_engine() {
     assert!(fast.sys.tally.crossings > 100);
 }
 
+/// Rough disks (β by pair) on the TC model, sheared: the same, event by event and bit
+/// for bit, spins included (the tangential impulse takes the image's velocity too).
+#[test]
+fn sheared_rough_disks_on_the_tc_model_match_the_reference_engine() {
+    use granular_edmd::effects::{Rough, Tc, rough::Spin};
+    let s = gas(30, 6, [30.0, 26.0], 13);
+    let rule = Rough::new(
+        Tc::new(0.85, 1e-4, s.n()),
+        vec![0.4, -0.3, -0.3, 1.0],
+        vec![0.5, 0.4],
+        Spin::Thermal {
+            temperature: 1.0,
+            seed: s.seed,
+        },
+    );
+    let (fast, reference) = fast_against_reference(sheared(&s, rule, 0.2), 4_000);
+    assert!(
+        fast.sys.tally.crossings > 40,
+        "{}",
+        fast.sys.tally.crossings
+    );
+    assert_eq!(fast.sys.rule.omega(), reference.sys.rule.omega());
+}
+
+/// A continuous size distribution (radii uniform in [0.7, 1.5]), sheared:
+/// the same, event by event.
+#[test]
+fn a_sheared_size_distribution_matches_the_reference_engine() {
+    let text = "version = 1\nseed = 14\n[box]\nlx = 30.0\nly = 26.0\n[[species]]\nname = \"poly\"\n\
+                radius = { distribution = \"uniform\", min = 0.7, max = 1.5 }\ncount = 40\n";
+    let s = Scene::from_toml(text, "shear-poly").unwrap();
+    let (fast, _) = fast_against_reference(sheared(&s, Constant(0.9), 0.2), 4_000);
+    assert!(
+        fast.sys.tally.crossings > 40,
+        "{}",
+        fast.sys.tally.crossings
+    );
+}
+
 /// Two disks creeping towards the sliding plane from either side while the rows slide by
 /// fifty box lengths: the pair meets an image far from the one nearest at the start,
 /// with no other event between to correct a prediction made on the nearest image alone;
