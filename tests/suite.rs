@@ -20,6 +20,7 @@ mod scenes;
 mod seams;
 mod shear;
 mod sizes;
+mod spheres;
 mod sweep;
 mod theory;
 mod transients;

@@ -71,12 +71,26 @@ pub fn flight_flux(m: f64, z: f64, v: [f64; 2], rate: f64, tau: f64) -> f64 {
 /// - `D < 0`: the paths miss (`None`);
 /// - otherwise `t = c / (−b + √D)`, the same root as the textbook `(−b − √D)/a` but free of
 ///   cancellation for grazing pairs (PHYSICS.md §1.2 table). The result is never negative.
+///
+/// Generic in the dimension `D` (disks `D = 2`, spheres `D = 3`: the root does not
+/// depend on it); the dot products are summed in axis order, so the 2D value is the
+/// same to the bit as the written-out `r_x v_x + r_z v_z`.
 #[inline]
-pub fn contact_time(r: [f64; 2], v: [f64; 2], sigma: f64) -> Option<f64> {
-    let b = r[0] * v[0] + r[1] * v[1];
-    let c = r[0] * r[0] + r[1] * r[1] - sigma * sigma;
-    let a = v[0] * v[0] + v[1] * v[1];
+pub fn contact_time<const D: usize>(r: [f64; D], v: [f64; D], sigma: f64) -> Option<f64> {
+    let b = dot(r, v);
+    let c = dot(r, r) - sigma * sigma;
+    let a = dot(v, v);
     contact_time_from_coefficients(b, a, c)
+}
+
+/// `a·b`, summed in axis order: `a₀b₀ + a₁b₁ (+ a₂b₂)`.
+#[inline(always)]
+pub fn dot<const D: usize>(a: [f64; D], b: [f64; D]) -> f64 {
+    let mut s = a[0] * b[0];
+    for k in 1..D {
+        s += a[k] * b[k];
+    }
+    s
 }
 
 /// The stable root on its own, from the coefficients `(b, a, c)` of
@@ -109,20 +123,21 @@ pub fn contact_time_textbook(b: f64, a: f64, c: f64) -> Option<f64> {
     Some((-b - d.sqrt()) / a)
 }
 
-/// Result of one binary collision.
+/// Result of one binary collision (disks `D = 2`, spheres `D = 3`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CollisionOutcome {
+pub struct CollisionOutcome<const D: usize = 2> {
     /// Post-collision velocity of particle 1.
-    pub v1: [f64; 2],
+    pub v1: [f64; D],
     /// Post-collision velocity of particle 2.
-    pub v2: [f64; 2],
+    pub v2: [f64; D],
     /// Normal relative velocity before the collision, `v_n = (v1 − v2)·n` (negative when approaching).
     pub vn: f64,
     /// Kinetic energy lost, `ΔE = (1 − r²) μ v_n² / 2` (PHYSICS.md §1.1).
     pub energy_loss: f64,
 }
 
-/// The inelastic collision rule of the paper, Eq. (1) (PHYSICS.md §1.1):
+/// The inelastic collision rule of the paper, Eq. (1) (PHYSICS.md §1.1; for spheres the
+/// same, PHYSICS-3D.md §1):
 ///
 /// `v1' = v1 − (1+r)(μ/m1) v_n n`, `v2' = v2 + (1+r)(μ/m2) v_n n`, `μ = m1 m2/(m1+m2)`,
 /// with `n` the unit vector from particle 2 to particle 1 and `v_n = (v1 − v2)·n`.
@@ -130,18 +145,20 @@ pub struct CollisionOutcome {
 /// `n` need not be normalised: it is divided by its length here. If the pair is not
 /// approaching (`v_n ≥ 0`, possible only through round-off at a grazing contact) the
 /// velocities are returned unchanged, so that a collision can never pull two disks together.
+/// Generic in the dimension; sums in axis order (the 2D result is the written-out one's).
 #[inline]
-pub fn collide(
-    v1: [f64; 2],
-    v2: [f64; 2],
+pub fn collide<const D: usize>(
+    v1: [f64; D],
+    v2: [f64; D],
     m1: f64,
     m2: f64,
-    n: [f64; 2],
+    n: [f64; D],
     r: f64,
-) -> CollisionOutcome {
-    let len = (n[0] * n[0] + n[1] * n[1]).sqrt();
-    let n = [n[0] / len, n[1] / len];
-    let vn = (v1[0] - v2[0]) * n[0] + (v1[1] - v2[1]) * n[1];
+) -> CollisionOutcome<D> {
+    let len = dot(n, n).sqrt();
+    let n = n.map(|x| x / len);
+    let g: [f64; D] = std::array::from_fn(|k| v1[k] - v2[k]);
+    let vn = dot(g, n);
     if vn >= 0.0 || vn.is_nan() {
         return CollisionOutcome {
             v1,
@@ -155,8 +172,8 @@ pub fn collide(
     let d1 = j / m1;
     let d2 = j / m2;
     CollisionOutcome {
-        v1: [v1[0] - d1 * n[0], v1[1] - d1 * n[1]],
-        v2: [v2[0] + d2 * n[0], v2[1] + d2 * n[1]],
+        v1: std::array::from_fn(|k| v1[k] - d1 * n[k]),
+        v2: std::array::from_fn(|k| v2[k] + d2 * n[k]),
         vn,
         energy_loss: 0.5 * (1.0 - r * r) * mu * vn * vn,
     }
@@ -253,10 +270,10 @@ pub fn rough_collide(d1: RoughDisk, d2: RoughDisk, n: [f64; 2], r: f64, beta: f6
     }
 }
 
-/// Kinetic energy `m v²/2`.
+/// Kinetic energy `m v²/2` (any dimension).
 #[inline]
-pub fn kinetic_energy(m: f64, v: [f64; 2]) -> f64 {
-    0.5 * m * (v[0] * v[0] + v[1] * v[1])
+pub fn kinetic_energy<const D: usize>(m: f64, v: [f64; D]) -> f64 {
+    0.5 * m * dot(v, v)
 }
 
 /// Time for a point moving with speed `v` along one axis to cover the distance
@@ -276,6 +293,115 @@ pub fn travel_time(d: f64, v: f64) -> f64 {
 #[inline]
 pub fn bath_speed(temperature: f64, mass: f64, u: f64) -> f64 {
     (2.0 * temperature / mass).sqrt() * (-u.ln()).sqrt()
+}
+
+/// Heat-bath speed draw for spheres (PHYSICS-3D.md §4): `v = v̄ √X`, `v̄ = √(2T/m)`,
+/// `X = −ln U + g²/2 ~ Gamma(3/2, 1)` from `U` uniform on (0, 1] and `g` standard normal,
+/// so that the injected kinetic energy has mean `3T/2`, the flux-weighted share of a 3D
+/// Maxwellian at `T`. [`bath_speed`]'s `√(−ln U)` injects only `T` in 3D.
+#[inline]
+pub fn bath_speed_3d(temperature: f64, mass: f64, u: f64, g: f64) -> f64 {
+    (2.0 * temperature / mass).sqrt() * (-u.ln() + 0.5 * g * g).sqrt()
+}
+
+/// Cross product `a × b`.
+#[inline(always)]
+pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// One side of a collision of rough spheres: velocity, angular velocity, mass, radius
+/// and moment of inertia `I = q m a²` (`q = 2/5` for a uniform sphere).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoughSphere {
+    /// Velocity.
+    pub v: [f64; 3],
+    /// Angular velocity.
+    pub w: [f64; 3],
+    /// Mass.
+    pub m: f64,
+    /// Radius.
+    pub a: f64,
+    /// Moment of inertia.
+    pub i: f64,
+}
+
+/// Result of one collision of rough spheres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoughSphereOutcome {
+    /// Post-collision velocities.
+    pub v1: [f64; 3],
+    /// Of sphere 2.
+    pub v2: [f64; 3],
+    /// Post-collision angular velocities.
+    pub w1: [f64; 3],
+    /// Of sphere 2.
+    pub w2: [f64; 3],
+    /// `g·n` before (negative when approaching; the centres' `(v1 − v2)·n`).
+    pub vn: f64,
+    /// The contact points' tangential relative velocity before, `g_t = g − (g·n) n`.
+    pub gt: [f64; 3],
+    /// Energy lost: `(1 − r²) μ (g·n)²/2 + (1 − β²) μ_t |g_t|²/2`.
+    pub energy_loss: f64,
+}
+
+/// The collision of two rough spheres with constant normal and tangential restitution
+/// (PHYSICS-3D.md §1): with `n` the unit vector from sphere 2 to sphere 1 and the contact
+/// points' relative velocity `g = v1 − v2 − (a1 ω1 + a2 ω2) × n`, `g·n → −r g·n` and
+/// `g_t → −β g_t` by the impulse on sphere 1 `P = −μ (1 + r)(g·n) n − μ_t (1 + β) g_t`,
+/// `1/μ = 1/m1 + 1/m2`, `1/μ_t = 1/m1 + 1/m2 + a1²/I1 + a2²/I2`; `v1 += P/m1`,
+/// `v2 −= P/m2`, `ω1,2 −= (a1,2/I1,2) n × P`. Momentum and the angular momentum
+/// `Σ (m r × v + I ω)` are conserved. With `n` in the x–y plane and `ω` along z it is the
+/// disks' rule ([`rough_collide`], `t = ẑ × n`). `β = −1` gives [`collide`]'s velocities
+/// and leaves the spins untouched.
+pub fn rough_collide_3d(
+    s1: RoughSphere,
+    s2: RoughSphere,
+    n: [f64; 3],
+    r: f64,
+    beta: f64,
+) -> RoughSphereOutcome {
+    let len = dot(n, n).sqrt();
+    let n = n.map(|x| x / len);
+    let dv: [f64; 3] = std::array::from_fn(|k| s1.v[k] - s2.v[k]);
+    let vn = dot(dv, n);
+    let spin: [f64; 3] = std::array::from_fn(|k| s1.a * s1.w[k] + s2.a * s2.w[k]);
+    let sxn = cross(spin, n);
+    let gt: [f64; 3] = std::array::from_fn(|k| dv[k] - sxn[k] - vn * n[k]);
+    if vn >= 0.0 || vn.is_nan() {
+        return RoughSphereOutcome {
+            v1: s1.v,
+            v2: s2.v,
+            w1: s1.w,
+            w2: s2.w,
+            vn,
+            gt,
+            energy_loss: 0.0,
+        };
+    }
+    let mu = s1.m * s2.m / (s1.m + s2.m);
+    let mu_t = 1.0 / (1.0 / s1.m + 1.0 / s2.m + s1.a * s1.a / s1.i + s2.a * s2.a / s2.i);
+    // Normal impulse magnitude (negative) as in `collide`; the tangential one a vector.
+    let jn = (1.0 + r) * mu * vn;
+    let kt = (1.0 + beta) * mu_t;
+    let jt: [f64; 3] = gt.map(|x| kt * x);
+    let (n1, n2) = (jn / s1.m, jn / s2.m);
+    // n × P = −n × jt (the normal part has no torque).
+    let nxj = cross(n, jt);
+    RoughSphereOutcome {
+        v1: std::array::from_fn(|k| s1.v[k] - n1 * n[k] - jt[k] / s1.m),
+        v2: std::array::from_fn(|k| s2.v[k] + n2 * n[k] + jt[k] / s2.m),
+        w1: std::array::from_fn(|k| s1.w[k] + s1.a / s1.i * nxj[k]),
+        w2: std::array::from_fn(|k| s2.w[k] + s2.a / s2.i * nxj[k]),
+        vn,
+        gt,
+        energy_loss: 0.5 * (1.0 - r * r) * mu * vn * vn
+            + 0.5 * (1.0 - beta * beta) * mu_t * dot(gt, gt),
+    }
 }
 
 /// Wraps a coordinate into `[0, l)`.

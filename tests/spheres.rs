@@ -1,0 +1,188 @@
+//! Hard spheres (PHYSICS-3D.md §1, §4): the dimension-generic contact time and smooth
+//! rule in 3D against closed forms, the rough-sphere rule against its exact invariants
+//! (proptest), its reduction to the disks' rule in a plane, and the 3D bath-plane speed
+//! law against the energy it must inject (with the 2D law shown to fail in 3D).
+
+use granular_edmd::core::kinematics::{
+    RoughDisk, RoughSphere, bath_speed, bath_speed_3d, collide, contact_time, cross, dot,
+    kinetic_energy, rough_collide, rough_collide_3d,
+};
+use proptest::prelude::*;
+
+#[test]
+fn the_contact_time_of_spheres_head_on_oblique_and_missing() {
+    let sigma = 2.0;
+    assert_eq!(
+        contact_time([10.0, 0.0, 0.0], [-2.0, 0.0, 0.0], sigma),
+        Some(4.0)
+    );
+    // Impact parameter h split over the two transverse axes: t = d − √(σ² − h²) at v = 1.
+    for (hy, hz) in [(0.3, 0.4), (1.2, 1.6), (0.0, 1.99)] {
+        let h2: f64 = hy * hy + hz * hz;
+        let t = contact_time([20.0, hy, hz], [-1.0, 0.0, 0.0], sigma).unwrap();
+        let exact = 20.0 - (sigma * sigma - h2).sqrt();
+        assert!((t - exact).abs() < 1e-12 * exact, "{t} vs {exact}");
+    }
+    assert_eq!(
+        contact_time([20.0, 1.2, 1.6 + 1e-9], [-1.0, 0.0, 0.0], sigma),
+        None
+    );
+    assert_eq!(contact_time([20.0, 0.0, 0.0], [0.0, 0.0, 1.0], sigma), None);
+}
+
+#[test]
+fn the_smooth_rule_of_spheres_head_on() {
+    // Equal masses, r: head-on along z, v_n = −2, the velocities become ∓ r (PHYSICS-3D.md §1).
+    let r = 0.8;
+    let o = collide(
+        [0.0, 0.0, -1.0],
+        [0.0, 0.0, 1.0],
+        1.0,
+        1.0,
+        [0.0, 0.0, 2.0],
+        r,
+    );
+    assert_eq!(o.v1, [0.0, 0.0, r]);
+    assert_eq!(o.v2, [0.0, 0.0, -r]);
+    assert_eq!(o.vn, -2.0);
+    assert!((o.energy_loss - 0.5 * (1.0 - r * r) * 0.5 * 4.0).abs() < 1e-15);
+}
+
+fn v3() -> impl Strategy<Value = [f64; 3]> {
+    prop::array::uniform3(-3.0f64..3.0)
+}
+
+proptest! {
+    /// g·n → −r g·n and g_t → −β g_t; momentum and angular momentum (about the origin,
+    /// the contact on the line of centres) conserved; energy lost as §1 states, and as
+    /// the outcome books it.
+    #[test]
+    fn rough_sphere_invariants(
+        v1 in v3(), v2 in v3(), w1 in v3(), w2 in v3(),
+        m1 in 0.2f64..8.0, m2 in 0.2f64..8.0, a1 in 0.3f64..3.0, a2 in 0.3f64..3.0,
+        q1 in 0.1f64..0.7, q2 in 0.1f64..0.7, theta in 0.0f64..std::f64::consts::PI, phi in 0.0f64..std::f64::consts::TAU,
+        r in 0.0f64..1.0, beta in -1.0f64..1.0,
+    ) {
+        let n = [theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()];
+        let sigma = a1 + a2;
+        let x2 = [0.3, -0.7, 0.2];
+        let x1: [f64; 3] = std::array::from_fn(|k| x2[k] + sigma * n[k]);
+        let s1 = RoughSphere { v: v1, w: w1, m: m1, a: a1, i: q1 * m1 * a1 * a1 };
+        let s2 = RoughSphere { v: v2, w: w2, m: m2, a: a2, i: q2 * m2 * a2 * a2 };
+        let o = rough_collide_3d(s1, s2, n.map(|x| sigma * x), r, beta);
+        prop_assume!(o.vn < -1e-6);
+        let g = |v1: [f64; 3], v2: [f64; 3], w1: [f64; 3], w2: [f64; 3]| {
+            let spin: [f64; 3] = std::array::from_fn(|k| a1 * w1[k] + a2 * w2[k]);
+            let sxn = cross(spin, n);
+            let g: [f64; 3] = std::array::from_fn(|k| v1[k] - v2[k] - sxn[k]);
+            let gn = dot(g, n);
+            (gn, std::array::from_fn::<f64, 3, _>(|k| g[k] - gn * n[k]))
+        };
+        let (gn, gt) = g(v1, v2, w1, w2);
+        let (gn2, gt2) = g(o.v1, o.v2, o.w1, o.w2);
+        let scale = 1.0 + gn.abs() + dot(gt, gt).sqrt();
+        prop_assert!((gn2 + r * gn).abs() < 1e-11 * scale, "g_n {gn} → {gn2}");
+        for k in 0..3 {
+            prop_assert!((gt2[k] + beta * gt[k]).abs() < 1e-11 * scale, "g_t {gt:?} → {gt2:?}");
+            let p0 = m1 * v1[k] + m2 * v2[k];
+            let p1 = m1 * o.v1[k] + m2 * o.v2[k];
+            prop_assert!((p1 - p0).abs() < 1e-11 * (1.0 + p0.abs() + m1 + m2));
+        }
+        let l = |v1: [f64; 3], v2: [f64; 3], w1: [f64; 3], w2: [f64; 3]| -> [f64; 3] {
+            let (c1, c2) = (cross(x1, v1), cross(x2, v2));
+            std::array::from_fn(|k| m1 * c1[k] + m2 * c2[k] + s1.i * w1[k] + s2.i * w2[k])
+        };
+        let (l0, l1) = (l(v1, v2, w1, w2), l(o.v1, o.v2, o.w1, o.w2));
+        let ls = 1.0 + dot(l0, l0).sqrt() + m1 + m2;
+        for k in 0..3 {
+            prop_assert!((l1[k] - l0[k]).abs() < 1e-10 * ls, "L {l0:?} → {l1:?}");
+        }
+        let e = |v1, v2, w1: [f64; 3], w2: [f64; 3]| {
+            kinetic_energy(m1, v1) + kinetic_energy(m2, v2)
+                + 0.5 * s1.i * dot(w1, w1) + 0.5 * s2.i * dot(w2, w2)
+        };
+        let mu = m1 * m2 / (m1 + m2);
+        let mu_t = 1.0 / (1.0 / m1 + 1.0 / m2 + a1 * a1 / s1.i + a2 * a2 / s2.i);
+        let de = -(1.0 - r * r) * mu * gn * gn / 2.0 - (1.0 - beta * beta) * mu_t * dot(gt, gt) / 2.0;
+        let (e0, e1) = (e(v1, v2, w1, w2), e(o.v1, o.v2, o.w1, o.w2));
+        prop_assert!((e1 - e0 - de).abs() < 1e-10 * (1.0 + e0), "ΔE {} against {de}", e1 - e0);
+        prop_assert!((o.energy_loss + de).abs() < 1e-10 * (1.0 + e0));
+        // Equal uniform spheres: μ_t = μ q/(1 + q) (§1).
+        let eq = |q: f64| 1.0 / (2.0 / m1 + 2.0 / (q * m1));
+        prop_assert!((eq(q1) - 0.5 * m1 * q1 / (1.0 + q1)).abs() < 1e-12 * m1);
+    }
+
+    /// In a plane (n and v in x–y, ω along z) the sphere rule is the disks' rule.
+    #[test]
+    fn rough_spheres_in_a_plane_are_rough_disks(
+        v1 in prop::array::uniform2(-3.0f64..3.0), v2 in prop::array::uniform2(-3.0f64..3.0),
+        w1 in -3.0f64..3.0, w2 in -3.0f64..3.0, m1 in 0.2f64..8.0, m2 in 0.2f64..8.0,
+        a1 in 0.3f64..3.0, a2 in 0.3f64..3.0, angle in 0.0f64..6.3,
+        r in 0.0f64..1.0, beta in -1.0f64..1.0,
+    ) {
+        let n = [angle.cos(), angle.sin()];
+        let (i1, i2) = (0.5 * m1 * a1 * a1, 0.4 * m2 * a2 * a2);
+        let d = rough_collide(
+            RoughDisk { v: v1, w: w1, m: m1, a: a1, i: i1 },
+            RoughDisk { v: v2, w: w2, m: m2, a: a2, i: i2 },
+            n, r, beta,
+        );
+        let s = rough_collide_3d(
+            RoughSphere { v: [v1[0], v1[1], 0.0], w: [0.0, 0.0, w1], m: m1, a: a1, i: i1 },
+            RoughSphere { v: [v2[0], v2[1], 0.0], w: [0.0, 0.0, w2], m: m2, a: a2, i: i2 },
+            [n[0], n[1], 0.0], r, beta,
+        );
+        let tol = 1e-12 * (1.0 + v1[0].abs() + v1[1].abs() + v2[0].abs() + v2[1].abs() + w1.abs() + w2.abs()) * (1.0 + a1 + a2);
+        for k in 0..2 {
+            prop_assert!((s.v1[k] - d.v1[k]).abs() < tol && (s.v2[k] - d.v2[k]).abs() < tol);
+        }
+        prop_assert!((s.w1[2] - d.w1).abs() < tol * (1.0 + m1 / i1) && (s.w2[2] - d.w2).abs() < tol * (1.0 + m2 / i2));
+        prop_assert!(s.v1[2] == 0.0 && s.w1[0] == 0.0 && s.w1[1] == 0.0);
+        prop_assert!((s.energy_loss - d.energy_loss).abs() < tol * (1.0 + d.energy_loss) * (m1 + m2));
+    }
+
+    /// β = −1: the smooth rule's velocities bit for bit, spins unchanged.
+    #[test]
+    fn rough_spheres_with_beta_minus_one_are_smooth(
+        v1 in v3(), v2 in v3(), w1 in v3(), w2 in v3(), n in v3(),
+        m1 in 0.2f64..8.0, m2 in 0.2f64..8.0, r in 0.0f64..1.0,
+    ) {
+        let s = rough_collide_3d(
+            RoughSphere { v: v1, w: w1, m: m1, a: 1.0, i: 0.4 * m1 },
+            RoughSphere { v: v2, w: w2, m: m2, a: 1.5, i: 0.4 * m2 * 2.25 },
+            n, r, -1.0,
+        );
+        let c = collide(v1, v2, m1, m2, n, r);
+        prop_assert_eq!(s.v1, c.v1);
+        prop_assert_eq!(s.v2, c.v2);
+        for k in 0..3 {
+            prop_assert!(s.w1[k] == w1[k] && s.w2[k] == w2[k]);
+        }
+    }
+}
+
+/// A bath plane must inject, per crossing, the flux-weighted mean energy of a 3D
+/// Maxwellian at `T`: `⟨m v²/2⟩ = 3T/2` (PHYSICS-3D.md §4). The 3D law does, within
+/// 4.5 SEs of 2·10⁵ draws (false alarm 7e-6, fixed seed); the 2D law `√(−ln U)` reused
+/// in 3D injects `T` and fails by more than 100 SEs.
+#[test]
+fn the_3d_bath_speed_law_injects_three_halves_t_and_the_2d_law_does_not() {
+    use granular_edmd::core::draw::{gaussian, uniform_open0};
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+    let (t, m, n) = (1.7, 2.5, 200_000);
+    let (mut s3, mut q3, mut s2) = (0.0, 0.0, 0.0);
+    for _ in 0..n {
+        let u = uniform_open0(&mut rng);
+        let g = gaussian(&mut rng);
+        let e3 = 0.5 * m * bath_speed_3d(t, m, u, g).powi(2);
+        s3 += e3;
+        q3 += e3 * e3;
+        s2 += 0.5 * m * bath_speed(t, m, u).powi(2);
+    }
+    let nf = n as f64;
+    let mean = s3 / nf;
+    let se = ((q3 / nf - mean * mean) / nf).sqrt();
+    assert!((mean - 1.5 * t).abs() < 4.5 * se, "{mean} ± {se}");
+    assert!((s2 / nf - 1.5 * t).abs() > 100.0 * se, "{}", s2 / nf);
+}
