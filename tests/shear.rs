@@ -497,3 +497,77 @@ fn sheared_msd_and_rdf_look_through_the_sliding_images() {
     eprintln!("crossings not unfolded, at {t:.3}: {dev:.4e} vs {tol:.4e}");
     assert!(dev > tol, "the broken path passes: {dev} ≤ {tol}");
 }
+
+/// The elastic viscosity from the heating rate, `η* = Δ√T/Δt · 4σ n √π/(√m γ̇²)` (the
+/// exact heating identity of PHYSICS-SHEAR.md §2 with `η ∝ √T`), of 400 elastic disks at
+/// φ = 0.1 and a* = 0.04 over 200 collisions per disk, for a boundary and for a broken one
+/// that hides the image velocity from pairs across the plane. The correct boundary lands
+/// within 60 % of Enskog's η*: 4.5 times the scatter of such a short run, 13 % over seeds
+/// 23–27 (η* 1.25, 0.90, 1.07, 0.93, 1.12 against 1.11; false alarm about 1e-5). This is
+/// not the validation's check, which runs 16 000 disks. The broken one heats the gas
+/// through spurious kicks of order `U = γ̇ l_z` at every cross-plane collision and misses
+/// by a factor of more than three (4.3–5.2 on the same seeds).
+#[test]
+fn the_heating_rate_viscosity_catches_a_hidden_image_velocity() {
+    use granular_edmd::core::engine::{Checker, Engine, NoObserver};
+    let (n, phi, sigma) = (400usize, 0.1, 2.0);
+    let l = (n as f64 * std::f64::consts::PI / phi).sqrt();
+    let dens = phi / std::f64::consts::PI;
+    let rate = 0.04 * granular_edmd::theory::shear::nu0(dens, sigma, 1.0, 1.0);
+    let text = format!(
+        "version = 1\nseed = 23\n[box]\nlx = {l}\nly = {l}\n[[species]]\nname = \"d\"\nradius = 1.0\ncount = {n}\n[init]\ntemperature = 1.0\n"
+    );
+    let s = Scene::from_toml(&text, "heating").unwrap();
+    let le = LeesEdwards::new(rate, s.box_l, 0.0);
+    fn eta<W: granular_edmd::core::seams::Boundary + Clone>(
+        s: &Scene,
+        w: W,
+        collisions: u64,
+        rate: f64,
+        dens: f64,
+    ) -> f64 {
+        let fx = Effects {
+            rule: Elastic,
+            baths: NoBaths,
+            flight: Ballistic,
+            boundary: w,
+        };
+        let sys = build_system_with(s, fx).unwrap();
+        let n = sys.n() as f64;
+        let mut e = Engine::new(sys, Checker::Off);
+        while e.sys.tally.collisions < 10 * n as u64 {
+            e.step(&mut NoObserver).unwrap();
+        }
+        let (e0, _, _) = e.sys.peculiar_totals_at(e.now);
+        let t0 = e.time();
+        while e.sys.tally.collisions < collisions {
+            e.step(&mut NoObserver).unwrap();
+        }
+        let (e1, _, _) = e.sys.peculiar_totals_at(e.now);
+        let slope = ((e1 / n).sqrt() - (e0 / n).sqrt()) / (e.time() - t0);
+        slope * 4.0 * 2.0 * dens * std::f64::consts::PI.sqrt() / (rate * rate)
+    }
+    let theory = granular_edmd::theory::shear::enskog_eta_elastic(
+        phi,
+        granular_edmd::theory::henderson_g(phi),
+        granular_edmd::theory::shear::SONINE_ETA.0,
+    );
+    let good = eta(&s, le, 100 * n as u64, rate, dens);
+    let bad = eta(
+        &s,
+        Broken {
+            le,
+            shift_v: true,
+            pair_u: false,
+        },
+        100 * n as u64,
+        rate,
+        dens,
+    );
+    eprintln!("η*: {good:.4} (boundary), {bad:.4} (image velocity hidden), Enskog {theory:.4}");
+    assert!((good / theory - 1.0).abs() < 0.6, "{good} vs {theory}");
+    assert!(
+        bad / theory > 3.0 || bad / theory < 1.0 / 3.0,
+        "{bad} vs {theory}"
+    );
+}
