@@ -227,26 +227,18 @@ fn identities<P: PairRule + Clone, W: granular_edmd::core::seams::Boundary + Clo
         boundary,
     };
     let sys = build_system_with(s, fx).unwrap();
-    let (e0, _, p0) = sys.peculiar_totals_at(0.0);
-    let pz: f64 = sys.p.iter().map(|q| q.mass * q.v[1]).sum();
-    let scale_p: f64 = sys
-        .p
-        .iter()
-        .map(|q| q.mass * sys.peculiar(q)[0].abs())
-        .sum();
-    let rate = sys.boundary.shear_rate();
+    let start = sys.shear_identity_start();
     let mut eng = Engine::new(sys, Checker::Off);
     eng.rebase_every = rebase_every;
     for _ in 0..events {
         eng.step(&mut NoObserver).unwrap();
     }
-    let now = eng.now;
-    let (e1, _, p1) = eng.sys.peculiar_totals_at(now);
-    let q = eng.sys.tally.collision_loss.value();
-    let w = eng.sys.shear_work_at(now);
+    let (energy, momentum) = eng
+        .sys
+        .shear_identity_residuals(&start, eng.now, eng.time());
     Identities {
-        energy: ((e1 - e0) - (w - q)).abs() / (e0.max(e1) + q),
-        momentum: ((p1[0] - p0[0]) + rate * eng.time() * pz).abs() / scale_p,
+        energy,
+        momentum,
         crossings: eng.sys.tally.crossings,
         collisions: eng.sys.tally.collisions,
     }

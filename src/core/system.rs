@@ -14,6 +14,7 @@ pub use crate::core::particle::Particle;
 
 mod persist;
 mod shear;
+pub use shear::ShearIdentityStart;
 use shear::sheared_pair_time;
 
 /// Counts and energy bookkeeping of a run.

@@ -79,6 +79,43 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         (e.value(), by, [px.value(), pz.value()])
     }
 
+    /// The start of the shear identities of PHYSICS-SHEAR.md §2, taken at the run's
+    /// start (time 0, nothing booked yet): see [`System::shear_identity_residuals`].
+    pub fn shear_identity_start(&self) -> ShearIdentityStart {
+        let (energy, _, p) = self.peculiar_totals_at(0.0);
+        ShearIdentityStart {
+            energy,
+            momentum_x: p[0],
+            momentum_z: self.p.iter().map(|q| q.mass * q.v[1]).sum(),
+            scale: self
+                .p
+                .iter()
+                .map(|q| q.mass * self.peculiar(q)[0].abs())
+                .sum(),
+        }
+    }
+
+    /// The relative residuals `(energy, momentum)` at `now` (the engine's clock; `elapsed`
+    /// the time since the start) of the peculiar-energy identity
+    /// `E_p(t) − E_p(0) = −γ̇ (K + C) − Q`, relative to `E_p + Q`, and of the momentum
+    /// identity `Σ m V_x(t) − Σ m V_x(0) = −γ̇ t Σ m v_z`, relative to `Σ m |V_x(0)|`
+    /// (PHYSICS-SHEAR.md §2; exact per trajectory, so both are round-off).
+    pub fn shear_identity_residuals(
+        &self,
+        start: &ShearIdentityStart,
+        now: f64,
+        elapsed: f64,
+    ) -> (f64, f64) {
+        let (e1, _, p1) = self.peculiar_totals_at(now);
+        let q = self.tally.collision_loss.value();
+        let w = self.shear_work_at(now);
+        let rate = self.boundary.shear_rate();
+        (
+            ((e1 - start.energy) - (w - q)).abs() / (start.energy.max(e1) + q),
+            ((p1[0] - start.momentum_x) + rate * elapsed * start.momentum_z).abs() / start.scale,
+        )
+    }
+
     /// A sheared box: the work of the shear on the peculiar motion from the start of the
     /// run to `t`, `−γ̇ (K + C)` with the flights still open at `t` included (zero in any
     /// other box).
@@ -93,6 +130,19 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         }
         self.tally.shear_work(rate) - rate * open.value()
     }
+}
+
+/// What the shear identities compare against ([`System::shear_identity_start`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShearIdentityStart {
+    /// `E_p(0)`.
+    pub energy: f64,
+    /// `Σ m V_x(0)`.
+    pub momentum_x: f64,
+    /// `Σ m v_z` (conserved).
+    pub momentum_z: f64,
+    /// `Σ m |V_x(0)|`, the momentum residual's scale.
+    pub scale: f64,
 }
 
 /// A sheared box: the predicted collision time of `pi` and `q` (infinite if none, or not

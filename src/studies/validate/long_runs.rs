@@ -168,13 +168,7 @@ fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64
         boundary: crate::effects::LeesEdwards::new(sh.rate, s.box_l, sh.offset),
     };
     let sys = crate::run::build_system_with(&s, fx).expect("placement");
-    let (e0, _, p0) = sys.peculiar_totals_at(0.0);
-    let pz: f64 = sys.p.iter().map(|q| q.mass * q.v[1]).sum();
-    let scale_p: f64 = sys
-        .p
-        .iter()
-        .map(|q| q.mass * sys.peculiar(q)[0].abs())
-        .sum();
+    let start0 = sys.shear_identity_start();
     let mut e = Engine::new(sys, Checker::Off);
     if rebase > 0 {
         e.rebase_every = rebase;
@@ -183,12 +177,7 @@ fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64
     let start = std::time::Instant::now();
     run_to(&mut e, collisions);
     let secs = start.elapsed().as_secs_f64();
-    let now = e.now;
-    let (e1, _, p1) = e.sys.peculiar_totals_at(now);
-    let q = e.sys.tally.collision_loss.value();
-    let w = e.sys.shear_work_at(now);
-    let energy = ((e1 - e0) - (w - q)).abs() / (e0.max(e1) + q);
-    let momentum = ((p1[0] - p0[0]) + rate * e.time() * pz).abs() / scale_p;
+    let (energy, momentum) = e.sys.shear_identity_residuals(&start0, e.now, e.time());
     let note = format!(
         "N = {n}, φ = {phi}, r = {r}, γ̇ = {rate}, {} collisions, {} crossings, rebasing every {every} events ({} rebasings), simulated time {:.4e}, {secs:.0} s; residuals {energy:.1e} (energy), {momentum:.1e} (momentum)",
         e.sys.tally.collisions,

@@ -75,6 +75,31 @@ fn run_text(text: &str) -> crate::run::RunOutput {
     run_scene(&s, RunOptions::default(), &mut Control::none()).expect("validation runs")
 }
 
+/// The reduced rheology of a run of equal disks (its `summary.json` `shear.reduced`).
+fn reduced(o: &crate::run::RunOutput) -> ReducedRheology {
+    o.summary
+        .shear
+        .as_ref()
+        .and_then(|s| s.reduced.clone())
+        .expect("equal disks")
+}
+
+/// The homogeneity monitors of a sheared run at rate `rate`: the largest
+/// `|u_x − γ̇ z|/SE` and `|n(z) − n|/SE` over its profile slices (10 of them).
+fn monitors(o: &crate::run::RunOutput, rate: f64) -> (f64, f64) {
+    let z_flow = largest_z(&o.profiles, |p| {
+        (
+            p.u_x.unwrap_or(f64::NAN),
+            p.u_x_se.unwrap_or(f64::NAN),
+            rate * p.z_paper * 2.0,
+        )
+    });
+    (
+        z_flow,
+        largest_z(&o.profiles, |p| (p.density, p.density_se, 0.1)),
+    )
+}
+
 /// Largest `|x − x₀|/SE` over the profile rows, with `x₀` the expected value.
 fn largest_z(
     rows: &[crate::observe::ProfileRow],
@@ -133,8 +158,7 @@ pub fn shear_checks(size: Size) -> Vec<Check> {
             interval,
         );
         let o = run_text(&text);
-        let sh = o.summary.shear.as_ref().expect("sheared");
-        let red = sh.reduced.clone().expect("equal disks");
+        let red = reduced(&o);
         let chi = theory::henderson_g(phi);
         let th = enskog_eta_elastic(phi, chi, fe);
         let delta = (0.03f64.hypot(fe_err / fe)) * th;
@@ -219,12 +243,7 @@ pub fn usf_state_checks(
         interval,
     );
     let o = run_text(&text);
-    let red = o
-        .summary
-        .shear
-        .as_ref()
-        .and_then(|s| s.reduced.clone())
-        .expect("equal disks");
+    let red = reduced(&o);
     let note = format!(
         "{n} disks, φ = {phi}, r = {r_run}, γ̇ = {rate}, {collisions} collisions after {} (seed {seed})",
         200 * n
@@ -270,14 +289,7 @@ pub fn usf_state_checks(
     ));
     // Homogeneity monitors: 10 slices each, Bonferroni 4.5 SE per slice at 1e-4
     // for the pair.
-    let z_flow = largest_z(&o.profiles, |p| {
-        (
-            p.u_x.unwrap_or(f64::NAN),
-            p.u_x_se.unwrap_or(f64::NAN),
-            rate * p.z_paper * 2.0,
-        )
-    });
-    let z_dens = largest_z(&o.profiles, |p| (p.density, p.density_se, 0.1));
+    let (z_flow, z_dens) = monitors(&o, rate);
     out.push(bound(
         g,
         &format!(
@@ -352,22 +364,9 @@ pub fn dilute_usf_checks(
             interval,
         );
         let o = run_text(&text);
-        let red = o
-            .summary
-            .shear
-            .as_ref()
-            .and_then(|s| s.reduced.clone())
-            .expect("equal disks");
-        let z_flow = largest_z(&o.profiles, |p| {
-            (
-                p.u_x.unwrap_or(f64::NAN),
-                p.u_x_se.unwrap_or(f64::NAN),
-                rate * p.z_paper * 2.0,
-            )
-        });
-        let z_dens = largest_z(&o.profiles, |p| (p.density, p.density_se, 0.1));
+        let (z_flow, z_dens) = monitors(&o, rate);
         worst = worst.max(z_flow).max(z_dens);
-        reds.push(red);
+        reds.push(reduced(&o));
     }
     let note = format!(
         "{n} disks at φ = {:?}, r = {r_run}, {collisions} collisions each after {} (seeds {seed}–{}); linear fit to φ → 0",
