@@ -8,14 +8,11 @@
 //! [`wrap`]. The unwrapped position at any time is then the virtual position plus the
 //! image count times the side.
 //!
-//! **In a sheared box** ([`Msd::sheared`]) the displacement is the peculiar one,
-//! `Δr = ∫ V dt` with `V = v − γ̇ z x̂` (the motion relative to the mean flow), and the
-//! VACF is `⟨V(0)·V(τ)⟩`, so the identity below holds as it does at rest. Along a
-//! (ballistic) flight of length `τ` from the stored state, `∫ V_x = v_x τ − γ̇ τ (z + v_z τ/2)`;
-//! at each event the observer books the path's end minus the disk's new stored position
-//! (a plane crossing jumps x by the image offset and z by `l_z`, neither part of the
-//! peculiar path), so the path runs on continuously. The lab displacement along x would
-//! also hold the mean flow's advection (Taylor dispersion, `⟨Δx²⟩ ∝ γ̇² t³`).
+//! **In a sheared box** ([`Msd::sheared`]) the displacement is the peculiar path
+//! `∫ V dt`, `V = v − γ̇ z x̂`, and the VACF `⟨V(0)·V(τ)⟩`, so the identity below holds as
+//! at rest. Along a straight flight of length `τ`, `∫ V_x = v_x τ − γ̇ τ (z + v_z τ/2)`; at
+//! each event the path's end minus the disk's new stored position is booked (a crossing's
+//! jumps of x and z are not part of the path). The mean flow's advection is not in it.
 //!
 //! **Estimator.** Time origins every `origin_interval`; at each origin the unwrapped
 //! positions and velocities of all disks are kept, and at each lag `τ_k` after it
@@ -113,12 +110,11 @@ pub struct Msd {
     sheared: Option<Sheared>,
 }
 
-/// The peculiar path's bookkeeping in a sheared box.
+/// The peculiar path in a sheared box: per disk the path minus the stored position
+/// (`base`), and path ends booked before an event, settled after it (`pending`).
 struct Sheared {
     rate: f64,
-    /// Per disk: the peculiar path minus the stored position's.
     base: Vec<[f64; 2]>,
-    /// Path ends booked before an event, settled after it.
     pending: Vec<(usize, [f64; 2])>,
 }
 
@@ -173,9 +169,8 @@ impl Msd {
         }
     }
 
-    /// A sheared box at rate `γ̇` (Lees–Edwards along z): peculiar displacements and
-    /// velocities (see the module docs). The flights must be straight. With `wrapped`,
-    /// the deliberately broken estimator keeps the plane's jumps in the path.
+    /// A sheared box at rate `γ̇`, straight flights (module docs); with `wrapped`, the
+    /// broken estimator keeps the plane's jumps.
     pub fn sheared(mut self, rate: f64) -> Self {
         self.sheared = Some(Sheared {
             rate,
