@@ -216,7 +216,15 @@ pub fn has_half_box_symmetry(case: &str) -> bool {
 /// Measured: at r = 0.60 the golden run keeps its cluster in one slab for all 3e8
 /// collisions (ρ_S/⟨ρ_S⟩ 3.39 at Z = 35 against 0.34 at Z = 75; unsymmetrised max |z| =
 /// 13.7 against a 3e6 run); at r = 0.90 a 3e6 run reached |z| = 7.55 at a peak. The
-/// paper's mirror-symmetry claim is tested on the raw golden profiles.
+/// paper's mirror-symmetry claim is tested on the raw golden profiles. The temperature
+/// of a slice pair is weighted by the two slices' densities (the temperature of the disks
+/// in both): the plain mean of the two temperatures weighs a dilute hot slice as much as a
+/// dense cold one and so depends on how the cluster splits between the slabs. At r = 0.60
+/// it read 0.16 for the golden run near a line and 0.06–0.08 for runs of 2·10⁶ + 2·10⁶
+/// collisions, χ²/n ≈ 19 over the profile and a largest |z| of 7.1–8.4 on six seeds
+/// against the threshold 8.6; weighted, three of those runs give χ²/n ≈ 4.8 and |z| ≤ 5.6.
+/// χ²/n stays above 1 there: at r = 0.60 a short run's block errors do not cover all its
+/// slow fluctuations.
 pub fn comparable(case: &str, rows: &[ProfileRow]) -> Vec<ProfileRow> {
     let symmetric = has_half_box_symmetry(case);
     let n = rows.len() / 2;
@@ -231,8 +239,17 @@ pub fn comparable(case: &str, rows: &[ProfileRow]) -> Vec<ProfileRow> {
             o.density = 0.5 * (a.density + b.density);
             o.density_se = 0.5 * a.density_se.hypot(b.density_se);
             o.density_rel = 0.5 * (a.density_rel + b.density_rel);
-            o.temperature = 0.5 * (a.temperature + b.temperature);
-            o.temperature_se = 0.5 * a.temperature_se.hypot(b.temperature_se);
+            // The temperature of the two slices together: weighted by their counts
+            // (Σ energy / Σ count), not the plain mean of two ratios, which depends on
+            // how a cluster splits between the slabs (see above).
+            let (wa, wb) = (a.density, b.density);
+            if wa + wb > 0.0 {
+                o.temperature = (wa * a.temperature + wb * b.temperature) / (wa + wb);
+                o.temperature_se = (wa * a.temperature_se).hypot(wb * b.temperature_se) / (wa + wb);
+            } else {
+                o.temperature = 0.5 * (a.temperature + b.temperature);
+                o.temperature_se = 0.5 * a.temperature_se.hypot(b.temperature_se);
+            }
         }
     }
     out
