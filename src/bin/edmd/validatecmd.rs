@@ -32,14 +32,6 @@ pub(crate) fn cmd_validate(
     let mut raw = Raw::default();
     let mut checks = vec![];
     let mut times = vec![];
-    for g in GROUPS {
-        if only.is_empty() || only.iter().any(|o| o == g) {
-            let t = std::time::Instant::now();
-            checks.extend(run_group(g, size, &mut raw).expect("a known group"));
-            times.push(format!("{g} {:.0} s", t.elapsed().as_secs_f64()));
-        }
-    }
-    let secs = start.elapsed().as_secs_f64();
     let cmd = format!(
         "edmd validate{}{}{}",
         if quick { " --quick" } else { "" },
@@ -51,24 +43,33 @@ pub(crate) fn cmd_validate(
         if committed { " --report" } else { "" }
     );
     let cmd = cmd.as_str();
-    let mut groups: std::collections::BTreeMap<
-        String,
-        Vec<&granular_edmd::studies::validate::Check>,
-    > = Default::default();
-    for c in &checks {
-        groups.entry(c.group.clone()).or_default().push(c);
+    // Each group's results are written as soon as the group ends (a full run takes hours:
+    // an interrupted one keeps the groups it finished), with a line on stderr.
+    for g in GROUPS {
+        if only.is_empty() || only.iter().any(|o| o == g) {
+            let t = std::time::Instant::now();
+            let cs = run_group(g, size, &mut raw).expect("a known group");
+            let secs = t.elapsed().as_secs_f64();
+            times.push(format!("{g} {secs:.0} s"));
+            let v = serde_json::json!({
+                "command": cmd, "version": granular_edmd::run::VERSION,
+                "commit": granular_edmd::run::COMMIT, "checks": &cs,
+            });
+            granular_edmd::io::output::write_atomic(
+                &out.join(format!("{g}.json")),
+                &serde_json::to_vec_pretty(&v).map_err(|e| ExitError::Failure(e.into()))?,
+            )
+            .map_err(|e| ExitError::Failure(e.into()))?;
+            eprintln!(
+                "{g}: {} of {} checks pass ({secs:.0} s); {}",
+                cs.iter().filter(|c| c.pass).count(),
+                cs.len(),
+                out.join(format!("{g}.json")).display()
+            );
+            checks.extend(cs);
+        }
     }
-    for (g, cs) in &groups {
-        let v = serde_json::json!({
-            "command": cmd, "version": granular_edmd::run::VERSION,
-            "commit": granular_edmd::run::COMMIT, "checks": cs,
-        });
-        granular_edmd::io::output::write_atomic(
-            &out.join(format!("{g}.json")),
-            &serde_json::to_vec_pretty(&v).map_err(|e| ExitError::Failure(e.into()))?,
-        )
-        .map_err(|e| ExitError::Failure(e.into()))?;
-    }
+    let secs = start.elapsed().as_secs_f64();
     granular_edmd::io::output::write_atomic(
         &out.join("raw.json"),
         &serde_json::to_vec(&raw).map_err(|e| ExitError::Failure(e.into()))?,
