@@ -242,14 +242,10 @@ pub fn comparable(case: &str, rows: &[ProfileRow]) -> Vec<ProfileRow> {
             // The temperature of the two slices together: weighted by their counts
             // (Σ energy / Σ count), not the plain mean of two ratios, which depends on
             // how a cluster splits between the slabs (see above).
+            // Two empty slices give NaN, as their temperatures are; `compare` skips it.
             let (wa, wb) = (a.density, b.density);
-            if wa + wb > 0.0 {
-                o.temperature = (wa * a.temperature + wb * b.temperature) / (wa + wb);
-                o.temperature_se = (wa * a.temperature_se).hypot(wb * b.temperature_se) / (wa + wb);
-            } else {
-                o.temperature = 0.5 * (a.temperature + b.temperature);
-                o.temperature_se = 0.5 * a.temperature_se.hypot(b.temperature_se);
-            }
+            o.temperature = (wa * a.temperature + wb * b.temperature) / (wa + wb);
+            o.temperature_se = (wa * a.temperature_se).hypot(wb * b.temperature_se) / (wa + wb);
         }
     }
     out
