@@ -130,6 +130,10 @@ enum Cmd {
         /// without it the section goes to report.md in the output folder.
         #[arg(long, num_args = 0..=1, default_missing_value = "REPORT.md")]
         report: Option<PathBuf>,
+        /// Check groups run side by side (each group's runs are seeded on their own, so
+        /// the results do not depend on it).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
     },
     /// Figures 1–3, the segregation table and the paper's claims from golden/*.json, into
     /// out/report/ (with --report: figures/ and REPORT.md).
@@ -313,11 +317,12 @@ fn main() {
             only,
             out,
             report,
+            jobs,
         } => {
             let committed = report.is_some();
             let out = out_dir(out, committed, "validation", "validate");
             let report = report_path(report, &out);
-            cmd_validate(quick, &only, &out, &report, committed)
+            cmd_validate(quick, &only, &out, &report, committed, jobs)
         }
         Cmd::Bench {
             scene,

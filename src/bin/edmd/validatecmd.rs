@@ -8,6 +8,7 @@ pub(crate) fn cmd_validate(
     out: &Path,
     report: &Path,
     committed: bool,
+    jobs: usize,
 ) -> Result<(), ExitError> {
     use granular_edmd::studies::validate::{GROUPS, Raw, Size, run_group, table};
     for g in only {
@@ -29,45 +30,59 @@ pub(crate) fn cmd_validate(
         .map_err(|e| ExitError::Usage(format!("cannot create {}: {e}", out.display())))?;
     let size = if quick { Size::quick() } else { Size::full() };
     let start = std::time::Instant::now();
-    let mut raw = Raw::default();
-    let mut checks = vec![];
-    let mut times = vec![];
     let cmd = format!(
-        "edmd validate{}{}{}",
+        "edmd validate{}{}{}{}",
         if quick { " --quick" } else { "" },
         if only.is_empty() {
             String::new()
         } else {
             format!(" --only {}", only.join(","))
         },
-        if committed { " --report" } else { "" }
+        if committed { " --report" } else { "" },
+        if jobs > 1 {
+            format!(" --jobs {jobs}")
+        } else {
+            String::new()
+        }
     );
     let cmd = cmd.as_str();
+    let groups: Vec<&str> = GROUPS
+        .into_iter()
+        .filter(|g| only.is_empty() || only.iter().any(|o| o == g))
+        .collect();
     // Each group's results are written as soon as the group ends (a full run takes hours:
-    // an interrupted one keeps the groups it finished), with a line on stderr.
-    for g in GROUPS {
-        if only.is_empty() || only.iter().any(|o| o == g) {
-            let t = std::time::Instant::now();
-            let cs = run_group(g, size, &mut raw).expect("a known group");
-            let secs = t.elapsed().as_secs_f64();
-            times.push(format!("{g} {secs:.0} s"));
-            let v = serde_json::json!({
-                "command": cmd, "version": granular_edmd::run::VERSION,
-                "commit": granular_edmd::run::COMMIT, "checks": &cs,
-            });
-            granular_edmd::io::output::write_atomic(
-                &out.join(format!("{g}.json")),
-                &serde_json::to_vec_pretty(&v).map_err(|e| ExitError::Failure(e.into()))?,
-            )
-            .map_err(|e| ExitError::Failure(e.into()))?;
-            eprintln!(
-                "{g}: {} of {} checks pass ({secs:.0} s); {}",
-                cs.iter().filter(|c| c.pass).count(),
-                cs.len(),
-                out.join(format!("{g}.json")).display()
-            );
-            checks.extend(cs);
-        }
+    // an interrupted one keeps the groups it finished), with a line on stderr. Groups run
+    // `jobs` at a time, each with its own raw data, merged in the order of GROUPS.
+    let done = parallel(&groups, jobs, |_, &g| -> Result<_, ExitError> {
+        let t = std::time::Instant::now();
+        let mut raw = Raw::default();
+        let cs = run_group(g, size, &mut raw).expect("a known group");
+        let secs = t.elapsed().as_secs_f64();
+        let v = serde_json::json!({
+            "command": cmd, "version": granular_edmd::run::VERSION,
+            "commit": granular_edmd::run::COMMIT, "checks": &cs,
+        });
+        granular_edmd::io::output::write_atomic(
+            &out.join(format!("{g}.json")),
+            &serde_json::to_vec_pretty(&v).map_err(|e| ExitError::Failure(e.into()))?,
+        )
+        .map_err(|e| ExitError::Failure(e.into()))?;
+        eprintln!(
+            "{g}: {} of {} checks pass ({secs:.0} s); {}",
+            cs.iter().filter(|c| c.pass).count(),
+            cs.len(),
+            out.join(format!("{g}.json")).display()
+        );
+        Ok((cs, raw, format!("{g} {secs:.0} s")))
+    });
+    let mut raw = Raw::default();
+    let mut checks = vec![];
+    let mut times = vec![];
+    for d in done {
+        let (cs, r, time) = d?;
+        checks.extend(cs);
+        raw.merge(r);
+        times.push(time);
     }
     let secs = start.elapsed().as_secs_f64();
     granular_edmd::io::output::write_atomic(
@@ -91,7 +106,14 @@ pub(crate) fn cmd_validate(
         passed,
         checks.len(),
         secs,
-        times.join(", "),
+        if jobs > 1 {
+            format!(
+                "{jobs} groups at a time; each group's own time: {}",
+                times.join(", ")
+            )
+        } else {
+            times.join(", ")
+        },
         out.display()
     );
     body += &table(&checks);

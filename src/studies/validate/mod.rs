@@ -206,6 +206,44 @@ pub struct Raw {
     pub thermal_diffusion_without_heat_flux: Option<Check>,
 }
 
+impl Raw {
+    /// Appends another run's raw data (groups run side by side each fill their own;
+    /// merged in [`GROUPS`] order they equal one sequential run's).
+    pub fn merge(&mut self, other: Raw) {
+        let Raw {
+            reduced_energy,
+            velocity_component,
+            eos,
+            haff,
+            gamma,
+            gamma_curve,
+            hcs_scenes,
+            structure_rdf,
+            structure_rate_contacts,
+            velocities,
+            msd,
+            hcs_a2,
+            hcs_ratio,
+            thermal_diffusion_without_heat_flux,
+        } = other;
+        self.reduced_energy.extend(reduced_energy);
+        self.velocity_component.extend(velocity_component);
+        self.eos.extend(eos);
+        self.haff.extend(haff);
+        self.gamma.extend(gamma);
+        self.gamma_curve.extend(gamma_curve);
+        self.hcs_scenes.extend(hcs_scenes);
+        self.structure_rdf.extend(structure_rdf);
+        self.structure_rate_contacts.extend(structure_rate_contacts);
+        self.velocities.extend(velocities);
+        self.msd.extend(msd);
+        self.hcs_a2.extend(hcs_a2);
+        self.hcs_ratio = hcs_ratio.or(self.hcs_ratio.take());
+        self.thermal_diffusion_without_heat_flux =
+            thermal_diffusion_without_heat_flux.or(self.thermal_diffusion_without_heat_flux.take());
+    }
+}
+
 /// Sizes of the runs.
 #[derive(Clone, Copy, Debug)]
 pub struct Size {
