@@ -386,7 +386,14 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// been processed first), so recomputing them gives the same bits.
     #[inline(always)]
     fn predict_other(&mut self, i: usize) {
-        let ct = self.predict_cross(i);
+        // An ideal gas has no pair predictions, so nothing reads its cells: no cell
+        // crossings are scheduled (flights are virtual, so the physical events and their
+        // times are the same bits with or without them).
+        let ct = if P::COLLIDES {
+            self.predict_cross(i)
+        } else {
+            f64::INFINITY
+        };
         let lt = if B::ACTIVE {
             self.sys.line_time(i).max(self.now)
         } else {
@@ -745,9 +752,6 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 return Ok(StopReason::Collisions);
             }
             let (_, t) = self.tree.top();
-            if t == f64::INFINITY {
-                return Ok(StopReason::NoEvents);
-            }
             if let Some(tmax) = stop.time
                 && self.sys.time_offset + t > tmax
             {
@@ -763,6 +767,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     self.now = tl;
                 }
                 return Ok(StopReason::Time);
+            }
+            if t == f64::INFINITY {
+                return Ok(StopReason::NoEvents);
             }
             self.step(obs)?;
             if obs.stop_requested() {

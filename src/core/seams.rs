@@ -59,7 +59,7 @@ pub struct PairOutcome {
 /// A rule giving the restitution coefficient of each collision.
 pub trait PairRule {
     /// Whether disks collide at all; `false` only for [`crate::effects::Ghost`] (an ideal gas), and then
-    /// the engines skip the pair scans at compile time.
+    /// the engines skip the pair scans, and with them the cell crossings, at compile time.
     const COLLIDES: bool = true;
     /// Restitution for a collision of `i` and `j` at time `t`; records what the rule needs.
     fn restitution(&mut self, i: usize, j: usize, t: f64) -> f64;

@@ -22,6 +22,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         if let Some(w) = self.sys.check_particle(i) {
             return Err(self.state_error(w));
         }
+        if !P::COLLIDES {
+            // An ideal gas keeps no cells (no cell crossings) and its disks may overlap.
+            return self.check_queue(i);
+        }
         let c = self.ev[i].cell as usize;
         let grid = self.home(i);
         // The particle's virtual position now must lie in its cell (up to round-off).
@@ -67,6 +71,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 return Err(self.state_error(w));
             }
         }
+        self.check_queue(i)
+    }
+
+    /// Particle `i`'s next event is not in the past.
+    fn check_queue(&self, i: usize) -> Result<(), RunError> {
         if self.tree.get(i) < self.now {
             return Err(self.state_error(format!(
                 "particle {i} has an event in the past ({} < now {})",
