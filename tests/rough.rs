@@ -263,15 +263,24 @@ fn a_rough_run_restarts_bit_identically() {
     );
 }
 
-/// The dilute rough gas against the Boltzmann equation (quick length, as in the
-/// suite): a rule with β of the wrong sign (+0.5 run, −0.5 predicted) fails it. The
-/// true rule passing the same check is the quick suite's own row
-/// (`validation::quick_rough`), not run twice.
+/// The dilute rough gas against the Boltzmann equation: a rule with β of the wrong sign
+/// (+0.5 run, −0.5 predicted) fails it. The true rule passing the check is the quick
+/// suite's own row (`validation::quick_rough`, 48 replicas), not run twice; the wrong
+/// sign needs fewer: with 8 replicas (SE about √6 times the quick suite's) the ratio
+/// misses by about 0.5, ten times the tolerance.
 #[test]
 fn boltzmann_check_catches_beta_with_the_wrong_sign() {
     use granular_edmd::studies::validate::{Size, boltzmann_check};
-    let bad = boltzmann_check(0.95, 0.5, -0.5, Size::quick());
+    let size = Size {
+        replicas: 8,
+        ..Size::quick()
+    };
+    let bad = boltzmann_check(0.95, 0.5, -0.5, size);
     assert!(!bad.pass, "{bad:?}");
+    assert!(
+        (bad.measured - bad.theory).abs() > 5.0 * bad.tolerance,
+        "the wrong sign must miss by far: {bad:?}"
+    );
 }
 
 /// The mean-field coefficients against the Monte Carlo average of the rule at one state,
