@@ -66,6 +66,8 @@ pub struct Pressure {
     /// A sheared box: `P_xz` at the planes too, kinetic `Σ m V_x sign(v_z)` of the
     /// crossings and collisional `Σ J_x^{upper}`, since the previous sample.
     xz: Option<(Vec<f64>, Vec<f64>)>,
+    /// Scratch: the flights a sample books crossings for.
+    cand: Vec<u32>,
 }
 
 const KIN: usize = 0;
@@ -146,6 +148,7 @@ impl Pressure {
             last_tensor: [f64::NAN; 3],
             rate: 0.0,
             xz: None,
+            cand: Vec::new(),
         }
     }
 
@@ -493,7 +496,17 @@ impl Observer for Pressure {
         self.buf.iter_mut().for_each(|x| *x = 0.0);
         let (mut kxx, mut kzz, mut kxz) = (0.0, 0.0, 0.0);
         let last = self.last;
-        for q in p {
+        // The crossings of the open flights so far, up to this sample. Most straight
+        // flights cross no plane between the previous sample and this one, and which do
+        // is a coin toss for the branch predictor: a first, branch-free pass lists the
+        // flights that may cross one (every plane within 1e-8 of the stretch, wider than
+        // the 1e-9 at which `pass_planes` snaps an end onto a plane), a second books
+        // them in particle order, as booking every flight would: the same sums bit for
+        // bit. Curved flights (gravity) are all booked.
+        let inv = self.inv_dz;
+        self.cand.resize(p.len(), 0);
+        let mut n_cand = 0;
+        for (i, q) in p.iter().enumerate() {
             let m = q.mass;
             let mut v = velocity_at(flight, q, t);
             if self.rate != 0.0 {
@@ -503,11 +516,17 @@ impl Observer for Pressure {
             kxx += mx * v[0];
             kzz += mz * v[1];
             kxz += mx * v[1];
-            // The crossings of the flight so far, up to this sample.
             let t0 = q.t.max(last);
-            if t > t0 {
-                self.crossings(q, flight, t0, t);
-            }
+            let ua = position_at(flight, q, t0)[1] * inv - 0.5;
+            let ub = position_at(flight, q, t)[1] * inv - 0.5;
+            let may_cross =
+                F::ACTIVE || floor_i64(ua.min(ub) - 1e-8) != floor_i64(ua.max(ub) + 1e-8);
+            self.cand[n_cand] = i as u32;
+            n_cand += (may_cross & (t > t0)) as usize;
+        }
+        for c in 0..n_cand {
+            let q = &p[self.cand[c] as usize];
+            self.crossings(q, flight, q.t.max(last), t);
         }
         self.buf[KIN] = kxx;
         self.buf[KIN + 1] = kzz;
