@@ -1,4 +1,5 @@
-//! The theory module reproduces the reference numbers of PHYSICS.md (to the digits given).
+//! The theory module reproduces the reference numbers of PHYSICS.md and, for hard spheres,
+//! of PHYSICS-3D.md (to the digits given).
 
 use granular_edmd::theory::*;
 
@@ -155,4 +156,260 @@ fn vibrating_wall_gain_limits_and_monte_carlo() {
         (mc - exact).abs() < 5.0 * se,
         "Monte Carlo {mc} ± {se}, closed form {exact}"
     );
+}
+
+/// Hard spheres (PHYSICS-3D.md): every function of `theory::spheres` against the sheet's
+/// tables, to the digits given.
+mod spheres {
+    use super::near;
+    use granular_edmd::theory::spheres::*;
+    use granular_edmd::theory::{Sp, a2_van_noije_ernst};
+    use std::f64::consts::PI;
+
+    fn rel(a: f64, b: f64, tol: f64) -> bool {
+        (a / b - 1.0).abs() <= tol
+    }
+
+    /// The paper's mixture in 3D at volume fraction `phi`: a_L = 2a, m_L = 8m,
+    /// N_L/N_S = 120/1176, one temperature.
+    fn mixture(phi: f64, t: f64) -> [Sp; 2] {
+        let per_small = 4.0 / 3.0 * PI * (1.0 + 120.0 / 1176.0 * 8.0);
+        let ns = phi / per_small;
+        [
+            Sp {
+                a: 1.0,
+                m: 1.0,
+                n: ns,
+                t,
+            },
+            Sp {
+                a: 2.0,
+                m: 8.0,
+                n: ns * 120.0 / 1176.0,
+                t,
+            },
+        ]
+    }
+
+    #[test]
+    fn carnahan_starling_rates_and_the_collision_identity() {
+        // φ, Z_CS, χ_CS, ω_E σ (CS), ω_MD σ, 1 + σ ω_MD √π/6 (PHYSICS-3D.md §2).
+        let rows = [
+            (0.2, 2.40625, 1.75781, 4.7603, 4.7701, 2.4091),
+            (0.3, 3.97376, 2.47813, 10.067, 10.101, 3.9839),
+            (0.4, 6.92593, 3.70370, 20.060, 20.127, 6.9456),
+            (0.45, 9.38467, 4.65815, 28.383, 28.442, 9.4020),
+        ];
+        for (phi, z, chi, we, wmd, zid) in rows {
+            assert!(near(cs_z(phi), z, 5e-6), "Z at {phi}");
+            assert!(near(cs_chi(phi), chi, 5e-6), "χ at {phi}");
+            assert!(near(cs_z(phi), 1.0 + 4.0 * phi * cs_chi(phi), 1e-12));
+            let sigma = 2.0;
+            assert!(rel(
+                enskog_omega_mono(phi, sigma, 1.0, 1.0) * sigma,
+                we,
+                1e-4
+            ));
+            // ω_MD σ is given to five digits (±0.0005 at 20.127), which moves the
+            // identity's value by up to 1.5e-4.
+            assert!(near(
+                z_from_collision_rate(sigma, wmd / sigma, 1.0, 1.0),
+                zid,
+                2e-4
+            ));
+            // ∂lnχ/∂φ against a central difference.
+            let h = 1e-6;
+            let fd = ((cs_chi(phi + h)).ln() - (cs_chi(phi - h)).ln()) / (2.0 * h);
+            assert!(near(cs_dlnchi(phi), fd, 1e-7));
+            // One size: BMCSL is Carnahan–Starling, and the pressure its Z.
+            let n = density(phi, sigma);
+            let one = [Sp {
+                a: 1.0,
+                m: 1.0,
+                n,
+                t: 1.0,
+            }];
+            assert!(near(volume_fraction(&one), phi, 1e-12));
+            assert!(near(bmcsl_chi(&one, 0, 0), cs_chi(phi), 1e-12));
+            assert!(near(pressure(&one, 1.0) / n, cs_z(phi), 1e-12));
+        }
+    }
+
+    #[test]
+    fn the_paper_mixture_in_3d_bmcsl_contact_values_pressure_and_rates() {
+        let sp = mixture(0.2, 1.0);
+        assert!(near(volume_fraction(&sp), 0.2, 1e-12));
+        for ((i, j), chi) in [((0, 0), 1.63689), ((0, 1), 1.77629), ((1, 1), 2.07074)] {
+            assert!(near(bmcsl_chi(&sp, i, j), chi, 5e-6), "χ_{i}{j}");
+        }
+        let n = sp[0].n + sp[1].n;
+        assert!(near(pressure(&sp, 1.0) / n, 2.21213, 5e-6));
+        // ω_SS, ω_SL, ω_LS, ω_LL.
+        for ((i, j), w) in [
+            ((0, 0), 1.22029),
+            ((0, 1), 0.22802),
+            ((1, 0), 2.23460),
+            ((1, 1), 0.22277),
+        ] {
+            assert!(near(enskog_omega(&sp, i, j), w, 5e-5), "ω_{i}{j}");
+        }
+    }
+
+    #[test]
+    fn cooling_state_a2_haff_and_garzo_dufty() {
+        for r in [0.6, 0.8, 0.9, 0.95, 0.99] {
+            assert!(near(a2_hcs(r, 2.0), a2_van_noije_ernst(r), 1e-15));
+        }
+        // r, a2 (3D), t0 and C per e-fold at φ = 0.2, γ dilute and at φ = 0.2 (§3).
+        let rows = [
+            (0.99, -0.002383, 126.73, 150.8, 1.01085, 1.00943),
+            (0.95, -0.009728, 25.90, 30.84, 1.05726, 1.04946),
+            (0.9, -0.014560, 13.30, 15.85, 1.12288, 1.10531),
+            (0.8, -0.012577, 7.019, 8.36, 1.28589, 1.24068),
+            (0.6, 0.023855, 3.921, 4.66, 1.80386, 1.64819),
+        ];
+        for (r, a2, t0, c, g_dilute, g) in rows {
+            let a = a2_hcs(r, 3.0);
+            assert!(near(a, a2, 5e-7), "a2 at {r}");
+            let zeta = haff_zeta(r, enskog_omega_mono(0.2, 2.0, 1.0, 1.0), a);
+            assert!(rel(2.0 / zeta, t0, 5e-4), "t0 at {r}: {}", 2.0 / zeta);
+            assert!(rel(-1.0 / haff_slope(r, a), c, 7e-4), "C at {r}");
+            let sp = mixture(0.2, 1.0);
+            assert!(
+                near(gd_temperature_ratio(&sp, r, true), g_dilute, 5e-6),
+                "{r}"
+            );
+            assert!(near(gd_temperature_ratio(&sp, r, false), g, 5e-6), "{r}");
+        }
+    }
+
+    #[test]
+    fn the_shear_instability_length() {
+        // L_c/a at φ = 0.1, 0.2, 0.3 and r = 0.99, 0.95, 0.9, 0.8 (§3, to the unit given).
+        let table = [
+            (0.1, [176.0, 80.0, 57.0, 41.0]),
+            (0.2, [98.0, 44.0, 31.0, 22.0]),
+            (0.3, [77.0, 34.0, 24.0, 17.0]),
+        ];
+        for (phi, row) in table {
+            for (r, l) in [0.99, 0.95, 0.9, 0.8].into_iter().zip(row) {
+                let lc = shear_critical_length(phi, 2.0, r);
+                assert!(near(lc, l, 0.5), "L_c at φ = {phi}, r = {r}: {lc}");
+            }
+        }
+    }
+
+    #[test]
+    fn navier_stokes_coefficients() {
+        // r = 0.9, dilute and φ = 0.2 (§6): p*, ζ*, η*, κ* and μ* (standard / modified).
+        let ns = NavierStokes::new(0.9, a2_hcs(0.9, 3.0));
+        let rows = [
+            (
+                0.0,
+                1.0,
+                0.078951,
+                1.04332,
+                [1.06849, 1.09571],
+                [0.11570, 0.12187],
+            ),
+            (
+                0.2,
+                2.33594,
+                0.13878,
+                1.97813,
+                [2.19112, 2.23591],
+                [0.19366, 0.20748],
+            ),
+        ];
+        for (phi, p, zeta, eta, kappa, mu) in rows {
+            assert!(near(ns.p_star(phi), p, 5e-6));
+            assert!(near(ns.zeta_star(phi), zeta, 5e-6));
+            assert!(near(ns.eta_star(phi), eta, 5e-6));
+            for (k, n) in [ns, ns.modified()].into_iter().enumerate() {
+                assert!(near(n.kappa_star(phi), kappa[k], 5e-6), "κ* {phi} {k}");
+                assert!(near(n.mu_star(phi), mu[k], 5e-6), "μ* {phi} {k}");
+            }
+        }
+        // The dilute limits and the elastic closed forms of the sheet.
+        let d = NavierStokes::new(0.8, a2_hcs(0.8, 3.0));
+        let (z, a2) = (d.zeta_star(0.0), d.a2);
+        let nu_k = (1.8 / 3.0) * (1.0 + 33.0 / 16.0 * 0.2 + (19.0 - 2.4) / 512.0 * a2);
+        assert!(near(
+            d.kappa_star(0.0),
+            2.0 / 3.0 * (1.0 + 2.0 * a2) / (nu_k - 2.0 * z),
+            1e-12
+        ));
+        let mu = 2.0 * (z * d.kappa_star(0.0) + 2.0 * a2 / 3.0) / (2.0 * nu_k - 3.0 * z);
+        assert!(near(d.mu_star(0.0), mu, 1e-12));
+        let e = NavierStokes::new(1.0, 0.0);
+        for phi in [0.1, 0.3] {
+            let chi = cs_chi(phi);
+            let eta = (1.0 + 1.6 * phi * chi).powi(2) / chi + 768.0 / (25.0 * PI) * phi * phi * chi;
+            let kappa =
+                (1.0 + 2.4 * phi * chi).powi(2) / chi + 512.0 / (25.0 * PI) * phi * phi * chi;
+            assert!(near(e.eta_star(phi), eta, 1e-12));
+            assert!(near(e.kappa_star(phi), kappa, 1e-12));
+            assert!(near(e.zeta_star(phi), 0.0, 0.0));
+        }
+    }
+
+    #[test]
+    fn rough_sphere_mean_field_against_the_table_and_a_monte_carlo_of_the_rule() {
+        // (r, β, q), R, ζ_tr/(G √T_tr) (§5).
+        for ((r, beta, q), ratio, decay) in [
+            ((0.9, 0.0, 0.4), 0.57379, 0.14067),
+            ((0.9, 0.5, 0.4), 0.86708, 0.11633),
+            ((0.95, -0.5, 0.4), 0.21710, 0.08793),
+        ] {
+            let c = RoughCooling3::new(r, beta, q);
+            assert!(near(c.ratio(), ratio, 5e-6));
+            assert!(near(c.decay(), decay, 5e-6));
+            // At R both temperatures fall at the same rate.
+            let (dtr, drot) = c.rates(1.0, ratio);
+            assert!(near(drot / ratio, dtr, 1e-4));
+        }
+        let elastic = RoughCooling3::new(1.0, 1.0, 0.4);
+        assert!(near(elastic.ratio(), 1.0, 1e-12));
+        assert_eq!(RoughCooling3::new(0.9, -1.0, 0.4).ratio(), 0.0);
+        // The engine's rough-sphere rule averaged over Maxwellians at (T_tr, T_rot) =
+        // (1, 0.3) gives the mean field's rates within 4.5 SE each (false alarm 7e-6
+        // per rate, fixed seed); the 2D mean field's factor 2 on the rotational rate
+        // misses by far.
+        let c = RoughCooling3::new(0.9, 0.0, 0.4);
+        let (tr, rot) = monte_carlo_rates(0.9, 0.0, 0.4, 1.0, 0.3, 200_000, 17);
+        let (dtr, drot) = c.rates(1.0, 0.3);
+        assert!((tr.mean - dtr).abs() < 4.5 * tr.se, "{tr:?} against {dtr}");
+        assert!(
+            (rot.mean - drot).abs() < 4.5 * rot.se,
+            "{rot:?} against {drot}"
+        );
+        assert!((rot.mean - 2.0 * drot).abs() > 20.0 * rot.se);
+    }
+
+    #[test]
+    fn baths_walls_and_gravity() {
+        // The sheet's Monte Carlo of the ideal gas between bath planes and of the
+        // Knudsen gas (T1 = 1, T2 = 1, 4, 9), within their last digits' scatter.
+        for (t2, bath, knudsen) in [
+            (1.0, 0.9998, 1.4978),
+            (4.0, 2.0004, 3.0009),
+            (9.0, 3.0021, 4.5036),
+        ] {
+            assert!(rel(ideal_gas_bath_energy(1.0, t2), bath, 2e-3));
+            assert!(rel(knudsen_energy(1.0, t2), knudsen, 2e-3));
+        }
+        // Hydrostatic balance: dP/dz = −m g n with P = n T Z_CS(φ).
+        let (sigma, m, g, t) = (2.0, 1.5, 0.03, 0.8);
+        for phi in [1e-6, 0.1, 0.3] {
+            let n = density(phi, sigma);
+            let h = 1e-7 * n;
+            let p = |n: f64| n * t * cs_z(PI / 6.0 * n * sigma.powi(3));
+            let dpdn = (p(n + h) - p(n - h)) / (2.0 * h);
+            assert!(rel(
+                hydrostatic_slope(n, sigma, m, g, t),
+                -m * g * n / dpdn,
+                1e-7
+            ));
+        }
+    }
 }

@@ -12,6 +12,7 @@ pub mod periodic;
 pub mod rough;
 pub mod shear;
 pub mod sizes;
+pub mod spheres;
 pub mod steady;
 pub mod thermophoresis;
 pub mod tracer;
