@@ -386,6 +386,45 @@ mod spheres {
         assert!((rot.mean - 2.0 * drot).abs() > 20.0 * rot.se);
     }
 
+    /// The 3D Boltzmann DSMC: energy exactly conserved by the elastic perfectly rough
+    /// rule (`T_tr (1 + R)` to round-off, with `R` at equipartition within 4.5 SE of its
+    /// finite-n scatter, `√(4/(3n))`), spins untouched by the smooth rule (`T_rot`
+    /// constant to round-off), and the smooth gas cooling per collision at Haff's rate
+    /// with the 3D a2 (its Sonine error is below 0.1 % of the slope): the mean of 37
+    /// per-collision slopes within 4.5 of their SE plus 0.1 % (false alarm about 2e-4,
+    /// Student t with 36 degrees of freedom; fixed seeds). The 2D rate `(1 − r²)/2`
+    /// misses by far.
+    #[test]
+    fn the_3d_boltzmann_dsmc_conserves_cools_and_keeps_equipartition() {
+        let n = 4000;
+        let el = boltzmann_dsmc(1.0, 1.0, 0.4, n, 10.0, 5);
+        let e0 = el[0].t_tr * (1.0 + el[0].ratio);
+        let bound = 4.5 * (4.0 / (3.0 * n as f64)).sqrt();
+        for p in &el {
+            assert!(near(p.t_tr * (1.0 + p.ratio), e0, 1e-12 * e0), "{p:?}");
+            assert!((p.ratio - 1.0).abs() < bound, "{p:?}");
+        }
+        let r = 0.9;
+        let sm = boltzmann_dsmc(r, -1.0, 0.4, n, 40.0, 6);
+        for p in &sm {
+            assert!(near(p.t_tr * p.ratio, sm[0].ratio, 1e-12), "{p:?}");
+        }
+        let slopes: Vec<f64> = sm[3..]
+            .windows(2)
+            .map(|w| (w[1].t_tr / w[0].t_tr).ln())
+            .collect();
+        let k = slopes.len() as f64;
+        let mean = slopes.iter().sum::<f64>() / k;
+        let se = (slopes.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / (k - 1.0) / k).sqrt();
+        let haff = haff_slope(r, a2_hcs(r, 3.0));
+        assert!(
+            (mean - haff).abs() < 4.5 * se + 1e-3 * haff.abs(),
+            "{mean} ± {se} against {haff}"
+        );
+        let two_d = -(1.0 - r * r) / 2.0;
+        assert!((mean - two_d).abs() > 20.0 * se);
+    }
+
     #[test]
     fn baths_walls_and_gravity() {
         // The sheet's Monte Carlo of the ideal gas between bath planes and of the

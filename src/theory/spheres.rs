@@ -11,7 +11,8 @@
 //! temperatures [`crate::theory::zero_momentum_temperatures`], the smooth two-body rule)
 //! are not repeated. `tests/spheres.rs` checks every function against the sheet's tables,
 //! and the rough-sphere coefficients against a Monte Carlo of the engine's own rule
-//! ([`monte_carlo_rates`]).
+//! ([`monte_carlo_rates`]); [`boltzmann_dsmc`] is the exact Boltzmann reference for the
+//! rough-sphere cooling state.
 
 use crate::core::kinematics::{RoughSphere, rough_collide_3d};
 use crate::observe::stats::MeanSe;
@@ -462,4 +463,101 @@ impl NavierStokes {
         let mu_k = 2.0 * num / (2.0 * self.nu_kappa(phi) - 3.0 * zeta);
         mu_k * (1.0 + 1.2 * phi * chi * (1.0 + r))
     }
+}
+
+/// The homogeneous Boltzmann equation of rough spheres by direct simulation Monte Carlo
+/// (the 3D twin of [`crate::theory::rough::boltzmann_dsmc`]): `n` equal spheres
+/// (`m = a = 1`, `I = q`) from equipartition at `T = 1` with zero total momentum; a
+/// candidate pair and a contact direction uniform on the sphere are accepted with
+/// probability `max(0, −(v_i − v_j)·n)/g_max`, `g_max = 2 max|v|` (a strict bound, so
+/// the sampling is exact), and collide by the engine's [`rough_collide_3d`]. Molecular
+/// chaos holds by construction, the distribution is free to leave the Maxwellian: the
+/// exact Boltzmann answer that [`RoughCooling3`] approximates. Velocities and spins are
+/// rescaled to `T_tr = 1` at each checkpoint (the rule is linear, so the evolution in
+/// `C` is unchanged); checkpoints every whole collision per sphere up to `c1`.
+pub fn boltzmann_dsmc(
+    r: f64,
+    beta: f64,
+    q: f64,
+    n: usize,
+    c1: f64,
+    seed: u64,
+) -> Vec<crate::theory::rough::DsmcPoint> {
+    use crate::core::draw::gaussian;
+    use crate::theory::rough::DsmcPoint;
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut s: Vec<RoughSphere> = (0..n)
+        .map(|_| RoughSphere {
+            v: [0; 3].map(|_| gaussian(&mut rng)),
+            w: [0; 3].map(|_| gaussian(&mut rng) / q.sqrt()),
+            m: 1.0,
+            a: 1.0,
+            i: q,
+        })
+        .collect();
+    for k in 0..3 {
+        let mean = s.iter().map(|x| x.v[k]).sum::<f64>() / n as f64;
+        s.iter_mut().for_each(|x| x.v[k] -= mean);
+    }
+    let sq = |x: [f64; 3]| x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+    // (T_tr, T_rot) = (m⟨v²⟩/3, I⟨ω²⟩/3).
+    let temps = |s: &[RoughSphere]| {
+        let tt = s.iter().map(|x| sq(x.v)).sum::<f64>() / (3.0 * n as f64);
+        let tr = s.iter().map(|x| q * sq(x.w)).sum::<f64>() / (3.0 * n as f64);
+        (tt, tr)
+    };
+    let rescale = |s: &mut [RoughSphere], t: f64| {
+        let f = 1.0 / t.sqrt();
+        for x in s.iter_mut() {
+            x.v = x.v.map(|c| c * f);
+            x.w = x.w.map(|c| c * f);
+        }
+    };
+    let gmax_of = |s: &[RoughSphere]| 2.0 * s.iter().map(|x| sq(x.v)).fold(0.0, f64::max).sqrt();
+    let (t0, w0) = temps(&s);
+    let mut out = vec![DsmcPoint {
+        c: 0.0,
+        t_tr: 1.0,
+        ratio: w0 / t0,
+    }];
+    let mut scale = t0;
+    rescale(&mut s, t0);
+    let mut gmax = gmax_of(&s);
+    let per_point = n as u64 / 2;
+    let mut k = 1.0;
+    while k <= c1 + 1e-9 {
+        let mut done = 0;
+        while done < per_point {
+            let i = rng.random_range(0..n);
+            let j = rng.random_range(0..n);
+            if i == j {
+                continue;
+            }
+            let e = [0; 3].map(|_| gaussian(&mut rng));
+            let len = sq(e).sqrt();
+            let nv = e.map(|c| c / len);
+            let g: f64 = (0..3).map(|c| (s[i].v[c] - s[j].v[c]) * nv[c]).sum();
+            if g >= 0.0 || rng.random::<f64>() * gmax > -g {
+                continue;
+            }
+            let o = rough_collide_3d(s[i], s[j], nv, r, beta);
+            (s[i].v, s[j].v, s[i].w, s[j].w) = (o.v1, o.v2, o.w1, o.w2);
+            gmax = gmax
+                .max(2.0 * sq(s[i].v).sqrt())
+                .max(2.0 * sq(s[j].v).sqrt());
+            done += 1;
+        }
+        let (tt, tr) = temps(&s);
+        scale *= tt;
+        out.push(DsmcPoint {
+            c: k,
+            t_tr: scale / t0,
+            ratio: tr / tt,
+        });
+        rescale(&mut s, tt);
+        gmax = gmax_of(&s);
+        k += 1.0;
+    }
+    out
 }
