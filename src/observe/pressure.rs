@@ -502,9 +502,11 @@ impl Observer for Pressure {
         // flights that may cross one (every plane within 1e-8 of the stretch, wider than
         // the 1e-9 at which `pass_planes` snaps an end onto a plane), a second books
         // them in particle order, as booking every flight would: the same sums bit for
-        // bit. Curved flights (gravity) are all booked.
+        // bit. Curved flights (gravity) are booked in the one pass, as before.
         let inv = self.inv_dz;
-        self.cand.resize(p.len(), 0);
+        if !F::ACTIVE {
+            self.cand.resize(p.len(), 0);
+        }
         let mut n_cand = 0;
         for (i, q) in p.iter().enumerate() {
             let m = q.mass;
@@ -517,10 +519,15 @@ impl Observer for Pressure {
             kzz += mz * v[1];
             kxz += mx * v[1];
             let t0 = q.t.max(last);
+            if F::ACTIVE {
+                if t > t0 {
+                    self.crossings(q, flight, t0, t);
+                }
+                continue;
+            }
             let ua = position_at(flight, q, t0)[1] * inv - 0.5;
             let ub = position_at(flight, q, t)[1] * inv - 0.5;
-            let may_cross =
-                F::ACTIVE || floor_i64(ua.min(ub) - 1e-8) != floor_i64(ua.max(ub) + 1e-8);
+            let may_cross = floor_i64(ua.min(ub) - 1e-8) != floor_i64(ua.max(ub) + 1e-8);
             self.cand[n_cand] = i as u32;
             n_cand += (may_cross & (t > t0)) as usize;
         }
