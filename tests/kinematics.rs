@@ -282,3 +282,56 @@ fn gravity_exit_time_is_exact_for_a_tiny_gap() {
     assert_eq!(side, 1);
     assert!((t - 1e-16).abs() <= 1e-28, "{t:e}");
 }
+
+/// The inline rounding of the image shifts is `f64::round` bit for bit: halves, signed
+/// zeros, the edge of 2^52, non-finite values, and random values at every scale.
+#[test]
+fn round_half_away_is_f64_round_bit_for_bit() {
+    let same = |x: f64| {
+        let (a, b) = (round_half_away(x), x.round());
+        assert!(
+            a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+            "{x:e}: {a:e} against {b:e}"
+        );
+    };
+    let p52 = 4_503_599_627_370_496.0f64;
+    for x in [
+        0.0,
+        -0.0,
+        0.3,
+        -0.3,
+        0.5,
+        -0.5,
+        0.49999999999999994,
+        -0.49999999999999994,
+        1.5,
+        -1.5,
+        2.5,
+        -2.5,
+        1e-300,
+        -1e-300,
+        p52 - 0.5,
+        -(p52 - 0.5),
+        p52,
+        -p52,
+        p52 + 1.0,
+        1e300,
+        f64::MAX,
+        f64::MIN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ] {
+        same(x);
+        same(f64::from_bits(x.to_bits() + 1));
+        same(f64::from_bits(x.to_bits().wrapping_sub(1)));
+    }
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    for _ in 0..200_000 {
+        let e = rng.random_range(-60..60);
+        let x = (rng.random::<f64>() - 0.5) * 2f64.powi(e);
+        same(x);
+        same(x.trunc() + 0.5);
+    }
+}

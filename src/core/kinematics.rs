@@ -13,13 +13,35 @@ pub fn min_image(d: f64, l: f64) -> f64 {
 
 /// Integer image shift `k` with `d + k·l` the minimum image of `d`. The common case
 /// `|d| ≤ l/2` is decided by a comparison: `f64::round` is a library call on baseline
-/// x86-64 and cost 11 % of a run.
+/// x86-64 and cost 11 % of a run ([`round_half_away`] replaces it where the comparison
+/// does not decide, as across a sliding plane, where the offset makes it the rule).
 #[inline(always)]
 pub fn image_shift(d: f64, l: f64) -> f64 {
     if d.abs() <= 0.5 * l {
         0.0
     } else {
-        -(d / l).round()
+        -round_half_away(d / l)
+    }
+}
+
+/// `f64::round` (to the nearest integer, halves away from zero) bit for bit, signed zeros
+/// and non-finite values included, without the library call that baseline x86-64 makes
+/// of it: below 2^52 in magnitude the truncation `t` is one conversion and `x − t` is
+/// exact (the fractional part is representable), so comparing it with ±½ decides;
+/// from 2^52 on every `f64` is an integer already.
+#[inline(always)]
+pub fn round_half_away(x: f64) -> f64 {
+    if !(x.abs() < 4_503_599_627_370_496.0) {
+        return x.round();
+    }
+    let t = ((x as i64) as f64).copysign(x);
+    let f = x - t;
+    if f >= 0.5 {
+        t + 1.0
+    } else if f <= -0.5 {
+        t - 1.0
+    } else {
+        t
     }
 }
 

@@ -12,6 +12,7 @@
 //! from a cubic through the same bins).
 
 use crate::core::engine::Observer;
+use crate::core::kinematics::round_half_away;
 use crate::core::persist::Persist;
 use crate::core::seams::{Flight, position_at};
 use crate::core::system::{Particle, wrap};
@@ -298,13 +299,13 @@ impl Rdf {
     fn add_pair(&mut self, p: &[Particle], pos: &[[f64; 2]], i: usize, j: usize) {
         let mut d = [pos[i][0] - pos[j][0], pos[i][1] - pos[j][1]];
         if let Some(dx) = self.sheared {
-            let k = (d[1] / self.l[1]).round();
+            let k = round_half_away(d[1] / self.l[1]);
             d[1] -= k * self.l[1];
             d[0] -= k * dx;
         }
         for (k, dk) in d.iter_mut().enumerate() {
             if self.periodic[k] {
-                *dk -= self.l[k] * (*dk / self.l[k]).round();
+                *dk -= self.l[k] * round_half_away(*dk / self.l[k]);
             }
         }
         let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
