@@ -153,12 +153,17 @@ struct ShearIdentity {
 
 fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64) -> ShearIdentity {
     let (n, phi, rate) = (400, 0.2, 0.2);
-    // Not zero momentum along z, so that the momentum identity has a term to test.
-    let text = super::shear::usf_scene(phi, r, n, rate, 4.0, 430, 0, collisions, 1.0).replacen(
-        "[init]\n",
-        "[init]\nzero_momentum = false\n",
-        1,
-    );
+    // A small common z-velocity `VZ` on top of zero total momentum, so that the momentum
+    // identity has a term to test: `Σ m V_x` then changes by `−γ̇ t N m VZ`, which the
+    // whole gas carries as a drift along x growing like `γ̇ t VZ`. It must stay slow: with
+    // the initial momentum of random velocities (`VZ ~ √(T/N) = 0.1`) the drift of an
+    // inelastic gas outgrew its thermal speed within 10⁶ collisions, the cell crossings
+    // per collision grew with it (90 after 10⁶, 190 after 5·10⁶ in a box of 160), and a
+    // run of 10⁸ collisions would not end. At `VZ = 1e-6` the drift stays near 0.1 over
+    // 10⁸ collisions at r = 0.9 (t ≈ 6·10⁵) and the term is about a tenth of
+    // `Σ m |V_x|`, ten orders above the bound.
+    const VZ: f64 = 1e-6;
+    let text = super::shear::usf_scene(phi, r, n, rate, 4.0, 430, 0, collisions, 1.0);
     let s = Scene::from_toml(&text, "shear-identity").expect("validation scenes are valid");
     let sh = s.shear.expect("a sheared scene");
     let fx = crate::run::Effects {
@@ -167,7 +172,8 @@ fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64
         flight: crate::effects::Ballistic,
         boundary: crate::effects::LeesEdwards::new(sh.rate, s.box_l, sh.offset),
     };
-    let sys = crate::run::build_system_with(&s, fx).expect("placement");
+    let mut sys = crate::run::build_system_with(&s, fx).expect("placement");
+    sys.p.iter_mut().for_each(|q| q.v[1] += VZ);
     let start0 = sys.shear_identity_start();
     let mut e = Engine::new(sys, Checker::Off);
     if rebase > 0 {
@@ -179,7 +185,7 @@ fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64
     let secs = start.elapsed().as_secs_f64();
     let (energy, momentum) = e.sys.shear_identity_residuals(&start0, e.now, e.time());
     let note = format!(
-        "N = {n}, φ = {phi}, r = {r}, γ̇ = {rate}, {} collisions, {} crossings, rebasing every {every} events ({} rebasings), simulated time {:.4e}, {secs:.0} s; residuals {energy:.1e} (energy), {momentum:.1e} (momentum)",
+        "N = {n}, φ = {phi}, r = {r}, γ̇ = {rate}, common v_z {VZ:e}, {} collisions, {} crossings, rebasing every {every} events ({} rebasings), simulated time {:.4e}, {secs:.0} s; residuals {energy:.1e} (energy), {momentum:.1e} (momentum)",
         e.sys.tally.collisions,
         e.sys.tally.crossings,
         e.counts.rebases,
