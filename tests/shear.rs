@@ -203,11 +203,13 @@ impl granular_edmd::core::seams::Boundary for Broken {
 
 /// What the identities of PHYSICS-SHEAR.md §2 leave over after a run: the peculiar
 /// energy's change against the shear work and the collision loss, relative to
-/// `max(E_p(0), E_p(t)) + Q`, and the x-momentum of the peculiar motion against `−γ̇ t Σ m v_z`,
-/// relative to `Σ m |V_x|`.
+/// `max(E_p(0), E_p(t)) + Q`, the x-momentum of the peculiar motion against `−γ̇ Σ m Δz`
+/// (`Δz` the unwrapped rise), relative to `Σ m |V_x|`, and the change of `Σ m v_z`,
+/// relative to `Σ m |v_z|`.
 struct Identities {
     energy: f64,
     momentum: f64,
+    momentum_z: f64,
     crossings: u64,
     collisions: u64,
 }
@@ -233,12 +235,11 @@ fn identities<P: PairRule + Clone, W: granular_edmd::core::seams::Boundary + Clo
     for _ in 0..events {
         eng.step(&mut NoObserver).unwrap();
     }
-    let (energy, momentum) = eng
-        .sys
-        .shear_identity_residuals(&start, eng.now, eng.time());
+    let [energy, momentum, momentum_z] = eng.sys.shear_identity_residuals(&start, eng.now);
     Identities {
         energy,
         momentum,
+        momentum_z,
         crossings: eng.sys.tally.crossings,
         collisions: eng.sys.tally.collisions,
     }
@@ -253,10 +254,10 @@ fn identity_gas() -> Scene {
     s.check().unwrap()
 }
 
-/// The peculiar-energy identity `E_p(t) − E_p(0) = −γ̇ (K + C) − Q` and the momentum
-/// identity `Σ m V_x(t) − Σ m V_x(0) = −γ̇ t Σ m v_z` close to round-off (relative
-/// 1e-11 after 2·10⁵ events; round-off alone is of order 1e-14), elastic and at
-/// r = 0.9, with the time rebased every 97 events and every 10 007.
+/// The peculiar-energy identity `E_p(t) − E_p(0) = −γ̇ (K + C) − Q`, the momentum
+/// identity `Σ m V_x(t) − Σ m V_x(0) = −γ̇ Σ m Δz` and `Σ m v_z` close to round-off
+/// (relative 1e-11 after 2·10⁵ events; round-off alone is of order 1e-14), elastic and
+/// at r = 0.9, with the time rebased every 97 events and every 10 007.
 #[test]
 fn the_shear_identities_close_to_round_off_with_rebasing() {
     let s = identity_gas();
@@ -276,8 +277,8 @@ fn the_shear_identities_close_to_round_off_with_rebasing() {
                 id.collisions
             );
             eprintln!(
-                "{name}, rebase {rebase}: energy {:e}, momentum {:e}",
-                id.energy, id.momentum
+                "{name}, rebase {rebase}: energy {:e}, momentum {:e}, z-momentum {:e}",
+                id.energy, id.momentum, id.momentum_z
             );
             assert!(
                 id.energy < 1e-11,
@@ -285,9 +286,10 @@ fn the_shear_identities_close_to_round_off_with_rebasing() {
                 id.energy
             );
             assert!(
-                id.momentum < 1e-11,
-                "{name}, rebase {rebase}: momentum {:e}",
-                id.momentum
+                id.momentum < 1e-11 && id.momentum_z < 1e-11,
+                "{name}, rebase {rebase}: momentum {:e}, z-momentum {:e}",
+                id.momentum,
+                id.momentum_z
             );
         }
     }

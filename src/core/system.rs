@@ -51,6 +51,10 @@ pub struct Tally {
     pub field_work: NeumaierSum,
     /// Crossings of the sliding plane (a sheared box; zero otherwise).
     pub crossings: u64,
+    /// A sheared box: the mass carried up through the sliding plane less the mass carried
+    /// down, so that `Σ m z + l_z ·` it is the mass-weighted height unwrapped (the
+    /// momentum identity's right side, PHYSICS-SHEAR.md §2).
+    pub crossing_mass: NeumaierSum,
     /// A sheared box: `K = Σ ∫ m V_x V_z dt` over every flight, the kinetic part of
     /// `A t P_xz` (PHYSICS-SHEAR.md §2).
     pub shear_kinetic: NeumaierSum,
@@ -491,8 +495,10 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         self.p[i] = q;
         if W::SHEAR {
             // A crossing of the sliding plane: the peculiar motion is unchanged, nothing
-            // is injected.
+            // is injected. Up through the top (`dy < 0`, wrapped to the bottom) counts
+            // `+m`, down through the bottom `−m`.
             self.tally.crossings += 1;
+            self.tally.crossing_mass.add(if dy < 0.0 { m } else { -m });
             return hit;
         }
         if let Some(hit) = hit {

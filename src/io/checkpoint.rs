@@ -11,11 +11,13 @@
 //! compensation terms, the random stream's position, the observers' block sums and
 //! the time-rebasing schedule.
 //!
-//! # File format (version 2)
+//! # File format (version 4)
 //! ```text
 //! "EDMDCKPT"                 8 bytes magic
-//! format version             u32 little-endian (2; version 1 lacked the pressure
-//!                             observer's plane crossings and is refused)
+//! format version             u32 little-endian (4; earlier versions are refused:
+//!                             3 lacked a sheared box's net crossing mass, 2 the
+//!                             transients' state, 1 the pressure observer's plane
+//!                             crossings)
 //! header length              u64 LE, then the header: UTF-8 JSON (CheckpointHeader)
 //! body length                u64 LE, then the body: the binary state, little-endian
 //! FNV-1a 64 of the body      u64 LE
@@ -30,7 +32,7 @@ use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"EDMDCKPT";
 /// Checkpoint format version written by this build.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 /// Readable part of a checkpoint.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]

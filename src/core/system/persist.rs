@@ -26,6 +26,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Persist for System<P, B, F, 
             w.u64(t.crossings);
             t.shear_kinetic.save(w);
             t.shear_collisional.save(w);
+            t.crossing_mass.save(w);
         }
     }
 
@@ -48,6 +49,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Persist for System<P, B, F, 
             self.tally.crossings = r.u64()?;
             self.tally.shear_kinetic.load(r)?;
             self.tally.shear_collisional.load(r)?;
+            self.tally.crossing_mass.load(r)?;
         }
         Ok(())
     }

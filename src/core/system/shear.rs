@@ -86,34 +86,51 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         ShearIdentityStart {
             energy,
             momentum_x: p[0],
-            momentum_z: self.p.iter().map(|q| q.mass * q.v[1]).sum(),
+            momentum_z: p[1],
+            height: self.mass_height_at(0.0),
+            crossing_mass: self.tally.crossing_mass.value(),
             scale: self
                 .p
                 .iter()
                 .map(|q| q.mass * self.peculiar(q)[0].abs())
                 .sum(),
+            scale_z: self.p.iter().map(|q| q.mass * q.v[1].abs()).sum(),
         }
     }
 
-    /// The relative residuals `(energy, momentum)` at `now` (the engine's clock; `elapsed`
-    /// the time since the start) of the peculiar-energy identity
-    /// `E_p(t) − E_p(0) = −γ̇ (K + C) − Q`, relative to `E_p + Q`, and of the momentum
-    /// identity `Σ m V_x(t) − Σ m V_x(0) = −γ̇ t Σ m v_z`, relative to `Σ m |V_x(0)|`
-    /// (PHYSICS-SHEAR.md §2; exact per trajectory, so both are round-off).
-    pub fn shear_identity_residuals(
-        &self,
-        start: &ShearIdentityStart,
-        now: f64,
-        elapsed: f64,
-    ) -> (f64, f64) {
+    /// `Σ m z` of the disks carried to `t` (heights in the box, not unwrapped).
+    fn mass_height_at(&self, t: f64) -> f64 {
+        let mut h = NeumaierSum::default();
+        for q in &self.p {
+            h.add(q.mass * seams::position_at(&self.flight, q, t)[1]);
+        }
+        h.value()
+    }
+
+    /// The relative residuals at `now` (the engine's clock) of the exact identities of
+    /// PHYSICS-SHEAR.md §2 since `start`:
+    /// - energy: `E_p(t) − E_p(0) = −γ̇ (K + C) − Q`, relative to `E_p + Q`;
+    /// - momentum: `Σ m V_x(t) − Σ m V_x(0) = −γ̇ Σ m Δz`, with `Δz` each disk's
+    ///   unwrapped rise (`Σ m z(t) − Σ m z(0) + l_z M↑`, `M↑` the net mass carried up
+    ///   through the sliding plane), relative to `Σ m |V_x(0)|`. It equals
+    ///   `−γ̇ t Σ m v_z` while `Σ m v_z` is conserved; written through the heights it is
+    ///   exact per trajectory, whereas `t Σ m v_z(0)` multiplies the round-off walk of
+    ///   `Σ m v_z` by `γ̇ t` (1e-10 of the scale after 10⁸ collisions);
+    /// - z-momentum: `Σ m v_z(t) − Σ m v_z(0)`, relative to `Σ m |v_z(0)|`.
+    ///
+    /// Each is round-off in a correct engine.
+    pub fn shear_identity_residuals(&self, start: &ShearIdentityStart, now: f64) -> [f64; 3] {
         let (e1, _, p1) = self.peculiar_totals_at(now);
         let q = self.tally.collision_loss.value();
         let w = self.shear_work_at(now);
         let rate = self.boundary.shear_rate();
-        (
+        let rise = (self.mass_height_at(now) - start.height)
+            + self.l[1] * (self.tally.crossing_mass.value() - start.crossing_mass);
+        [
             ((e1 - start.energy) - (w - q)).abs() / (start.energy.max(e1) + q),
-            ((p1[0] - start.momentum_x) + rate * elapsed * start.momentum_z).abs() / start.scale,
-        )
+            ((p1[0] - start.momentum_x) + rate * rise).abs() / start.scale,
+            (p1[1] - start.momentum_z).abs() / start.scale_z,
+        ]
     }
 
     /// A sheared box: the work of the shear on the peculiar motion from the start of the
@@ -139,10 +156,16 @@ pub struct ShearIdentityStart {
     pub energy: f64,
     /// `Σ m V_x(0)`.
     pub momentum_x: f64,
-    /// `Σ m v_z` (conserved).
+    /// `Σ m v_z(0)` (conserved).
     pub momentum_z: f64,
+    /// `Σ m z(0)`.
+    pub height: f64,
+    /// The net mass carried up through the sliding plane before the start.
+    pub crossing_mass: f64,
     /// `Σ m |V_x(0)|`, the momentum residual's scale.
     pub scale: f64,
+    /// `Σ m |v_z(0)|`, the z-momentum residual's scale.
+    pub scale_z: f64,
 }
 
 /// A sheared box: the predicted collision time of `pi` and `q` (infinite if none, or not

@@ -142,11 +142,13 @@ pub(super) fn gravity_long_run_checks(collisions: u64) -> Vec<Check> {
 }
 
 /// One long sheared run: the relative residuals of the peculiar-energy identity
-/// `E_p(t) − E_p(0) = −γ̇ (K + C) − Q` and of the momentum identity
-/// `Σ m V_x(t) − Σ m V_x(0) = −γ̇ t Σ m v_z` (PHYSICS-SHEAR.md §2), with the state check.
+/// `E_p(t) − E_p(0) = −γ̇ (K + C) − Q`, of the momentum identity
+/// `Σ m V_x(t) − Σ m V_x(0) = −γ̇ Σ m Δz` (`Δz` the unwrapped rise of each disk) and of
+/// the conservation of `Σ m v_z` (PHYSICS-SHEAR.md §2), with the state check.
 struct ShearIdentity {
     energy: f64,
     momentum: f64,
+    momentum_z: f64,
     state: Option<String>,
     note: String,
 }
@@ -154,8 +156,8 @@ struct ShearIdentity {
 fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64) -> ShearIdentity {
     let (n, phi, rate) = (400, 0.2, 0.2);
     // A small common z-velocity `VZ` on top of zero total momentum, so that the momentum
-    // identity has a term to test: `Σ m V_x` then changes by `−γ̇ t N m VZ`, which the
-    // whole gas carries as a drift along x growing like `γ̇ t VZ`. It must stay slow: with
+    // identity has a steady term besides the crossings: `Σ m V_x` then changes by about
+    // `−γ̇ t N m VZ`, which the whole gas carries as a drift along x growing like `γ̇ t VZ`. It must stay slow: with
     // the initial momentum of random velocities (`VZ ~ √(T/N) = 0.1`) the drift of an
     // inelastic gas outgrew its thermal speed within 10⁶ collisions, the cell crossings
     // per collision grew with it (90 after 10⁶, 190 after 5·10⁶ in a box of 160), and a
@@ -183,9 +185,9 @@ fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64
     let start = std::time::Instant::now();
     run_to(&mut e, collisions);
     let secs = start.elapsed().as_secs_f64();
-    let (energy, momentum) = e.sys.shear_identity_residuals(&start0, e.now, e.time());
+    let [energy, momentum, momentum_z] = e.sys.shear_identity_residuals(&start0, e.now);
     let note = format!(
-        "N = {n}, φ = {phi}, r = {r}, γ̇ = {rate}, common v_z {VZ:e}, {} collisions, {} crossings, rebasing every {every} events ({} rebasings), simulated time {:.4e}, {secs:.0} s; residuals {energy:.1e} (energy), {momentum:.1e} (momentum)",
+        "N = {n}, φ = {phi}, r = {r}, γ̇ = {rate}, common v_z {VZ:e}, {} collisions, {} crossings, rebasing every {every} events ({} rebasings), simulated time {:.4e}, {secs:.0} s; residuals {energy:.1e} (energy), {momentum:.1e} (momentum), {momentum_z:.1e} (z-momentum)",
         e.sys.tally.collisions,
         e.sys.tally.crossings,
         e.counts.rebases,
@@ -194,6 +196,7 @@ fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64
     ShearIdentity {
         energy,
         momentum,
+        momentum_z,
         state: e.check_all().err().map(|x| x.to_string()),
         note,
     }
@@ -201,8 +204,8 @@ fn shear_identity_run<P: PairRule>(rule: P, r: f64, rebase: u64, collisions: u64
 
 /// Long sheared runs (Lees–Edwards, PHYSICS-SHEAR.md §4.1–§4.2): elastic and at
 /// r = 0.9, each with the time rebased at the engine's default interval and every 97
-/// events, the identities of §2 within 1e-10 of `E_p + Q` (energy) and of `Σ m|V_x|`
-/// (momentum). Round-off alone grows like `ε √(n/N)·O(10)`: about 5e-13 for `n = 1e8`,
+/// events, the identities of §2 within 1e-10 of `E_p + Q` (energy), of `Σ m|V_x|`
+/// (momentum) and of `Σ m|v_z|` (z-momentum). Round-off alone grows like `ε √(n/N)·O(10)`: about 5e-13 for `n = 1e8`,
 /// `N = 400`; a systematic error of one ulp per collision or per crossing would exceed
 /// the bound, and each broken rule of §2 misses it by ten orders of magnitude
 /// (tests/shear.rs).
@@ -230,6 +233,14 @@ pub(super) fn shear_long_run_checks(collisions: u64) -> Vec<Check> {
                 g,
                 &format!("sheared, {label}, rebasing {every}: momentum identity, relative"),
                 id.momentum,
+                1e-10,
+                src,
+                id.note.clone(),
+            ));
+            out.push(bound(
+                g,
+                &format!("sheared, {label}, rebasing {every}: Σ m v_z conserved, relative"),
+                id.momentum_z,
                 1e-10,
                 src,
                 id.note.clone(),
