@@ -31,6 +31,8 @@ pub fn image_shift(d: f64, l: f64) -> f64 {
 /// from 2^52 on every `f64` is an integer already.
 #[inline(always)]
 pub fn round_half_away(x: f64) -> f64 {
+    // One comparison sends NaN this way too.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     if !(x.abs() < 4_503_599_627_370_496.0) {
         return x.round();
     }
