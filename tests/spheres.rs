@@ -186,3 +186,80 @@ fn the_3d_bath_speed_law_injects_three_halves_t_and_the_2d_law_does_not() {
     assert!((mean - 1.5 * t).abs() < 4.5 * se, "{mean} ± {se}");
     assert!((s2 / nf - 1.5 * t).abs() > 100.0 * se, "{}", s2 / nf);
 }
+
+/// The particle state and its events in 3D (`System<…, 3>`, the code the 2D engine runs
+/// with `D = 2`): a pair prediction through the periodic images against the closed-form
+/// contact time, the collision's momentum and energy against the smooth rule, flights
+/// wrapped on all three axes, and the state checks.
+#[test]
+fn a_system_of_spheres_predicts_and_processes_its_events() {
+    use granular_edmd::core::seams::{NoBaths, Periodic};
+    use granular_edmd::core::system::{Particle, System};
+    use granular_edmd::effects::Constant;
+    let sphere = |x: [f64; 3], v: [f64; 3], species: u32, mass: f64| Particle {
+        x,
+        v,
+        t: 0.0,
+        radius: 1.0,
+        count: 0,
+        species,
+        mass,
+    };
+    let l = [10.0, 12.0, 14.0];
+    // 6 apart along x in the box, 4 the short way round through the periodic image, and
+    // approaching that way, with an impact parameter on y and z.
+    let p = vec![
+        sphere([0.5, 3.0, 7.0], [-1.0, 0.2, -0.1], 0, 1.0),
+        sphere([6.5, 3.6, 6.2], [1.0, 0.0, 0.3], 1, 3.0),
+    ];
+    let mut sys: System<_, _, _, Periodic, 3> =
+        System::new(p.clone(), l, vec![1.0, 3.0], Constant(0.8), NoBaths);
+    // Minimum image of x_0 − x_1: (−6 + 10, −0.6, 0.8) = (4, −0.6, 0.8).
+    let r = [4.0, -0.6, 0.8];
+    let v = [-2.0, 0.2, -0.4];
+    let exact = contact_time(r, v, 2.0).expect("the pair meets");
+    let t = sys.pair_time(0, 1, 0.0, f64::INFINITY);
+    assert!((t - exact).abs() < 1e-13 * exact, "{t} vs {exact}");
+    assert_eq!(sys.image_at(0, 1, 0.0), [1.0, 0.0, 0.0]);
+    let before = sys.momentum();
+    let e0 = sys.kinetic_energy();
+    let (impulse, n) = sys.collide(0, 1, t);
+    let after = sys.momentum();
+    for k in 0..3 {
+        assert!((after[k] - before[k]).abs() < 1e-14, "momentum {k}");
+        assert!((n[k] - (r[k] + v[k] * t)).abs() < 1e-12, "separation {k}");
+    }
+    assert!((dot(n, n).sqrt() - 2.0).abs() < 1e-12);
+    let o = collide(p[0].v, p[1].v, 1.0, 3.0, n, 0.8);
+    assert_eq!(sys.p[0].v, o.v1);
+    assert_eq!(sys.p[1].v, o.v2);
+    let expected: [f64; 3] = std::array::from_fn(|k| o.v1[k] - p[0].v[k]);
+    assert_eq!(impulse, expected);
+    let loss = sys.tally.collision_loss.value();
+    assert!((loss - o.energy_loss).abs() < 1e-15 && loss > 0.0);
+    assert!((e0 - sys.kinetic_energy() - loss).abs() < 1e-14);
+    assert_eq!(
+        e0,
+        kinetic_energy(1.0, p[0].v) + kinetic_energy(3.0, p[1].v)
+    );
+    // A long flight wraps every axis into the box.
+    sys.advance(0, t + 20.0);
+    let x = sys.p[0].x;
+    let free: [f64; 3] = std::array::from_fn(|k| p[0].x[k] + p[0].v[k] * t + o.v1[k] * 20.0);
+    for k in 0..3 {
+        assert!((0.0..l[k]).contains(&x[k]), "axis {k}: {}", x[k]);
+        let wound = (free[k] - x[k]) / l[k];
+        assert!((wound - wound.round()).abs() < 1e-12, "axis {k}");
+    }
+    assert_eq!(sys.check_particle(0), None);
+    sys.p[1].x[1] = 12.5;
+    assert!(sys.check_particle(1).unwrap().contains("outside the box"));
+    // An overlap seen through the images: 9 apart along x in a box of 10, 1 the short way.
+    let x0 = sys.p[0].x;
+    sys.p[1].x = [(x0[0] + 9.0) % l[0], x0[1], x0[2]];
+    sys.p[1].t = sys.p[0].t;
+    let now = sys.p[0].t;
+    assert!(sys.overlap(0, 1, now, 1e-9).unwrap().contains("overlap"));
+    sys.p[1].x = [(x0[0] + 5.0) % l[0], x0[1], x0[2]];
+    assert_eq!(sys.overlap(0, 1, now, 1e-9), None);
+}

@@ -20,9 +20,9 @@ use crate::core::persist::{CheckpointError, Reader, Writer};
 
 /// One collision as the core hands it to a [`PairRule`]: the pair `a < b` at its
 /// contact time `t`, their velocities and masses, and the separation `n = x_a − x_b`
-/// (minimum image, not normalised).
+/// (minimum image, not normalised), in `D` dimensions (2 unless named).
 #[derive(Clone, Copy, Debug)]
-pub struct Contact {
+pub struct Contact<const D: usize = 2> {
     /// Lower index.
     pub a: usize,
     /// Higher index.
@@ -30,24 +30,24 @@ pub struct Contact {
     /// Time of contact.
     pub t: f64,
     /// Velocity of `a` before.
-    pub va: [f64; 2],
+    pub va: [f64; D],
     /// Velocity of `b` before.
-    pub vb: [f64; 2],
+    pub vb: [f64; D],
     /// Mass of `a`.
     pub ma: f64,
     /// Mass of `b`.
     pub mb: f64,
     /// Separation `x_a − x_b` at contact (minimum image).
-    pub n: [f64; 2],
+    pub n: [f64; D],
 }
 
 /// What a [`PairRule`] made of a collision.
 #[derive(Clone, Copy, Debug)]
-pub struct PairOutcome {
+pub struct PairOutcome<const D: usize = 2> {
     /// New velocity of `a`.
-    pub v1: [f64; 2],
+    pub v1: [f64; D],
     /// New velocity of `b`.
-    pub v2: [f64; 2],
+    pub v2: [f64; D],
     /// Normal relative velocity before, `(v_a − v_b)·n̂`.
     pub vn: f64,
     /// Energy lost (all degrees of freedom the rule keeps).
@@ -56,8 +56,9 @@ pub struct PairOutcome {
     pub r: f64,
 }
 
-/// A rule giving the restitution coefficient of each collision.
-pub trait PairRule {
+/// A rule giving the restitution coefficient of each collision, in `D` dimensions (2
+/// unless named).
+pub trait PairRule<const D: usize = 2> {
     /// Whether disks collide at all; `false` only for [`crate::effects::Ghost`] (an ideal gas), and then
     /// the engines skip the pair scans, and with them the cell crossings, at compile time.
     const COLLIDES: bool = true;
@@ -69,7 +70,7 @@ pub trait PairRule {
     /// (rough disks: tangential restitution, angular velocities and moments of inertia,
     /// kept per particle by the rule itself) overrides it.
     #[inline(always)]
-    fn collide(&mut self, c: &Contact) -> PairOutcome {
+    fn collide(&mut self, c: &Contact<D>) -> PairOutcome<D> {
         let r = self.restitution(c.a, c.b, c.t);
         let o = kinematics::collide(c.va, c.vb, c.ma, c.mb, c.n, r);
         PairOutcome {
@@ -82,7 +83,7 @@ pub trait PairRule {
     }
     /// Sets up per-particle state from the initial particles (rough disks: species and
     /// spins); called once when the system is built.
-    fn init(&mut self, _p: &[Particle]) {}
+    fn init(&mut self, _p: &[Particle<D>]) {}
     /// A bath line reset the velocity of `i` (crossing or after a collision) at the
     /// line's temperature; returns the energy the rule's own degrees of freedom gained
     /// (rough disks redraw the spin there). Smooth disks: nothing, zero.
@@ -124,8 +125,9 @@ pub trait PairRule {
 /// Result of a bath reset: the energy it injected (may be negative).
 pub type EnergyChange = f64;
 
-/// One-particle events tied to horizontal lines (heat baths).
-pub trait Baths {
+/// One-particle events tied to horizontal lines (heat baths; planes in 3D), in `D`
+/// dimensions (2 unless named): heights are along the last axis.
+pub trait Baths<const D: usize = 2> {
     /// Whether this effect exists (for reporting only; never tested in the hot loop).
     const ACTIVE: bool;
     /// Sets up per-particle state from the initial heights `y`.
@@ -135,13 +137,13 @@ pub trait Baths {
     /// Absolute time of the next line crossing of particle `i`, from its state at time `t`
     /// with velocity `v` in the free flight `flight`; infinite if none. A pure function of
     /// the state.
-    fn crossing_time<F: Flight>(&self, i: usize, t: f64, v: [f64; 2], flight: &F) -> f64;
+    fn crossing_time<F: Flight<D>>(&self, i: usize, t: f64, v: [f64; D], flight: &F) -> f64;
     /// Applies the crossing of particle `i` (already moved to the line): sets `y` exactly on
     /// the line, resets the velocity by Eq. (2) and returns the energy injected.
-    fn cross(&mut self, i: usize, mass: f64, y: &mut f64, v: &mut [f64; 2]) -> EnergyChange;
+    fn cross(&mut self, i: usize, mass: f64, y: &mut f64, v: &mut [f64; D]) -> EnergyChange;
     /// After a collision: resets `v` by Eq. (2) if the particle is within the reset distance
     /// of a line. Returns the energy injected, or `None` if not near a line.
-    fn after_collision(&mut self, i: usize, mass: f64, v: &mut [f64; 2]) -> Option<EnergyChange>;
+    fn after_collision(&mut self, i: usize, mass: f64, v: &mut [f64; D]) -> Option<EnergyChange>;
     /// Index of the slab (region between consecutive lines) that particle `i` belongs to.
     fn slab(&self, i: usize) -> usize;
     /// Temperature of the line that made the last reset (crossing or after a collision).
@@ -173,22 +175,22 @@ pub trait Baths {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NoBaths;
 
-impl Baths for NoBaths {
+impl<const D: usize> Baths<D> for NoBaths {
     const ACTIVE: bool = false;
     #[inline(always)]
     fn init(&mut self, _y: &[f64]) {}
     #[inline(always)]
     fn on_move(&mut self, _i: usize, _dy: f64) {}
     #[inline(always)]
-    fn crossing_time<F: Flight>(&self, _i: usize, _t: f64, _v: [f64; 2], _f: &F) -> f64 {
+    fn crossing_time<F: Flight<D>>(&self, _i: usize, _t: f64, _v: [f64; D], _f: &F) -> f64 {
         f64::INFINITY
     }
     #[inline(always)]
-    fn cross(&mut self, _i: usize, _m: f64, _y: &mut f64, _v: &mut [f64; 2]) -> EnergyChange {
+    fn cross(&mut self, _i: usize, _m: f64, _y: &mut f64, _v: &mut [f64; D]) -> EnergyChange {
         0.0
     }
     #[inline(always)]
-    fn after_collision(&mut self, _i: usize, _m: f64, _v: &mut [f64; 2]) -> Option<EnergyChange> {
+    fn after_collision(&mut self, _i: usize, _m: f64, _v: &mut [f64; D]) -> Option<EnergyChange> {
         None
     }
     #[inline(always)]
@@ -197,21 +199,25 @@ impl Baths for NoBaths {
     }
 }
 
-/// Free flight between events (PHYSICS.md §6.3 for the uniform field). The state of a
-/// particle is stored at its own time; everything else is asked of the flight.
-pub trait Flight: Clone + std::fmt::Debug {
+/// Free flight between events (PHYSICS.md §6.3 for the uniform field), in `D` dimensions
+/// (2 unless named). The state of a particle is stored at its own time; everything else
+/// is asked of the flight.
+pub trait Flight<const D: usize = 2>: Clone + std::fmt::Debug {
     /// Whether a force acts (for reporting only; never tested in the hot loop).
     const ACTIVE: bool;
     /// Displacement after a flight of `dt` with initial velocity `v`.
-    fn displacement(&self, v: [f64; 2], dt: f64) -> [f64; 2];
+    fn displacement(&self, v: [f64; D], dt: f64) -> [f64; D];
     /// Velocity after a flight of `dt` with initial velocity `v`.
-    fn velocity_after(&self, v: [f64; 2], dt: f64) -> [f64; 2];
+    fn velocity_after(&self, v: [f64; D], dt: f64) -> [f64; D];
     /// Position and velocity after a flight of `dt` from `x` with velocity `v` (not
     /// wrapped): `x + displacement` and [`Flight::velocity_after`], bit for bit.
     #[inline(always)]
-    fn advance(&self, x: [f64; 2], v: [f64; 2], dt: f64) -> ([f64; 2], [f64; 2]) {
+    fn advance(&self, x: [f64; D], v: [f64; D], dt: f64) -> ([f64; D], [f64; D]) {
         let d = self.displacement(v, dt);
-        ([x[0] + d[0], x[1] + d[1]], self.velocity_after(v, dt))
+        (
+            std::array::from_fn(|k| x[k] + d[k]),
+            self.velocity_after(v, dt),
+        )
     }
     /// Time until a coordinate moving along `axis` with velocity `v` (component along that
     /// axis) first leaves the interval `[−below, above]` around where it is now, and the
@@ -225,27 +231,27 @@ pub trait Flight: Clone + std::fmt::Debug {
     }
     /// Potential energy of a particle of mass `m` at `x` (zero without a field).
     #[inline(always)]
-    fn potential(&self, _m: f64, _x: [f64; 2]) -> f64 {
+    fn potential(&self, _m: f64, _x: [f64; D]) -> f64 {
         0.0
     }
     /// Work the field does on a particle of mass `m` over a flight of displacement `d`
     /// (its kinetic-energy gain; zero without a field). Booked at every move, so the
     /// energy budget holds in a periodic box too, where the potential jumps at a wrap.
     #[inline(always)]
-    fn work(&self, _m: f64, _d: [f64; 2]) -> f64 {
+    fn work(&self, _m: f64, _d: [f64; D]) -> f64 {
         0.0
     }
 }
 
 /// Position of `q` at time `t` under `flight` (virtual; not wrapped).
 #[inline(always)]
-pub fn position_at<F: Flight>(flight: &F, q: &Particle, t: f64) -> [f64; 2] {
+pub fn position_at<F: Flight<D>, const D: usize>(flight: &F, q: &Particle<D>, t: f64) -> [f64; D] {
     flight.advance(q.x, q.v, t - q.t).0
 }
 
 /// Velocity of `q` at time `t` under `flight` (virtual).
 #[inline(always)]
-pub fn velocity_at<F: Flight>(flight: &F, q: &Particle, t: f64) -> [f64; 2] {
+pub fn velocity_at<F: Flight<D>, const D: usize>(flight: &F, q: &Particle<D>, t: f64) -> [f64; D] {
     flight.velocity_after(q.v, t - q.t)
 }
 
@@ -253,19 +259,19 @@ pub fn velocity_at<F: Flight>(flight: &F, q: &Particle, t: f64) -> [f64; 2] {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Ballistic;
 
-impl Flight for Ballistic {
+impl<const D: usize> Flight<D> for Ballistic {
     const ACTIVE: bool = false;
     #[inline(always)]
-    fn displacement(&self, v: [f64; 2], dt: f64) -> [f64; 2] {
-        [v[0] * dt, v[1] * dt]
+    fn displacement(&self, v: [f64; D], dt: f64) -> [f64; D] {
+        v.map(|c| c * dt)
     }
     #[inline(always)]
-    fn velocity_after(&self, v: [f64; 2], _dt: f64) -> [f64; 2] {
+    fn velocity_after(&self, v: [f64; D], _dt: f64) -> [f64; D] {
         v
     }
     #[inline(always)]
-    fn advance(&self, x: [f64; 2], v: [f64; 2], dt: f64) -> ([f64; 2], [f64; 2]) {
-        ([x[0] + v[0] * dt, x[1] + v[1] * dt], v)
+    fn advance(&self, x: [f64; D], v: [f64; D], dt: f64) -> ([f64; D], [f64; D]) {
+        (std::array::from_fn(|k| x[k] + v[k] * dt), v)
     }
     #[inline(always)]
     fn exit_time(&self, _axis: usize, v: f64, below: f64, above: f64) -> (f64, i8) {
@@ -281,19 +287,29 @@ impl Flight for Ballistic {
 
 /// What a boundary contact did: the energy it injected (negative if it removed energy)
 /// and the momentum it gave the particle (for the mechanical pressure on the wall).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct BoundaryContact {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundaryContact<const D: usize = 2> {
     /// Energy injected.
     pub energy: f64,
     /// Momentum given to the particle.
-    pub impulse: [f64; 2],
+    pub impulse: [f64; D],
     /// Which wall: `2·axis + side` (side 0 at coordinate 0, 1 at the box length).
     pub wall: u8,
 }
 
+impl<const D: usize> Default for BoundaryContact<D> {
+    fn default() -> Self {
+        BoundaryContact {
+            energy: 0.0,
+            impulse: [0.0; D],
+            wall: 0,
+        }
+    }
+}
+
 /// The box's edges, per axis: periodic (minimum images, wrapping) or walls, which are
-/// one more kind of one-particle event.
-pub trait Boundary: Clone + std::fmt::Debug {
+/// one more kind of one-particle event; in `D` dimensions (2 unless named).
+pub trait Boundary<const D: usize = 2>: Clone + std::fmt::Debug {
     /// Whether there are contact events at all; `false` for a periodic box, and then the
     /// engines compile them out.
     const CONTACTS: bool;
@@ -328,7 +344,7 @@ pub trait Boundary: Clone + std::fmt::Debug {
     /// state; infinite if none. A pure function of the state (and of the boundary's own
     /// clock, for a moving wall).
     #[inline(always)]
-    fn contact_time<F: Flight>(&self, _i: usize, _q: &Particle, _flight: &F) -> f64 {
+    fn contact_time<F: Flight<D>>(&self, _i: usize, _q: &Particle<D>, _flight: &F) -> f64 {
         f64::INFINITY
     }
     /// Applies the contact of particle `i` (already moved to the contact time): new
@@ -336,20 +352,20 @@ pub trait Boundary: Clone + std::fmt::Debug {
     /// at this time: the time was a bound from a root search that had not converged (a
     /// moving wall), and the event only re-predicts.
     #[inline(always)]
-    fn contact<F: Flight>(
+    fn contact<F: Flight<D>>(
         &mut self,
         _i: usize,
         _mass: f64,
-        _q: &mut Particle,
+        _q: &mut Particle<D>,
         _flight: &F,
-    ) -> Option<BoundaryContact> {
+    ) -> Option<BoundaryContact<D>> {
         None
     }
     /// Whether a disk centre at `x` (radius `radius`) at time `t` lies beyond the
     /// boundary by more than `tol` (a missed contact), for the state checker; `None` if
     /// not.
     #[inline(always)]
-    fn violation(&self, _x: [f64; 2], _radius: f64, _t: f64, _tol: f64) -> Option<String> {
+    fn violation(&self, _x: [f64; D], _radius: f64, _t: f64, _tol: f64) -> Option<String> {
         None
     }
     /// Contacts the TC model made elastic (zero unless the boundary applies it).
@@ -369,11 +385,11 @@ pub trait Boundary: Clone + std::fmt::Debug {
     }
 }
 
-/// Periodic along both axes: no contacts, minimum images, wrapping.
+/// Periodic along every axis: no contacts, minimum images, wrapping.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Periodic;
 
-impl Boundary for Periodic {
+impl<const D: usize> Boundary<D> for Periodic {
     const CONTACTS: bool = false;
     const ALL_PERIODIC: bool = true;
     #[inline(always)]

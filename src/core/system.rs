@@ -85,13 +85,14 @@ impl Tally {
 
 /// Particles, box, species and the pluggable physics: the pair rule `P`, the bath lines
 /// `B`, the free flight `F` and the boundary `W` (straight flight in a periodic box
-/// unless named).
+/// unless named), in `D` dimensions (disks, `D = 2`, unless named; the last axis is the
+/// vertical).
 #[derive(Clone, Debug)]
-pub struct System<P, B, F = Ballistic, W = Periodic> {
+pub struct System<P, B, F = Ballistic, W = Periodic, const D: usize = 2> {
     /// The particles.
-    pub p: Vec<Particle>,
+    pub p: Vec<Particle<D>>,
     /// Box sides.
-    pub l: [f64; 2],
+    pub l: [f64; D],
     /// Mass per species.
     pub mass: Vec<f64>,
     /// Pair rule.
@@ -108,27 +109,29 @@ pub struct System<P, B, F = Ballistic, W = Periodic> {
     pub time_offset: f64,
 }
 
-impl<P: PairRule, B: Baths> System<P, B> {
+impl<P: PairRule<D>, B: Baths<D>, const D: usize> System<P, B, Ballistic, Periodic, D> {
     /// Builds a system with straight flight in a periodic box; `baths.init` is called
     /// with the initial heights.
-    pub fn new(p: Vec<Particle>, l: [f64; 2], mass: Vec<f64>, rule: P, baths: B) -> Self {
+    pub fn new(p: Vec<Particle<D>>, l: [f64; D], mass: Vec<f64>, rule: P, baths: B) -> Self {
         System::with_flight(p, l, mass, rule, baths, Ballistic, Periodic)
     }
 }
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
+impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
+    System<P, B, F, W, D>
+{
     /// Builds a system with every seam named; `baths.init` is called with the initial
     /// heights.
     pub fn with_flight(
-        p: Vec<Particle>,
-        l: [f64; 2],
+        p: Vec<Particle<D>>,
+        l: [f64; D],
         mass: Vec<f64>,
         mut rule: P,
         mut baths: B,
         flight: F,
         boundary: W,
     ) -> Self {
-        let y: Vec<f64> = p.iter().map(|q| q.x[1]).collect();
+        let y: Vec<f64> = p.iter().map(|q| q.x[D - 1]).collect();
         baths.init(&y);
         rule.init(&p);
         let ns = mass.len();
@@ -155,13 +158,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
 
     /// Position of particle `i` at time `t` (virtual; nothing is written), not wrapped.
     #[inline(always)]
-    pub fn position_at(&self, i: usize, t: f64) -> [f64; 2] {
+    pub fn position_at(&self, i: usize, t: f64) -> [f64; D] {
         seams::position_at(&self.flight, &self.p[i], t)
     }
 
     /// Velocity of particle `i` at time `t` (virtual).
     #[inline(always)]
-    pub fn velocity_at(&self, i: usize, t: f64) -> [f64; 2] {
+    pub fn velocity_at(&self, i: usize, t: f64) -> [f64; D] {
         seams::velocity_at(&self.flight, &self.p[i], t)
     }
 
@@ -178,15 +181,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
             }
             if W::SHEAR {
                 let rate = self.boundary.shear_rate();
-                let k = kinematics::flight_flux(q.mass, q.x[1], q.v, rate, dt);
+                let k = kinematics::flight_flux(q.mass, q.x[D - 1], xz(q.v), rate, dt);
                 self.tally.shear_kinetic.add(k);
                 self.tally.gross_flux.add((rate * k).abs());
             }
-            let x = self.boundary.wrap(0, q.x[0] + d[0], self.l[0]);
-            let y = self.boundary.wrap(1, q.x[1] + d[1], self.l[1]);
-            q.x = [x, y];
+            q.x = std::array::from_fn(|k| self.boundary.wrap(k, q.x[k] + d[k], self.l[k]));
             q.v = self.flight.velocity_after(q.v, dt);
-            self.baths.on_move(i, d[1]);
+            self.baths.on_move(i, d[D - 1]);
         }
         q.t = t;
     }
@@ -195,17 +196,16 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// separation (without any periodic shift), the relative velocity, the contact
     /// distance and `tref`. Every pair prediction starts from exactly these numbers.
     #[inline(always)]
-    fn pair_at_reference(&self, i: usize, j: usize) -> ([f64; 2], [f64; 2], f64, f64) {
+    fn pair_at_reference(&self, i: usize, j: usize) -> ([f64; D], [f64; D], f64, f64) {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
         let pa = &self.p[a];
         let pb = &self.p[b];
         let tref = pa.t.max(pb.t);
         let (xa, va) = self.flight.advance(pa.x, pa.v, tref - pa.t);
         let (xb, vb) = self.flight.advance(pb.x, pb.v, tref - pb.t);
-        let dx = xa[0] - xb[0];
-        let dy = xa[1] - xb[1];
-        let dv = [va[0] - vb[0], va[1] - vb[1]];
-        ([dx, dy], dv, pa.radius + pb.radius, tref)
+        let d = std::array::from_fn(|k| xa[k] - xb[k]);
+        let dv = std::array::from_fn(|k| va[k] - vb[k]);
+        (d, dv, pa.radius + pb.radius, tref)
     }
 
     /// Predicted absolute collision time of `i` and `j` (infinite if none).
@@ -237,7 +237,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
             &self.flight,
             &self.boundary,
         );
-        pair_time_core(s.dx, s.dy, s.dvx, s.dvy, s.sigma, s.tref, bound)
+        pair_time_core(s.d, s.dv, s.sigma, s.tref, bound)
     }
 
     /// The earliest collision of `i` with any particle listed in `ids` (itself skipped),
@@ -258,7 +258,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         ids: &[u32],
         now: f64,
         best: &mut (f64, u32),
-        pre: &mut Vec<PairPre>,
+        pre: &mut Vec<PairPre<D>>,
         prefetch: bool,
     ) {
         let pi = self.p[i];
@@ -299,7 +299,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         ids: &[u32],
         now: f64,
         best: &mut (f64, u32),
-        pre: &mut Vec<PairPre>,
+        pre: &mut Vec<PairPre<D>>,
         prefetch: bool,
     ) {
         let pi = self.p[i];
@@ -319,9 +319,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         let mut k = 0usize;
         for &j in ids {
             let s = pair_pre(&pi, &p[j as usize], j, l, now, flight, boundary);
-            let b = s.dx * s.dvx + s.dy * s.dvy;
-            let r2 = s.dx * s.dx + s.dy * s.dy;
-            let a = s.dvx * s.dvx + s.dvy * s.dvy;
+            let b = kinematics::dot(s.d, s.dv);
+            let r2 = kinematics::dot(s.d, s.d);
+            let a = kinematics::dot(s.dv, s.dv);
             let c = r2 - s.sigma * s.sigma;
             let d = b * b - a * c;
             // The bound of the exact rule with the bound at entry (only ever lowered).
@@ -331,31 +331,27 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
             k += keep as usize;
         }
         for s in &pre[..k] {
-            let t = pair_time_core(s.dx, s.dy, s.dvx, s.dvy, s.sigma, s.tref, best.0);
+            let t = pair_time_core(s.d, s.dv, s.sigma, s.tref, best.0);
             if t < best.0 {
                 *best = (t, s.j);
             }
         }
     }
 
-    /// Collision time through an explicit image shift `(kx, ky)` (in box lengths);
+    /// Collision time through an explicit image shift `k` (in box lengths per axis);
     /// used by the reference engine to look through neighbouring images.
-    pub fn pair_time_image(&self, i: usize, j: usize, k: [f64; 2]) -> f64 {
-        let ([dx, dy], dv, sigma, tref) = self.pair_at_reference(i, j);
-        let dx = dx + self.l[0] * k[0];
-        let dy = dy + self.l[1] * k[1];
-        pair_time_core(dx, dy, dv[0], dv[1], sigma, tref, f64::INFINITY)
+    pub fn pair_time_image(&self, i: usize, j: usize, k: [f64; D]) -> f64 {
+        let (d, dv, sigma, tref) = self.pair_at_reference(i, j);
+        let d = std::array::from_fn(|a| d[a] + self.l[a] * k[a]);
+        pair_time_core(d, dv, sigma, tref, f64::INFINITY)
     }
 
     /// Image shift (in box lengths) of the pair `(min(i,j), max(i,j))` at time `now`.
-    pub fn image_at(&self, i: usize, j: usize, now: f64) -> [f64; 2] {
+    pub fn image_at(&self, i: usize, j: usize, now: f64) -> [f64; D] {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
         let xa = self.position_at(a, now);
         let xb = self.position_at(b, now);
-        [
-            self.boundary.image_shift(0, xa[0] - xb[0], self.l[0]),
-            self.boundary.image_shift(1, xa[1] - xb[1], self.l[1]),
-        ]
+        std::array::from_fn(|k| self.boundary.image_shift(k, xa[k] - xb[k], self.l[k]))
     }
 
     /// Absolute time of the next line crossing of `i` (infinite without baths).
@@ -375,7 +371,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// with the pair rule's restitution, then the post-collision bath resets in index order.
     /// Returns the momentum given to the lower-index particle by the collision and the
     /// separation `x_a − x_b` at contact (through the boundary: the minimum image).
-    pub fn collide(&mut self, i: usize, j: usize, t: f64) -> ([f64; 2], [f64; 2]) {
+    pub fn collide(&mut self, i: usize, j: usize, t: f64) -> ([f64; D], [f64; D]) {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
         self.advance(a, t);
         self.advance(b, t);
@@ -385,32 +381,30 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         let mut shift = 0.0;
         let n = if W::SHEAR {
             let (off, u) = self.boundary.image_row(t);
-            let d = [pa.x[0] - pb.x[0], pa.x[1] - pb.x[1]];
-            let dv = [pa.v[0] - pb.v[0], pa.v[1] - pb.v[1]];
-            let (s, r, _) = kinematics::sheared_image(d, dv, 0.0, self.l, off, u);
+            let d = [pa.x[0] - pb.x[0], pa.x[D - 1] - pb.x[D - 1]];
+            let dv = [pa.v[0] - pb.v[0], pa.v[D - 1] - pb.v[D - 1]];
+            let (s, r, _) = kinematics::sheared_image(d, dv, 0.0, xz(self.l), off, u);
             shift = s * u;
             pb.v[0] -= shift;
-            r
+            from_xz(r, |k| self.min_image(k, pa.x[k] - pb.x[k]))
         } else {
-            [
-                self.min_image(0, pa.x[0] - pb.x[0]),
-                self.min_image(1, pa.x[1] - pb.x[1]),
-            ]
+            std::array::from_fn(|k| self.min_image(k, pa.x[k] - pb.x[k]))
         };
         let (sa, sb) = (pa.species as usize, pb.species as usize);
         let (ma, mb) = (pa.mass, pb.mass);
-        let vn = (pa.v[0] - pb.v[0]) * n[0] + (pa.v[1] - pb.v[1]) * n[1];
+        let g: [f64; D] = std::array::from_fn(|k| pa.v[k] - pb.v[k]);
+        let vn = kinematics::dot(g, n);
         self.tally.collisions += 1;
         let (s0, s1) = if sa <= sb { (sa, sb) } else { (sb, sa) };
         let ns = self.mass.len();
         self.tally.pair_collisions[s0 * ns + s1] += 1;
         self.p[a].count = self.p[a].count.wrapping_add(1);
         self.p[b].count = self.p[b].count.wrapping_add(1);
-        let dv2 = (pa.v[0] - pb.v[0]).powi(2) + (pa.v[1] - pb.v[1]).powi(2);
-        let n2 = n[0] * n[0] + n[1] * n[1];
+        let dv2 = kinematics::dot(g, g);
+        let n2 = kinematics::dot(n, n);
         if vn >= 0.0 || vn.is_nan() || vn * vn <= GRAZING2 * n2 * dv2 {
             self.tally.grazing += 1;
-            return ([0.0, 0.0], n);
+            return ([0.0; D], n);
         }
         let out = self.rule.collide(&Contact {
             a,
@@ -423,12 +417,12 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
             n,
         });
         let r = out.r;
-        let impulse = [ma * (out.v1[0] - pa.v[0]), ma * (out.v1[1] - pa.v[1])];
+        let impulse: [f64; D] = std::array::from_fn(|k| ma * (out.v1[k] - pa.v[k]));
         self.p[a].v = out.v1;
         self.p[b].v = out.v2;
         if W::SHEAR {
             self.p[b].v[0] += shift;
-            let c = n[1] * impulse[0];
+            let c = n[D - 1] * impulse[0];
             self.tally.shear_collisional.add(c);
             self.tally
                 .gross_flux
@@ -460,11 +454,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     pub fn line_cross(&mut self, i: usize, t: f64) {
         self.advance(i, t);
         let m = self.p[i].mass;
-        let mut y = self.p[i].x[1];
+        let mut y = self.p[i].x[D - 1];
         let mut v = self.p[i].v;
         let de = self.baths.cross(i, m, &mut y, &mut v);
         let q = &mut self.p[i];
-        q.x[1] = y;
+        q.x[D - 1] = y;
         q.v = v;
         q.count = q.count.wrapping_add(1);
         self.tally.line_crossings += 1;
@@ -481,13 +475,13 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         &mut self,
         i: usize,
         t: f64,
-    ) -> Option<crate::core::seams::BoundaryContact> {
+    ) -> Option<crate::core::seams::BoundaryContact<D>> {
         self.advance(i, t);
         let m = self.p[i].mass;
         let mut q = self.p[i];
         let hit = self.boundary.contact(i, m, &mut q, &self.flight);
         // The contact puts the disk exactly at contact distance: the bath lines follow.
-        let dy = q.x[1] - self.p[i].x[1];
+        let dy = q.x[D - 1] - self.p[i].x[D - 1];
         if dy != 0.0 {
             self.baths.on_move(i, dy);
         }
@@ -512,9 +506,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// Velocity of `q` relative to the mean flow at its stored position: the peculiar
     /// velocity `V = v − γ̇ z x̂` in a sheared box, `v` otherwise.
     #[inline(always)]
-    pub fn peculiar(&self, q: &Particle) -> [f64; 2] {
+    pub fn peculiar(&self, q: &Particle<D>) -> [f64; D] {
         if W::SHEAR {
-            [q.v[0] - self.boundary.shear_rate() * q.x[1], q.v[1]]
+            let mut v = q.v;
+            v[0] -= self.boundary.shear_rate() * q.x[D - 1];
+            v
         } else {
             q.v
         }
@@ -556,16 +552,16 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     }
 
     /// Total momentum (of the peculiar motion in a sheared box, `Σ m V`).
-    pub fn momentum(&self) -> [f64; 2] {
-        let mut px = NeumaierSum::default();
-        let mut py = NeumaierSum::default();
+    pub fn momentum(&self) -> [f64; D] {
+        let mut p = [NeumaierSum::default(); D];
         for q in &self.p {
             let m = q.mass;
             let v = self.peculiar(q);
-            px.add(m * v[0]);
-            py.add(m * v[1]);
+            for k in 0..D {
+                p[k].add(m * v[k]);
+            }
         }
-        [px.value(), py.value()]
+        p.map(|s| s.value())
     }
 
     /// Checks the pair `(i, j)` at time `now` for overlap deeper than `tol·σ`; returns a
@@ -573,18 +569,15 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     pub fn overlap(&self, i: usize, j: usize, now: f64, tol: f64) -> Option<String> {
         let xa = self.position_at(i, now);
         let xb = self.position_at(j, now);
-        let (dx, dy) = if W::SHEAR {
+        let r: [f64; D] = if W::SHEAR {
             let (off, u) = self.boundary.image_row(now);
-            let d = [xa[0] - xb[0], xa[1] - xb[1]];
-            let (_, r, _) = kinematics::sheared_image(d, [0.0, 0.0], 0.0, self.l, off, u);
-            (r[0], r[1])
+            let d = [xa[0] - xb[0], xa[D - 1] - xb[D - 1]];
+            let (_, r, _) = kinematics::sheared_image(d, [0.0, 0.0], 0.0, xz(self.l), off, u);
+            from_xz(r, |k| self.min_image(k, xa[k] - xb[k]))
         } else {
-            (
-                self.min_image(0, xa[0] - xb[0]),
-                self.min_image(1, xa[1] - xb[1]),
-            )
+            std::array::from_fn(|k| self.min_image(k, xa[k] - xb[k]))
         };
-        let d = (dx * dx + dy * dy).sqrt();
+        let d = kinematics::dot(r, r).sqrt();
         let sigma = self.p[i].radius + self.p[j].radius;
         if d < sigma * (1.0 - tol) {
             Some(format!(
@@ -609,11 +602,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         }
         // A sheared box puts a disk leaving through the bottom at z = l_z exactly.
         let z_in = if W::SHEAR {
-            (0.0..=self.l[1]).contains(&q.x[1])
+            (0.0..=self.l[D - 1]).contains(&q.x[D - 1])
         } else {
-            (0.0..self.l[1]).contains(&q.x[1])
+            (0.0..self.l[D - 1]).contains(&q.x[D - 1])
         };
-        if !(0.0..self.l[0]).contains(&q.x[0]) || !z_in {
+        if !(0..D - 1).all(|k| (0.0..self.l[k]).contains(&q.x[k])) || !z_in {
             return Some(format!("particle {i} is outside the box: x = {:?}", q.x));
         }
         None
@@ -635,38 +628,35 @@ pub const GRAZING2: f64 = 1e-20;
 /// Both disks are brought to `tref` by the free flight; their relative motion after
 /// that is linear under any uniform field, which is why the rule needs no other input.
 #[inline(always)]
-fn pair_pre<F: Flight, W: Boundary>(
-    pi: &Particle,
-    q: &Particle,
+fn pair_pre<F: Flight<D>, W: Boundary<D>, const D: usize>(
+    pi: &Particle<D>,
+    q: &Particle<D>,
     j: u32,
-    l: [f64; 2],
+    l: [f64; D],
     now: f64,
     flight: &F,
     boundary: &W,
-) -> PairPre {
+) -> PairPre<D> {
     let tref = pi.t.max(q.t);
     let (xi, vi) = flight.advance(pi.x, pi.v, tref - pi.t);
     let (xj, vj) = flight.advance(q.x, q.v, tref - q.t);
-    let mut dx = xi[0] - xj[0];
-    let mut dy = xi[1] - xj[1];
-    let dvx = vi[0] - vj[0];
-    let dvy = vi[1] - vj[1];
+    let mut d: [f64; D] = std::array::from_fn(|k| xi[k] - xj[k]);
+    let dv: [f64; D] = std::array::from_fn(|k| vi[k] - vj[k]);
     let dn = now - tref;
-    if W::ALL_PERIODIC {
-        // The same shift as `boundary.image_shift`, called directly: through the trait
-        // LLVM vectorises the scan's first pass less well (4 % more instructions in
-        // `predict_full`, callgrind), although the inlined code computes the same.
-        dx += l[0] * kinematics::image_shift(dx + dvx * dn, l[0]);
-        dy += l[1] * kinematics::image_shift(dy + dvy * dn, l[1]);
-    } else {
-        dx += l[0] * boundary.image_shift(0, dx + dvx * dn, l[0]);
-        dy += l[1] * boundary.image_shift(1, dy + dvy * dn, l[1]);
+    for k in 0..D {
+        if W::ALL_PERIODIC {
+            // The same shift as `boundary.image_shift`, called directly: through the
+            // trait LLVM vectorises the scan's first pass less well (4 % more
+            // instructions in `predict_full`, callgrind), although the inlined code
+            // computes the same.
+            d[k] += l[k] * kinematics::image_shift(d[k] + dv[k] * dn, l[k]);
+        } else {
+            d[k] += l[k] * boundary.image_shift(k, d[k] + dv[k] * dn, l[k]);
+        }
     }
     PairPre {
-        dx,
-        dy,
-        dvx,
-        dvy,
+        d,
+        dv,
         sigma: pi.radius + q.radius,
         tref,
         j,
@@ -674,28 +664,67 @@ fn pair_pre<F: Flight, W: Boundary>(
 }
 
 /// A pair's coefficients as the first pass of [`System::scan_pairs`] computed them.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct PairPre {
-    dx: f64,
-    dy: f64,
-    dvx: f64,
-    dvy: f64,
+#[derive(Clone, Copy, Debug)]
+pub struct PairPre<const D: usize = 2> {
+    d: [f64; D],
+    dv: [f64; D],
     sigma: f64,
     tref: f64,
     j: u32,
 }
 
-/// Stable pair-time rule on a separation `(dx, dy)`, relative velocity `(dvx, dvy)`,
-/// contact distance `sigma`, at reference time `tref`; `bound` allows rejecting pairs
-/// whose earliest possible contact `tref + c/(−2b)` is not earlier than it.
+impl<const D: usize> Default for PairPre<D> {
+    fn default() -> Self {
+        PairPre {
+            d: [0.0; D],
+            dv: [0.0; D],
+            sigma: 0.0,
+            tref: 0.0,
+            j: 0,
+        }
+    }
+}
+
+/// The flow and vertical components `[a_x, a_z]` of a vector (the first and the last
+/// axis): what a sheared box's geometry acts on (its boundaries exist in 2D only).
 #[inline(always)]
-fn pair_time_core(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma: f64, tref: f64, bound: f64) -> f64 {
-    let b = dx * dvx + dy * dvy;
+fn xz<const D: usize>(a: [f64; D]) -> [f64; 2] {
+    [a[0], a[D - 1]]
+}
+
+/// A vector with the flow and vertical components `r` and `rest(k)` along the axes
+/// between them (the inverse of [`xz`] in 2D, where there are none).
+#[inline(always)]
+fn from_xz<const D: usize>(r: [f64; 2], rest: impl Fn(usize) -> f64) -> [f64; D] {
+    std::array::from_fn(|k| {
+        if k == 0 {
+            r[0]
+        } else if k == D - 1 {
+            r[1]
+        } else {
+            rest(k)
+        }
+    })
+}
+
+/// Stable pair-time rule on a separation `d`, relative velocity `dv`, contact distance
+/// `sigma`, at reference time `tref`; `bound` allows rejecting pairs whose earliest
+/// possible contact `tref + c/(−2b)` is not earlier than it. Sums in axis order (the 2D
+/// value is the written-out `d_x v_x + d_z v_z`'s, bit for bit).
+#[inline(always)]
+fn pair_time_core<const D: usize>(
+    d: [f64; D],
+    dv: [f64; D],
+    sigma: f64,
+    tref: f64,
+    bound: f64,
+) -> f64 {
+    let b = kinematics::dot(d, dv);
     if b >= 0.0 {
         return f64::INFINITY;
     }
-    let r2 = dx * dx + dy * dy;
-    let a = dvx * dvx + dvy * dvy;
+    let r2 = kinematics::dot(d, d);
+    let a = kinematics::dot(dv, dv);
     // A normal approach slower than GRAZING of the relative speed counts as sliding: the
     // impulse of such a contact would be lost below round-off, leaving the pair
     // "approaching" at the same instant for ever (found in the r = 0.60 paper scene).
@@ -720,9 +749,8 @@ fn pair_time_core(dx: f64, dy: f64, dvx: f64, dvy: f64, sigma: f64, tref: f64, b
         // accurate to 1e-16·σ², and the contact time is `s − √((σ² − d_min²)/a)`, with no
         // cancellation since `|r| > 4σ`. Still a pure function of the two states.
         let s = -b / a;
-        let mx = dx + dvx * s;
-        let my = dy + dvy * s;
-        let cm = mx * mx + my * my - sigma * sigma;
+        let m: [f64; D] = std::array::from_fn(|k| d[k] + dv[k] * s);
+        let cm = kinematics::dot(m, m) - sigma * sigma;
         if cm >= 0.0 {
             return f64::INFINITY;
         }

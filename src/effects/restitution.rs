@@ -8,7 +8,7 @@ use crate::core::seams::PairRule;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Elastic;
 
-impl PairRule for Elastic {
+impl<const D: usize> PairRule<D> for Elastic {
     #[inline(always)]
     fn restitution(&mut self, _i: usize, _j: usize, _t: f64) -> f64 {
         1.0
@@ -20,7 +20,7 @@ impl PairRule for Elastic {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Ghost;
 
-impl PairRule for Ghost {
+impl<const D: usize> PairRule<D> for Ghost {
     const COLLIDES: bool = false;
     fn restitution(&mut self, _i: usize, _j: usize, _t: f64) -> f64 {
         1.0
@@ -31,7 +31,7 @@ impl PairRule for Ghost {
 #[derive(Clone, Copy, Debug)]
 pub struct Constant(pub f64);
 
-impl PairRule for Constant {
+impl<const D: usize> PairRule<D> for Constant {
     #[inline(always)]
     fn restitution(&mut self, _i: usize, _j: usize, _t: f64) -> f64 {
         self.0
@@ -64,9 +64,15 @@ impl Tc {
             overrides: 0,
         }
     }
+
+    /// Collisions made elastic so far (the [`PairRule`] method, callable without naming
+    /// the dimension).
+    pub fn elastic_overrides(&self) -> u64 {
+        self.overrides
+    }
 }
 
-impl PairRule for Tc {
+impl<const D: usize> PairRule<D> for Tc {
     #[inline]
     fn restitution(&mut self, i: usize, j: usize, t: f64) -> f64 {
         let recent = t - self.last[i] < self.tc || t - self.last[j] < self.tc;

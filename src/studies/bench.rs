@@ -552,12 +552,12 @@ impl PairRule for DynRule {
         match self {
             DynRule::Elastic => 1.0,
             DynRule::Constant(r) => *r,
-            DynRule::Tc(tc) => tc.restitution(i, j, t),
+            DynRule::Tc(tc) => PairRule::<2>::restitution(tc, i, j, t),
         }
     }
     fn rebase(&mut self, offset: f64) {
         if let DynRule::Tc(tc) = self {
-            tc.rebase(offset);
+            PairRule::<2>::rebase(tc, offset);
         }
     }
 }

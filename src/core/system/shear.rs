@@ -16,7 +16,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
         let (off, u) = self.boundary.image_row(tref);
         let dx = dx + s * off + m * self.l[0];
         let dy = dy + s * self.l[1];
-        pair_time_core(dx, dy, dv[0] + s * u, dv[1], sigma, tref, f64::INFINITY)
+        pair_time_core([dx, dy], [dv[0] + s * u, dv[1]], sigma, tref, f64::INFINITY)
     }
 
     /// A sheared box: the row shift and the x shift (box lengths) of the nearest image of
@@ -179,11 +179,15 @@ pub struct ShearIdentityStart {
 /// them, over the stretch of x it covers while `|d_z| ≤ σ`, and the first contact is the
 /// earliest (the x-bands `|d_x + m l_x| ≤ σ` of different images are disjoint, since
 /// `l_x > 2σ`).
+///
+/// Written on the flow and vertical axes (the first and the last): the sliding boundary
+/// exists in 2D only ([`crate::effects::LeesEdwards`] is a `Boundary<2>`), so no other
+/// dimension reaches this.
 #[inline(always)]
-pub(super) fn sheared_pair_time<F: Flight, W: Boundary>(
-    pi: &Particle,
-    q: &Particle,
-    l: [f64; 2],
+pub(super) fn sheared_pair_time<F: Flight<D>, W: Boundary<D>, const D: usize>(
+    pi: &Particle<D>,
+    q: &Particle<D>,
+    l: [f64; D],
     now: f64,
     flight: &F,
     boundary: &W,
@@ -195,14 +199,15 @@ pub(super) fn sheared_pair_time<F: Flight, W: Boundary>(
     let (off, u) = boundary.image_row(tref);
     let dn = now - tref;
     let sigma = pi.radius + q.radius;
-    let (dx, dz, dvx, dvz) = (xi[0] - xj[0], xi[1] - xj[1], vi[0] - vj[0], vi[1] - vj[1]);
+    let (dx, dz) = (xi[0] - xj[0], xi[D - 1] - xj[D - 1]);
+    let (dvx, dvz) = (vi[0] - vj[0], vi[D - 1] - vj[D - 1]);
     let m0 = kinematics::image_shift(dx + dvx * dn, l[0]);
-    let same = pair_time_core(dx + m0 * l[0], dz, dvx, dvz, sigma, tref, bound);
+    let same = pair_time_core([dx + m0 * l[0], dz], [dvx, dvz], sigma, tref, bound);
     let mut best = same;
     for rows in [-1.0, 1.0] {
         let t = across_plane(
             dx + rows * off,
-            dz + rows * l[1],
+            dz + rows * l[D - 1],
             dvx + rows * u,
             dvz,
             sigma,
@@ -270,10 +275,8 @@ fn across_plane(
             k_lo + step as f64
         };
         let t = pair_time_core(
-            base + (m0 + k) * lx,
-            dz,
-            dvx,
-            dvz,
+            [base + (m0 + k) * lx, dz],
+            [dvx, dvz],
             sigma,
             tref,
             f64::INFINITY,
