@@ -263,3 +263,84 @@ fn a_system_of_spheres_predicts_and_processes_its_events() {
     sys.p[1].x = [(x0[0] + 5.0) % l[0], x0[1], x0[2]];
     assert_eq!(sys.overlap(0, 1, now, 1e-9), None);
 }
+
+/// 27 spheres on a cubic lattice at φ = 0.2 with Maxwellian velocities (fixed seed, zero
+/// momentum), in a periodic cube.
+fn sphere_gas() -> (Vec<granular_edmd::core::system::Particle<3>>, [f64; 3]) {
+    use granular_edmd::core::draw::gaussian;
+    use granular_edmd::core::system::Particle;
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let n = 27;
+    let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI / 0.2).cbrt();
+    let w = side / 3.0;
+    let mut p: Vec<Particle<3>> = (0..n)
+        .map(|k| Particle {
+            x: [
+                (k % 3) as f64 * w + 0.5 * w,
+                (k / 3 % 3) as f64 * w + 0.5 * w,
+                (k / 9) as f64 * w + 0.5 * w,
+            ],
+            v: std::array::from_fn(|_| gaussian(&mut rng)),
+            t: 0.0,
+            radius: 1.0,
+            count: 0,
+            species: 0,
+            mass: 1.0,
+        })
+        .collect();
+    let mean: [f64; 3] = std::array::from_fn(|a| p.iter().map(|q| q.v[a]).sum::<f64>() / n as f64);
+    for q in &mut p {
+        q.v = std::array::from_fn(|a| q.v[a] - mean[a]);
+    }
+    (p, [side; 3])
+}
+
+/// The brute-force reference engine in 3D (every pair through its 27 nearest images):
+/// 4000 collisions of 27 elastic spheres keep the energy and the momentum to round-off
+/// (1e-12 relative) with no overlap at the end and every state check passing; at
+/// r = 0.9 the kinetic energy falls by exactly the booked collision loss (1e-12 of it).
+#[test]
+fn the_reference_engine_runs_spheres_exactly() {
+    use granular_edmd::core::engine::NoObserver;
+    use granular_edmd::core::reference::Reference;
+    use granular_edmd::core::seams::{Ballistic, NoBaths, Periodic};
+    use granular_edmd::core::system::System;
+    use granular_edmd::effects::{Constant, Elastic};
+    let (p, l) = sphere_gas();
+    let sys: System<Elastic, NoBaths, Ballistic, Periodic, 3> =
+        System::new(p.clone(), l, vec![1.0], Elastic, NoBaths);
+    let e0 = sys.kinetic_energy();
+    let scale: f64 = p.iter().map(|q| dot(q.v, q.v).sqrt()).sum();
+    let mut r = Reference::new(sys);
+    while r.sys.tally.collisions < 4000 {
+        r.step(&mut NoObserver)
+            .unwrap()
+            .expect("a gas always has a next event");
+    }
+    let now = r.now;
+    let n = r.sys.n();
+    for i in 0..n {
+        r.sys.advance(i, now);
+        assert_eq!(r.sys.check_particle(i), None);
+        for j in i + 1..n {
+            assert_eq!(r.sys.overlap(i, j, now, 1e-9), None);
+        }
+    }
+    assert!((r.sys.kinetic_energy() - e0).abs() < 1e-12 * e0);
+    for a in r.sys.momentum() {
+        assert!(a.abs() < 1e-12 * scale, "{a}");
+    }
+    assert_eq!(r.sys.tally.grazing, 0);
+
+    let sys: System<Constant, NoBaths, Ballistic, Periodic, 3> =
+        System::new(p, l, vec![1.0], Constant(0.9), NoBaths);
+    let mut r = Reference::new(sys);
+    while r.sys.tally.collisions < 4000 {
+        r.step(&mut NoObserver).unwrap().unwrap();
+    }
+    let q = r.sys.tally.collision_loss.value();
+    let e = r.sys.kinetic_energy();
+    assert!(q > 0.5 * e0, "the gas cools: lost {q} of {e0}");
+    assert!((e0 - e - q).abs() < 1e-12 * e0, "{e0} − {e} vs {q}");
+}

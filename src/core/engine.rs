@@ -49,9 +49,10 @@ pub enum Checker {
     Full,
 }
 
-/// What a physical event was (for observers and the event log).
+/// What a physical event was (for observers and the event log), in `D` dimensions (2
+/// unless named).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Physical {
+pub enum Physical<const D: usize = 2> {
     /// Pair collision of `i < j` at `t`.
     Collision {
         /// Lower index.
@@ -62,11 +63,11 @@ pub enum Physical {
         t: f64,
         /// Momentum given to `i` by the collision, `−(1+r) μ v_n n` (`j` gets the opposite;
         /// zero for a grazing contact). Bath resets after the collision are not included.
-        impulse: [f64; 2],
+        impulse: [f64; D],
         /// Separation `x_i − x_j` at contact, through the boundary (the minimum image in
         /// a periodic box): with `impulse` it gives the collisional stress
         /// `r_α J_β` without the observer knowing the geometry.
-        separation: [f64; 2],
+        separation: [f64; D],
     },
     /// Bath-line crossing of `i` at `t`.
     Line {
@@ -90,7 +91,7 @@ pub enum Physical {
         /// Time.
         t: f64,
         /// Momentum the boundary gave the particle.
-        impulse: [f64; 2],
+        impulse: [f64; D],
         /// Which wall: `2·axis + side` (side 0 at coordinate 0, 1 at the box length).
         wall: u8,
     },

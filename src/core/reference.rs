@@ -1,6 +1,6 @@
 //! Brute-force reference engine for small N: every step examines all pairs (through
-//! the nine nearest periodic images, fewer along walled axes), all line crossings and all
-//! boundary contacts, and processes the earliest.
+//! the 3^D nearest periodic images, nine for disks and 27 for spheres, fewer along walled
+//! axes), all line crossings and all boundary contacts, and processes the earliest.
 //! No cells, no queue, no stale events. It shares the state and the event processing
 //! with the fast engine, so the two must agree event by event, bit for bit.
 
@@ -10,10 +10,10 @@ use crate::core::system::System;
 use crate::core::watchdog::Watchdog;
 use crate::error::RunError;
 
-/// The reference engine.
-pub struct Reference<P, B, F = Ballistic, W = Periodic> {
+/// The reference engine, in `D` dimensions (2 unless named).
+pub struct Reference<P, B, F = Ballistic, W = Periodic, const D: usize = 2> {
     /// Particles and physics.
-    pub sys: System<P, B, F, W>,
+    pub sys: System<P, B, F, W, D>,
     /// Current time.
     pub now: f64,
     /// Physical events between time rebasings (0: never); must match the fast engine's.
@@ -23,9 +23,11 @@ pub struct Reference<P, B, F = Ballistic, W = Periodic> {
     watchdog: Watchdog,
 }
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
+impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
+    Reference<P, B, F, W, D>
+{
     /// Wraps a system.
-    pub fn new(sys: System<P, B, F, W>) -> Self {
+    pub fn new(sys: System<P, B, F, W, D>) -> Self {
         let n = sys.n();
         Reference {
             sys,
@@ -39,17 +41,17 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
 
     /// Processes the next physical event; `None` if nothing will ever happen.
     ///
-    /// Pairs are examined through the nine images around their minimum image at `now`.
+    /// Pairs are examined through the 3^D images around their minimum image at `now`.
     /// That finds every collision before the horizon `now + H`, `H = min(l)/(4 v_max,rel)`,
     /// since no separation changes by more than a quarter box in that time; if the
     /// earliest event found lies beyond the horizon, `now` moves to the horizon (no state
     /// changes) and the search repeats.
-    pub fn step<O: Observer>(&mut self, obs: &mut O) -> Result<Option<Physical>, RunError> {
+    pub fn step<O: Observer<D>>(&mut self, obs: &mut O) -> Result<Option<Physical<D>>, RunError> {
         loop {
             let vmax = (0..self.sys.n())
                 .map(|i| {
                     let v = self.sys.velocity_at(i, self.now);
-                    (v[0] * v[0] + v[1] * v[1]).sqrt()
+                    crate::core::kinematics::dot(v, v).sqrt()
                 })
                 .fold(0.0, f64::max);
             if vmax == 0.0 {
@@ -57,7 +59,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
             }
             // A sheared box: images across the sliding plane move at `U` besides.
             let vmax = vmax + self.sys.boundary.image_row(self.now).1.abs();
-            let horizon = self.now + self.sys.l[0].min(self.sys.l[1]) / (8.0 * vmax);
+            let lmin = self.sys.l.iter().copied().fold(f64::INFINITY, f64::min);
+            let horizon = self.now + lmin / (8.0 * vmax);
             match self.step_within(horizon, obs)? {
                 Some(e) => return Ok(Some(e)),
                 None => self.now = horizon,
@@ -65,20 +68,33 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
         }
     }
 
-    fn step_within<O: Observer>(
+    fn step_within<O: Observer<D>>(
         &mut self,
         horizon: f64,
         obs: &mut O,
-    ) -> Result<Option<Physical>, RunError> {
+    ) -> Result<Option<Physical<D>>, RunError> {
         let n = self.sys.n();
         let mut best = (f64::INFINITY, usize::MAX, usize::MAX);
-        let images = |axis: usize| {
-            if self.sys.boundary.periodic(axis) {
+        // The image offsets −1, 0, 1 on each periodic axis (0 between walls), the first
+        // axis varying slowest.
+        let mut offsets: Vec<[f64; D]> = vec![[0.0; D]];
+        for axis in 0..D {
+            let range = if self.sys.boundary.periodic(axis) {
                 -1..=1
             } else {
                 0..=0
-            }
-        };
+            };
+            offsets = offsets
+                .iter()
+                .flat_map(|o| {
+                    range.clone().map(move |k| {
+                        let mut o = *o;
+                        o[axis] = k as f64;
+                        o
+                    })
+                })
+                .collect();
+        }
         for i in 0..n {
             if !P::COLLIDES {
                 break;
@@ -104,13 +120,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Reference<P, B, F, W> {
                     continue;
                 }
                 let k0 = self.sys.image_at(i, j, self.now);
-                for kx in images(0) {
-                    for ky in images(1) {
-                        let k = [k0[0] + kx as f64, k0[1] + ky as f64];
-                        let t = self.sys.pair_time_image(i, j, k).max(self.now);
-                        if t < best.0 {
-                            best = (t, i, j);
-                        }
+                for o in &offsets {
+                    let k = std::array::from_fn(|a| k0[a] + o[a]);
+                    let t = self.sys.pair_time_image(i, j, k).max(self.now);
+                    if t < best.0 {
+                        best = (t, i, j);
                     }
                 }
             }

@@ -7,56 +7,68 @@ use crate::core::kinematics::{self, kinetic_energy};
 use crate::core::seams::{self, Baths, Boundary, Flight, PairRule};
 use crate::core::sum::NeumaierSum;
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
+/// The sheared box's helpers the dimension-generic code calls (the observers' peculiar
+/// motion, the reference engine's images). They act on the flow axis (the first) and the
+/// vertical (the last): the sliding boundary exists in 2D only
+/// ([`crate::effects::LeesEdwards`] is a `Boundary<2>`), so in another dimension a
+/// sheared path is never taken.
+impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
+    System<P, B, F, W, D>
+{
     /// A sheared box: collision time through `s` rows down and `m` box lengths along x
     /// (the reference engine's images); `s (Δx, l_z) + (m l_x, 0)` added to the
     /// separation and `s (U, 0)` to the relative velocity at the pair's reference time.
     pub fn pair_time_sheared_image(&self, i: usize, j: usize, s: f64, m: f64) -> f64 {
-        let ([dx, dy], dv, sigma, tref) = self.pair_at_reference(i, j);
+        let (d, dv, sigma, tref) = self.pair_at_reference(i, j);
         let (off, u) = self.boundary.image_row(tref);
-        let dx = dx + s * off + m * self.l[0];
-        let dy = dy + s * self.l[1];
-        pair_time_core([dx, dy], [dv[0] + s * u, dv[1]], sigma, tref, f64::INFINITY)
+        let dx = d[0] + s * off + m * self.l[0];
+        let dy = d[D - 1] + s * self.l[D - 1];
+        pair_time_core(
+            [dx, dy],
+            [dv[0] + s * u, dv[D - 1]],
+            sigma,
+            tref,
+            f64::INFINITY,
+        )
     }
 
     /// A sheared box: the row shift and the x shift (box lengths) of the nearest image of
     /// the pair `(min(i,j), max(i,j))` at time `now`, for `s` rows down.
     pub fn sheared_image_at(&self, i: usize, j: usize, now: f64) -> (f64, f64) {
-        let ([dx, dy], dv, _, tref) = self.pair_at_reference(i, j);
+        let (d, dv, _, tref) = self.pair_at_reference(i, j);
         let (off, u) = self.boundary.image_row(tref);
         let dn = now - tref;
-        let s = kinematics::image_shift(dy + dv[1] * dn, self.l[1]);
-        let m = kinematics::image_shift(dx + s * off + (dv[0] + s * u) * dn, self.l[0]);
+        let s = kinematics::image_shift(d[D - 1] + dv[D - 1] * dn, self.l[D - 1]);
+        let m = kinematics::image_shift(d[0] + s * off + (dv[0] + s * u) * dn, self.l[0]);
         (s, m)
     }
 
     /// A sheared box: the x shift (box lengths) of the nearest image at `now` of the pair
     /// `(min(i,j), max(i,j))` seen `s` rows down.
     pub fn sheared_x_image_at(&self, i: usize, j: usize, now: f64, s: f64) -> f64 {
-        let ([dx, _], dv, _, tref) = self.pair_at_reference(i, j);
+        let (d, dv, _, tref) = self.pair_at_reference(i, j);
         let (off, u) = self.boundary.image_row(tref);
-        kinematics::image_shift(dx + s * off + (dv[0] + s * u) * (now - tref), self.l[0])
+        kinematics::image_shift(d[0] + s * off + (dv[0] + s * u) * (now - tref), self.l[0])
     }
 
-    /// The disks carried to time `t` (positions wrapped into the box, `t` their own time),
-    /// each with its peculiar velocity `V = v − γ̇ z x̂` at `t` in a sheared box (the lab
-    /// velocity otherwise), into `out`: what observers of the peculiar motion sample.
-    pub fn peculiar_at(&self, t: f64, out: &mut Vec<Particle>) {
+    /// The particles carried to time `t` (positions wrapped into the box along x, `t`
+    /// their own time), each with its peculiar velocity `V = v − γ̇ z x̂` at `t` in a
+    /// sheared box (the lab velocity otherwise), into `out`: what observers of the
+    /// peculiar motion sample.
+    pub fn peculiar_at(&self, t: f64, out: &mut Vec<Particle<D>>) {
         let rate = self.boundary.shear_rate();
         out.clear();
         out.extend(self.p.iter().map(|q| {
-            let x = seams::position_at(&self.flight, q, t);
-            let v = seams::velocity_at(&self.flight, q, t);
-            let x = [wrap(x[0], self.l[0]), x[1]];
-            Particle {
-                x,
-                v: [v[0] - rate * x[1], v[1]],
-                t,
-                ..*q
-            }
+            let mut x = seams::position_at(&self.flight, q, t);
+            let mut v = seams::velocity_at(&self.flight, q, t);
+            x[0] = wrap(x[0], self.l[0]);
+            v[0] -= rate * x[D - 1];
+            Particle { x, v, t, ..*q }
         }));
     }
+}
 
+impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// The kinetic energy, its split by species and the momentum of the disks carried to
     /// `t` ([`System::peculiar_at`]: of the peculiar motion in a sheared box, where both
     /// change along every flight).
