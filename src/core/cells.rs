@@ -1,5 +1,5 @@
-//! Linked cells: a grid of at least 4×4 cells no smaller than the largest contact
-//! distance, each a fixed-capacity array of particle indices (swap-remove), stored as one
+//! Linked cells: a grid of at least 4 cells per direction (4×4 for disks, 4×4×4 for
+//! spheres), no smaller than the largest contact distance, each a fixed-capacity array of particle indices (swap-remove), stored as one
 //! block `[count, member, member, …]`: a cell's count and its members share a cache line,
 //! and a row of three neighbouring cells is one contiguous span. A bitmap of the occupied
 //! cells (one bit a cell: it stays in the caches even at 10⁶ disks) lets a scan skip the
@@ -9,18 +9,21 @@
 /// Slots copied per cell by [`Cells::gather`] in one fixed-size step.
 pub const GATHER: usize = 8;
 
-/// The cell grid.
+/// The cell grid in `D` dimensions (2 unless named); cell `c` has coordinates
+/// `c = c_x + n_x (c_y + n_y c_z)`, the first axis fastest.
 #[derive(Clone, Debug)]
-pub struct Cells {
+pub struct Cells<const D: usize = 2> {
     /// Cells per direction.
-    pub nc: [usize; 2],
+    pub nc: [usize; D],
     /// Cell side per direction.
-    pub w: [f64; 2],
+    pub w: [f64; D],
     /// Box sides.
-    pub l: [f64; 2],
+    pub l: [f64; D],
     cap: usize,
     /// `⌈2⁶⁴ / nc[0]⌉`, for [`Cells::split`].
     inv_nx: u64,
+    /// `⌈2⁶⁴ / (nc[0] nc[1])⌉`, for [`Cells::coords`] in 3D (unused in 2D).
+    inv_nxy: u64,
     /// Cell `c` is the block `blocks[c·(cap + 1) ..][.. cap + 1]`: its count, then its
     /// members.
     blocks: Vec<u32>,
@@ -29,10 +32,10 @@ pub struct Cells {
     ncell: usize,
 }
 
-impl Cells {
+impl<const D: usize> Cells<D> {
     /// A grid for a box `l`, contact distances up to `sigma_max`, smallest radius `rmin`,
-    /// with at most about `max_cells` cells (but at least 3 per direction).
-    pub fn new(l: [f64; 2], sigma_max: f64, rmin: f64, n: usize, max_cells: usize) -> Self {
+    /// with at most about `max_cells` cells (but at least 4 per direction).
+    pub fn new(l: [f64; D], sigma_max: f64, rmin: f64, n: usize, max_cells: usize) -> Self {
         // A tiny margin keeps two disks in contact in neighbouring cells even when a
         // position is off by round-off.
         let side = sigma_max * (1.0 + 1e-9);
@@ -40,18 +43,18 @@ impl Cells {
         // two particles could change their minimum image without ever entering each
         // other's neighbourhood, so no scan would re-examine them (a missed collision
         // found by the degenerate-state test).
-        let mut nc = [
-            ((l[0] / side).floor() as usize).max(4),
-            ((l[1] / side).floor() as usize).max(4),
-        ];
-        while nc[0] * nc[1] > max_cells.max(16) && (nc[0] > 4 || nc[1] > 4) {
-            if nc[0] >= nc[1] && nc[0] > 4 {
-                nc[0] -= (nc[0] / 16).max(1);
-                nc[0] = nc[0].max(4);
-            } else {
-                nc[1] -= (nc[1] / 16).max(1);
-                nc[1] = nc[1].max(4);
+        let mut nc: [usize; D] = std::array::from_fn(|k| ((l[k] / side).floor() as usize).max(4));
+        let least = 4usize.pow(D as u32);
+        // Too many cells: the longest side (the first of equal ones) loses a sixteenth.
+        while nc.iter().product::<usize>() > max_cells.max(least) && nc.iter().any(|&k| k > 4) {
+            let mut a = 0;
+            for k in 1..D {
+                if nc[k] > nc[a] {
+                    a = k;
+                }
             }
+            nc[a] -= (nc[a] / 16).max(1);
+            nc[a] = nc[a].max(4);
         }
         Self::with_nc(l, nc, rmin, n)
     }
@@ -59,15 +62,24 @@ impl Cells {
     /// A grid of exactly `nc` cells per direction for `n` particles of smallest radius
     /// `rmin` (the caller makes the cells no smaller than the contact distances they serve,
     /// and at least 4 per direction).
-    pub fn with_nc(l: [f64; 2], nc: [usize; 2], rmin: f64, n: usize) -> Self {
-        debug_assert!(nc[0] >= 4 && nc[1] >= 4);
-        let w = [l[0] / nc[0] as f64, l[1] / nc[1] as f64];
-        // Area bound on the disks whose centres fit in a cell.
-        let cap = (((w[0] + 2.0 * rmin) * (w[1] + 2.0 * rmin))
-            / (std::f64::consts::PI * rmin * rmin))
-            .floor() as usize
-            + 2;
-        let ncell = nc[0] * nc[1];
+    pub fn with_nc(l: [f64; D], nc: [usize; D], rmin: f64, n: usize) -> Self {
+        debug_assert!(nc.iter().all(|&k| k >= 4));
+        let w: [f64; D] = std::array::from_fn(|k| l[k] / nc[k] as f64);
+        // Area (volume) bound on the disks (spheres) whose centres fit in a cell.
+        let mut reach = w[0] + 2.0 * rmin;
+        let mut ball = if D == 3 {
+            4.0 / 3.0 * std::f64::consts::PI
+        } else {
+            std::f64::consts::PI
+        };
+        for wk in &w[1..] {
+            reach *= wk + 2.0 * rmin;
+        }
+        for _ in 0..D {
+            ball *= rmin;
+        }
+        let cap = (reach / ball).floor() as usize + 2;
+        let ncell: usize = nc.iter().product();
         // Start from the typical occupancy (mean plus four standard deviations of a
         // Poisson count, at least 4) rather than the close-packing bound: the member
         // array is most of the grid's memory. A fuller cell doubles every cell's capacity
@@ -81,6 +93,7 @@ impl Cells {
             l,
             cap,
             inv_nx: (u64::MAX / nc[0] as u64) + 1,
+            inv_nxy: (u64::MAX / (nc[0] * nc[1]) as u64) + 1,
             blocks: empty_blocks(ncell, cap),
             occupied: crate::core::mem::filled(ncell.div_ceil(64), 0),
             ncell,
@@ -89,10 +102,40 @@ impl Cells {
 
     /// Cell index of a position inside the box.
     #[inline]
-    pub fn cell_of(&self, x: [f64; 2]) -> usize {
-        let cx = ((x[0] / self.w[0]) as usize).min(self.nc[0] - 1);
-        let cy = ((x[1] / self.w[1]) as usize).min(self.nc[1] - 1);
-        cy * self.nc[0] + cx
+    pub fn cell_of(&self, x: [f64; D]) -> usize {
+        let mut c = 0;
+        for k in (0..D).rev() {
+            c = c * self.nc[k] + ((x[k] / self.w[k]) as usize).min(self.nc[k] - 1);
+        }
+        c
+    }
+
+    /// The coordinates of cell `c`, one per axis (see [`Cells::split`] for the
+    /// division-free arithmetic).
+    #[inline(always)]
+    pub fn coords(&self, c: usize) -> [usize; D] {
+        debug_assert!(c < (1 << 32));
+        let mut out = [0; D];
+        let mut rest = c;
+        if D == 3 {
+            let cz = ((c as u128 * self.inv_nxy as u128) >> 64) as usize;
+            out[D - 1] = cz;
+            rest = c - cz * self.nc[0] * self.nc[1];
+        }
+        let cy = ((rest as u128 * self.inv_nx as u128) >> 64) as usize;
+        out[0] = rest - cy * self.nc[0];
+        out[1] = cy;
+        out
+    }
+
+    /// The cell at coordinates `k` (the inverse of [`Cells::coords`]).
+    #[inline(always)]
+    pub fn at(&self, k: [usize; D]) -> usize {
+        let mut c = 0;
+        for a in (0..D).rev() {
+            c = c * self.nc[a] + k[a];
+        }
+        c
     }
 
     /// Lower and upper bound of cell column (axis 0) or row (axis 1) `k`.
@@ -212,6 +255,23 @@ impl Cells {
         &self.blocks[base + 1..base + 1 + k]
     }
 
+    /// Bytes used.
+    pub fn bytes(&self) -> usize {
+        self.blocks.len() * 4 + self.occupied.len() * 8
+    }
+
+    /// Total number of cells.
+    pub fn len(&self) -> usize {
+        self.ncell
+    }
+
+    /// Whether the grid has no cells (never, by construction).
+    pub fn is_empty(&self) -> bool {
+        self.ncell == 0
+    }
+}
+
+impl Cells<2> {
     /// Column and row of cell `c`. The row is `c / nc[0]`, computed as the high word of
     /// `c · ⌈2⁶⁴/nc[0]⌉` (exact for `c < 2³²`: the error `c·e/2⁶⁴` with `e < nc[0]` stays
     /// below `1/nc[0]`): a multiplication instead of a division on every prediction.
@@ -277,20 +337,48 @@ impl Cells {
             ys[2] + xs[2],
         ]
     }
+}
 
-    /// Bytes used.
-    pub fn bytes(&self) -> usize {
-        self.blocks.len() * 4 + self.occupied.len() * 8
+impl Cells<3> {
+    /// The 27 cells of the 3×3×3 block around `c`, plane by plane (z slowest), each
+    /// plane row by row: the 3D [`Cells::nine`].
+    #[inline(always)]
+    pub fn twenty_seven(&self, c: usize) -> [usize; 27] {
+        let [cx, cy, cz] = self.coords(c);
+        let xs = [
+            wrap_step(cx, -1, self.nc[0]),
+            cx,
+            wrap_step(cx, 1, self.nc[0]),
+        ];
+        let ys = [
+            wrap_step(cy, -1, self.nc[1]),
+            cy,
+            wrap_step(cy, 1, self.nc[1]),
+        ];
+        let zs = [
+            wrap_step(cz, -1, self.nc[2]),
+            cz,
+            wrap_step(cz, 1, self.nc[2]),
+        ];
+        std::array::from_fn(|k| self.at([xs[k % 3], ys[k / 3 % 3], zs[k / 9]]))
     }
 
-    /// Total number of cells.
-    pub fn len(&self) -> usize {
-        self.ncell
-    }
-
-    /// Whether the grid has no cells (never, by construction).
-    pub fn is_empty(&self) -> bool {
-        self.ncell == 0
+    /// The plane of nine cells that a particle crossing into `to` along `axis` in
+    /// direction `dir` (±1) has newly in its 3×3×3 neighbourhood: the 3D
+    /// [`Cells::new_row`].
+    #[inline(always)]
+    pub fn new_plane(&self, to: usize, axis: u8, dir: i8) -> [usize; 9] {
+        let k = self.coords(to);
+        let a = axis as usize;
+        let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+        let mut far = k;
+        far[a] = wrap_step(k[a], dir as isize, self.nc[a]);
+        std::array::from_fn(|m| {
+            let mut q = far;
+            q[b] = wrap_step(k[b], (m % 3) as isize - 1, self.nc[b]);
+            q[c] = wrap_step(k[c], (m / 3) as isize - 1, self.nc[c]);
+            self.at(q)
+        })
     }
 }
 
@@ -379,6 +467,71 @@ mod tests {
             cells.cap >= 4 * GATHER,
             "the test made cell 5 grow past a gather step"
         );
+    }
+
+    #[test]
+    fn a_grid_of_spheres_keeps_its_members_and_finds_its_neighbours() {
+        // 3D: sizes, coordinates (exact division) against `%` and `/`, cell_of, members
+        // through inserts and removes, and the 27-cell block and the entered plane against
+        // a brute-force periodic neighbourhood.
+        let l = [13.0, 9.5, 11.0];
+        let mut cells: Cells<3> = Cells::new(l, 2.0, 1.0, 60, usize::MAX);
+        assert_eq!(cells.nc, [6, 4, 5]);
+        let [nx, ny, nz] = cells.nc;
+        for c in 0..cells.len() {
+            let k = cells.coords(c);
+            assert_eq!(k, [c % nx, c / nx % ny, c / (nx * ny)], "cell {c}");
+            assert_eq!(cells.at(k), c);
+            let centre: [f64; 3] = std::array::from_fn(|a| (k[a] as f64 + 0.5) * cells.w[a]);
+            assert_eq!(cells.cell_of(centre), c);
+        }
+        let ring =
+            |k: usize, d: isize, n: usize| ((k as isize + d).rem_euclid(n as isize)) as usize;
+        for c in 0..cells.len() {
+            let [x, y, z] = cells.coords(c);
+            let mut brute = Vec::new();
+            for dz in -1..=1 {
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        brute.push(cells.at([ring(x, dx, nx), ring(y, dy, ny), ring(z, dz, nz)]));
+                    }
+                }
+            }
+            assert_eq!(cells.twenty_seven(c).to_vec(), brute, "cell {c}");
+            for axis in 0..3u8 {
+                for dir in [-1i8, 1] {
+                    let mut from = [x, y, z];
+                    from[axis as usize] =
+                        ring(from[axis as usize], -dir as isize, cells.nc[axis as usize]);
+                    let old = cells.twenty_seven(cells.at(from));
+                    let mut new: Vec<usize> = cells
+                        .twenty_seven(c)
+                        .into_iter()
+                        .filter(|k| !old.contains(k))
+                        .collect();
+                    let mut plane = cells.new_plane(c, axis, dir).to_vec();
+                    new.sort();
+                    plane.sort();
+                    assert_eq!(plane, new, "cell {c}, axis {axis}, dir {dir}");
+                }
+            }
+        }
+        let mut model: Vec<Vec<u32>> = vec![Vec::new(); cells.len()];
+        for i in 0..400u32 {
+            let c = (i as usize * 7919) % cells.len();
+            cells.insert(i as usize, c);
+            model[c].push(i);
+            if i % 3 == 0 {
+                let c0 = (i as usize / 2 * 7919) % cells.len();
+                if let Some(s) = model[c0].iter().position(|&m| m == i / 2) {
+                    cells.remove((i / 2) as usize, c0);
+                    model[c0].swap_remove(s);
+                }
+            }
+        }
+        for (c, m) in model.iter().enumerate() {
+            assert_eq!(cells.members(c), &m[..], "cell {c}");
+        }
     }
 
     #[test]
