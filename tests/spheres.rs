@@ -298,7 +298,8 @@ fn sphere_gas() -> (Vec<granular_edmd::core::system::Particle<3>>, [f64; 3]) {
 
 /// The brute-force reference engine in 3D (every pair through its 27 nearest images):
 /// 4000 collisions of 27 elastic spheres keep the energy and the momentum to round-off
-/// (1e-12 relative) with no overlap at the end and every state check passing; at
+/// (1e-12 relative) with no overlap at the end and every state check passing, and the
+/// state comes back from a checkpoint's body bit for bit; at
 /// r = 0.9 the kinetic energy falls by exactly the booked collision loss (1e-12 of it).
 #[test]
 fn the_reference_engine_runs_spheres_exactly() {
@@ -332,6 +333,22 @@ fn the_reference_engine_runs_spheres_exactly() {
         assert!(a.abs() < 1e-12 * scale, "{a}");
     }
     assert_eq!(r.sys.tally.grazing, 0);
+    // The 3D state through a checkpoint's body: every bit back.
+    {
+        use granular_edmd::core::persist::{Persist, Reader, Writer};
+        let mut w = Writer::default();
+        r.sys.save(&mut w);
+        let bytes = w.into_bytes();
+        let mut back: System<Elastic, NoBaths, Ballistic, Periodic, 3> =
+            System::new(p.clone(), l, vec![1.0], Elastic, NoBaths);
+        let mut rd = Reader::new(&bytes);
+        back.load(&mut rd).unwrap();
+        assert!(rd.finished());
+        assert_eq!(back.p, r.sys.p);
+        assert_eq!(back.tally.collisions, r.sys.tally.collisions);
+        assert_eq!(back.time_offset, r.sys.time_offset);
+        assert_eq!(back.kinetic_energy(), r.sys.kinetic_energy());
+    }
 
     let sys: System<Constant, NoBaths, Ballistic, Periodic, 3> =
         System::new(p, l, vec![1.0], Constant(0.9), NoBaths);

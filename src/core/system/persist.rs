@@ -5,7 +5,9 @@ use super::{Particle, System, Tally};
 use crate::core::persist::{CheckpointError, Persist, Reader, Writer};
 use crate::core::seams::{Baths, Boundary, Flight, PairRule};
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Persist for System<P, B, F, W> {
+impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize> Persist
+    for System<P, B, F, W, D>
+{
     fn save(&self, w: &mut Writer) {
         save_disks(w, &self.p, self.time_offset, &self.tally);
         let t = &self.tally;
@@ -55,17 +57,17 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Persist for System<P, B, F, 
     }
 }
 
-/// Writes the disks, the time offset and the tally (the part of a system's state that
-/// does not depend on its effects: one function, not one per effect combination).
+/// Writes the disks (spheres), the time offset and the tally (the part of a system's
+/// state that does not depend on its effects: one function per dimension, not one per
+/// effect combination).
 #[inline(never)]
-fn save_disks(w: &mut Writer, p: &[Particle], time_offset: f64, tally: &Tally) {
+fn save_disks<const D: usize>(w: &mut Writer, p: &[Particle<D>], time_offset: f64, tally: &Tally) {
     w.tag(b"PART");
     w.u64(p.len() as u64);
     for q in p {
-        w.f64(q.x[0]);
-        w.f64(q.x[1]);
-        w.f64(q.v[0]);
-        w.f64(q.v[1]);
+        for &x in q.x.iter().chain(&q.v) {
+            w.f64(x);
+        }
         w.f64(q.t);
         w.f64(q.radius);
         w.u32(q.count);
@@ -93,9 +95,9 @@ fn save_disks(w: &mut Writer, p: &[Particle], time_offset: f64, tally: &Tally) {
 
 /// Reads what [`save_disks`] wrote, checking it against the scene's disks.
 #[inline(never)]
-fn load_disks(
+fn load_disks<const D: usize>(
     r: &mut Reader,
-    p: &mut [Particle],
+    p: &mut [Particle<D>],
     time_offset: &mut f64,
     tally: &mut Tally,
 ) -> Result<(), CheckpointError> {
@@ -108,8 +110,14 @@ fn load_disks(
         )));
     }
     for (i, q) in p.iter_mut().enumerate() {
-        let x = [r.f64()?, r.f64()?];
-        let v = [r.f64()?, r.f64()?];
+        let mut x = [0.0; D];
+        for c in &mut x {
+            *c = r.f64()?;
+        }
+        let mut v = [0.0; D];
+        for c in &mut v {
+            *c = r.f64()?;
+        }
         let t = r.f64()?;
         let radius = r.f64()?;
         let count = r.u32()?;
