@@ -154,20 +154,26 @@ pub fn monte_carlo_rates(
         }
     }
     let n = samples as f64;
-    let est = |a: [f64; 3]| {
-        // Ratio R = ȳ/w̄ of y = w x; Var R ≈ (Var y − 2R Cov(y, w) + R² Var w)/(n w̄²).
-        let (wm, ym) = (sw / n, a[0] / n);
-        let ratio = ym / wm;
-        let var_y = a[1] / n - ym * ym;
-        let var_w = sw2 / n - wm * wm;
-        let cov = a[2] / n - ym * wm;
-        let var = (var_y - 2.0 * ratio * cov + ratio * ratio * var_w) / (n * wm * wm);
-        MeanSe {
-            mean: ratio,
-            se: var.max(0.0).sqrt(),
-        }
-    };
-    (est(acc[0]), est(acc[1]))
+    (
+        weighted_ratio(acc[0], sw, sw2, n),
+        weighted_ratio(acc[1], sw, sw2, n),
+    )
+}
+
+/// The ratio estimate `R = ȳ/w̄` of `n` weighted samples `y = w x` and its standard
+/// error, from `a = [Σ w x, Σ (w x)², Σ w (w x)]`, `sw = Σ w` and `sw2 = Σ w²`:
+/// `Var R ≈ (Var y − 2R Cov(y, w) + R² Var w)/(n w̄²)` (the delta method).
+pub(crate) fn weighted_ratio(a: [f64; 3], sw: f64, sw2: f64, n: f64) -> MeanSe {
+    let (wm, ym) = (sw / n, a[0] / n);
+    let ratio = ym / wm;
+    let var_y = a[1] / n - ym * ym;
+    let var_w = sw2 / n - wm * wm;
+    let cov = a[2] / n - ym * wm;
+    let var = (var_y - 2.0 * ratio * cov + ratio * ratio * var_w) / (n * wm * wm);
+    MeanSe {
+        mean: ratio,
+        se: var.max(0.0).sqrt(),
+    }
 }
 
 #[cfg(test)]

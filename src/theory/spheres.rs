@@ -17,6 +17,7 @@
 use crate::core::kinematics::{RoughSphere, rough_collide_3d};
 use crate::observe::stats::MeanSe;
 use crate::theory::Sp;
+use crate::theory::rough::weighted_ratio;
 use std::f64::consts::PI;
 
 /// Carnahan–Starling compressibility `Z = P/(nT) = (1 + φ + φ² − φ³)/(1 − φ)³`
@@ -332,19 +333,10 @@ pub fn monte_carlo_rates(
         }
     }
     let n = samples as f64;
-    let est = |a: [f64; 3]| {
-        let (wm, ym) = (sw / n, a[0] / n);
-        let ratio = ym / wm;
-        let var_y = a[1] / n - ym * ym;
-        let var_w = sw2 / n - wm * wm;
-        let cov = a[2] / n - ym * wm;
-        let var = (var_y - 2.0 * ratio * cov + ratio * ratio * var_w) / (n * wm * wm);
-        MeanSe {
-            mean: ratio,
-            se: var.max(0.0).sqrt(),
-        }
-    };
-    (est(acc[0]), est(acc[1]))
+    (
+        weighted_ratio(acc[0], sw, sw2, n),
+        weighted_ratio(acc[1], sw, sw2, n),
+    )
 }
 
 /// Navier–Stokes transport coefficients of monodisperse inelastic hard spheres in the
