@@ -361,3 +361,88 @@ fn the_reference_engine_runs_spheres_exactly() {
     assert!(q > 0.5 * e0, "the gas cools: lost {q} of {e0}");
     assert!((e0 - e - q).abs() < 1e-12 * e0, "{e0} − {e} vs {q}");
 }
+
+/// The fast engine in 3D (cells of 3×3×3 blocks, crossings on three axes) against the
+/// brute-force reference engine, event by event and bit for bit, on the 27-sphere gas:
+/// elastic, then at r = 0.9 on the TC model, with the time rebased every 997 events and
+/// the state checker on; and the fast engine's energy and momentum after 2·10⁴
+/// collisions of a larger elastic gas (216 spheres) to round-off, every state check
+/// passing.
+#[test]
+fn the_fast_engine_runs_spheres_as_the_reference_engine_does() {
+    use granular_edmd::core::engine::{Checker, Engine, NoObserver};
+    use granular_edmd::core::reference::Reference;
+    use granular_edmd::core::seams::{Ballistic, NoBaths, PairRule, Periodic};
+    use granular_edmd::core::system::System;
+    use granular_edmd::effects::{Elastic, Tc};
+    use granular_edmd::observe::EventLog;
+    fn compare<P: PairRule<3> + Clone>(rule: P, events: usize) {
+        let (p, l) = sphere_gas();
+        let sys: System<P, NoBaths, Ballistic, Periodic, 3> =
+            System::new(p, l, vec![1.0], rule, NoBaths);
+        let mut reference = Reference::new(sys.clone());
+        let mut fast = Engine::new(sys, Checker::Local);
+        assert_eq!(fast.cell_grid(), [4, 4, 4]);
+        fast.rebase_every = 997;
+        reference.rebase_every = 997;
+        let mut log = EventLog::<3>::default();
+        let mut k = 0;
+        while log.events.len() < events {
+            fast.step(&mut log).unwrap();
+            k += 1;
+            assert!(k < 100 * events, "the fast engine makes no progress");
+        }
+        for (n, e) in log.events.iter().enumerate() {
+            let r = reference.step(&mut NoObserver).unwrap().unwrap();
+            assert_eq!(*e, r, "event {n}");
+        }
+        assert_eq!(fast.sys.p, reference.sys.p, "final states differ");
+        assert_eq!(
+            fast.sys.tally.collision_loss.value().to_bits(),
+            reference.sys.tally.collision_loss.value().to_bits()
+        );
+    }
+    compare(Elastic, 3000);
+    compare(Tc::new(0.9, 1e-3, 27), 3000);
+
+    // 216 spheres at φ = 0.2 on a 6×6×6 lattice: the bigger grid, crossings and all.
+    use granular_edmd::core::draw::gaussian;
+    use granular_edmd::core::system::Particle;
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+    let side = (216.0 * 4.0 / 3.0 * std::f64::consts::PI / 0.2_f64).cbrt();
+    let w = side / 6.0;
+    let mut p: Vec<Particle<3>> = (0..216)
+        .map(|k| Particle {
+            x: [
+                (k % 6) as f64 * w + 0.5 * w,
+                (k / 6 % 6) as f64 * w + 0.5 * w,
+                (k / 36) as f64 * w + 0.5 * w,
+            ],
+            v: std::array::from_fn(|_| gaussian(&mut rng)),
+            t: 0.0,
+            radius: 1.0,
+            count: 0,
+            species: 0,
+            mass: 1.0,
+        })
+        .collect();
+    let mean: [f64; 3] = std::array::from_fn(|a| p.iter().map(|q| q.v[a]).sum::<f64>() / 216.0);
+    for q in &mut p {
+        q.v = std::array::from_fn(|a| q.v[a] - mean[a]);
+    }
+    let sys: System<Elastic, NoBaths, Ballistic, Periodic, 3> =
+        System::new(p, [side; 3], vec![1.0], Elastic, NoBaths);
+    let e0 = sys.kinetic_energy();
+    let mut fast = Engine::new(sys, Checker::Local);
+    while fast.sys.tally.collisions < 20_000 {
+        fast.step(&mut NoObserver).unwrap();
+    }
+    fast.check_all().unwrap();
+    assert!((fast.sys.kinetic_energy() - e0).abs() < 1e-12 * e0);
+    for a in fast.sys.momentum() {
+        assert!(a.abs() < 1e-11, "{a}");
+    }
+    // The cells are exercised: about one crossing per collision here.
+    assert!(fast.counts.cell_crossings > 10_000, "{:?}", fast.counts);
+}

@@ -382,6 +382,67 @@ impl Cells<3> {
     }
 }
 
+/// What of a grid's neighbourhoods depends on its dimension: the `3^D` cells around a
+/// cell (the scan of a full prediction), the `3^(D−1)` cells a crossing brings into reach,
+/// and the cell across one face. Implemented for disks (`Cells<2>`: [`Cells::nine`],
+/// [`Cells::new_row`]) and spheres (`Cells<3>`: [`Cells::twenty_seven`],
+/// [`Cells::new_plane`]); a small trait because `3^D` cannot be an array length in a
+/// const-generic signature.
+pub trait Neighbourhood {
+    /// The cells around a cell, itself included.
+    type Block: AsRef<[usize]> + Copy;
+    /// The cells a crossing brings into reach.
+    type Face: AsRef<[usize]> + Copy;
+    /// The block of cells around `c`.
+    fn block(&self, c: usize) -> Self::Block;
+    /// The cells newly in reach after crossing into `to` along `axis` in direction `dir`.
+    fn entered(&self, to: usize, axis: u8, dir: i8) -> Self::Face;
+    /// The cell across the face of `c` along `axis` in direction `dir` (periodic).
+    fn across(&self, c: usize, axis: u8, dir: i8) -> usize;
+}
+
+impl Neighbourhood for Cells<2> {
+    type Block = [usize; 9];
+    type Face = [usize; 3];
+    #[inline(always)]
+    fn block(&self, c: usize) -> [usize; 9] {
+        self.nine(c)
+    }
+    #[inline(always)]
+    fn entered(&self, to: usize, axis: u8, dir: i8) -> [usize; 3] {
+        self.new_row(to, axis, dir)
+    }
+    #[inline(always)]
+    fn across(&self, c: usize, axis: u8, dir: i8) -> usize {
+        let (dx, dy) = if axis == 0 {
+            (dir as isize, 0)
+        } else {
+            (0, dir as isize)
+        };
+        self.neighbour(c, dx, dy)
+    }
+}
+
+impl Neighbourhood for Cells<3> {
+    type Block = [usize; 27];
+    type Face = [usize; 9];
+    #[inline(always)]
+    fn block(&self, c: usize) -> [usize; 27] {
+        self.twenty_seven(c)
+    }
+    #[inline(always)]
+    fn entered(&self, to: usize, axis: u8, dir: i8) -> [usize; 9] {
+        self.new_plane(to, axis, dir)
+    }
+    #[inline(always)]
+    fn across(&self, c: usize, axis: u8, dir: i8) -> usize {
+        let mut k = self.coords(c);
+        let a = axis as usize;
+        k[a] = wrap_step(k[a], dir as isize, self.nc[a]);
+        self.at(k)
+    }
+}
+
 /// `ncell` empty blocks of `cap` members, one spare block that stays empty, and
 /// [`GATHER`] slots of tail so that [`Cells::gather`]'s fixed-size copy of the last block
 /// stays inside the array.

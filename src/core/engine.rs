@@ -9,7 +9,7 @@
 //! candidate has gone stale, in which case all nine cells are. A mixture of very different
 //! sizes runs on a two-level grid ([`crate::core::mixgrid`], `engine/grid.rs`).
 
-use crate::core::cells::Cells;
+use crate::core::cells::{Cells, Neighbourhood};
 use crate::core::mixgrid::{GridChoice, MixGrid};
 use crate::core::queue::Tree;
 use crate::core::seams::{Ballistic, Baths, Boundary, Flight, PairRule, Periodic};
@@ -199,14 +199,14 @@ const EMPTY: Slot = Slot {
 
 /// The fast engine, generic over the pair rule `P`, the baths `B`, the free flight `F`
 /// and the boundary `W` (see [`crate::core::seams`]).
-pub struct Engine<P, B, F = Ballistic, W = Periodic> {
+pub struct Engine<P, B, F = Ballistic, W = Periodic, const D: usize = 2> {
     /// Particles and physics.
-    pub sys: System<P, B, F, W>,
+    pub sys: System<P, B, F, W, D>,
     /// The grid: all particles, or a mixture's small ones (see [`MixGrid`]).
-    cells: Cells,
+    cells: Cells<D>,
     /// A mixture's coarse grids, where a two-level grid pays
     /// ([`crate::core::mixgrid::plan`]).
-    mix: Option<MixGrid>,
+    mix: Option<MixGrid<D>>,
     tree: Tree,
     ev: Vec<Slot>,
     /// Current time (in the rebased frame).
@@ -224,7 +224,7 @@ pub struct Engine<P, B, F = Ballistic, W = Periodic> {
     /// Scratch: the particles of the cells being scanned.
     ids: Vec<u32>,
     /// Scratch: their pair coefficients.
-    pre: Vec<crate::core::system::PairPre>,
+    pre: Vec<crate::core::system::PairPre<D>>,
     /// Scratch: the cells a sheared box's scan lists on this side of the sliding plane,
     /// and in the opposite boundary row.
     cs: Vec<usize>,
@@ -235,15 +235,19 @@ pub struct Engine<P, B, F = Ballistic, W = Periodic> {
     far: bool,
 }
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
+impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
+    Engine<P, B, F, W, D>
+where
+    Cells<D>: Neighbourhood,
+{
     /// Builds the engine around a system, fills the cells and predicts every event.
-    pub fn new(sys: System<P, B, F, W>, checker: Checker) -> Self {
+    pub fn new(sys: System<P, B, F, W, D>, checker: Checker) -> Self {
         Self::with_grid(sys, checker, GridChoice::Auto)
     }
 
     /// [`Engine::new`] with the cells `choice` asks for (one grid, or a mixture's two
     /// levels): the same physical events with either, bit for bit.
-    pub fn with_grid(sys: System<P, B, F, W>, checker: Checker, choice: GridChoice) -> Self {
+    pub fn with_grid(sys: System<P, B, F, W, D>, checker: Checker, choice: GridChoice) -> Self {
         let radii: Vec<f64> = sys.p.iter().map(|q| q.radius).collect();
         // A sheared box scans across the sliding plane on one grid.
         let choice = if W::SHEAR { GridChoice::One } else { choice };
@@ -253,14 +257,14 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
 
     /// [`Engine::new`] with one grid sized by the largest contact distance whatever the
     /// radii.
-    pub fn new_one_grid(sys: System<P, B, F, W>, checker: Checker) -> Self {
+    pub fn new_one_grid(sys: System<P, B, F, W, D>, checker: Checker) -> Self {
         Self::with_grid(sys, checker, GridChoice::One)
     }
 
     fn with_grids(
-        mut sys: System<P, B, F, W>,
+        mut sys: System<P, B, F, W, D>,
         checker: Checker,
-        grids: crate::core::mixgrid::Grids,
+        grids: crate::core::mixgrid::Grids<D>,
     ) -> Self {
         let n = sys.n();
         sys.p = crate::core::mem::copied(&sys.p);
@@ -310,14 +314,14 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     }
 
     /// Cells per direction (of the fine grid, for a mixture's two-level grid).
-    pub fn cell_grid(&self) -> [usize; 2] {
+    pub fn cell_grid(&self) -> [usize; D] {
         self.cells.nc
     }
 
     /// Approximate bytes of engine state per particle.
     pub fn bytes_per_particle(&self) -> f64 {
         let n = self.sys.n().max(1) as f64;
-        let b = self.sys.p.len() * std::mem::size_of::<crate::core::system::Particle>()
+        let b = self.sys.p.len() * std::mem::size_of::<crate::core::system::Particle<D>>()
             + self.ev.len() * std::mem::size_of::<Slot>()
             + self.tree.bytes()
             + self.cells.bytes()
@@ -372,9 +376,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             self.predict_other(i);
             return self.schedule(i);
         }
-        let cs = self.cells.nine(c);
+        let cs = self.cells.block(c);
         let mut best = (f64::INFINITY, u32::MAX);
-        self.scan(i, &cs, &mut best);
+        self.scan(i, cs.as_ref(), &mut best);
         self.set_candidate(i, best);
         self.predict_other(i);
         self.schedule(i);
@@ -428,9 +432,9 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         } else if self.mix.is_some() {
             self.scan_mixed(i, c, None, (f64::INFINITY, u32::MAX))
         } else {
-            let cs = self.cells.nine(c);
+            let cs = self.cells.block(c);
             let mut best = (f64::INFINITY, u32::MAX);
-            self.scan(i, &cs, &mut best);
+            self.scan(i, cs.as_ref(), &mut best);
             best
         };
         self.set_candidate(i, best);
@@ -455,22 +459,22 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     fn predict_cross(&mut self, i: usize) -> f64 {
         let c = self.ev[i].cell as usize;
         let grid = self.home(i);
-        let (cx, cy) = grid.split(c);
-        let cxy = [cx, cy];
+        let cxy = grid.coords(c);
+        let cy = cxy[D - 1];
         let pos = self.sys.position_at(i, self.now);
         let v = self.sys.velocity_at(i, self.now);
         let mut best = (f64::INFINITY, 0u8, 0i8);
-        for axis in 0..2 {
+        for axis in 0..D {
             let (lo, hi) = grid.bounds(axis, cxy[axis]);
             let l = self.sys.l[axis];
             let w = hi - lo;
             // Offset from the lower bound, taken at the image nearest the cell centre.
             let mut d = pos[axis] - lo;
             d += l * crate::core::kinematics::image_shift(d - 0.5 * w, l);
-            let (dt, dir) = if W::SHEAR && axis == 1 {
+            let (dt, dir) = if W::SHEAR && axis == D - 1 {
                 // Out of a boundary row through the sliding plane is the boundary's
                 // crossing event, never a cell crossing.
-                let ny = grid.nc[1];
+                let ny = grid.nc[D - 1];
                 let below = if cy == 0 { f64::INFINITY } else { d };
                 let above = if cy + 1 == ny { f64::INFINITY } else { w - d };
                 self.sys.flight.exit_time(axis, v[axis], below, above)
@@ -506,7 +510,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// Processes one event. Returns the physical event, if it was one, or `Ok(None)` for
     /// bookkeeping events; `Err` from the checker or the watchdog.
     #[inline]
-    pub fn step<O: Observer>(&mut self, obs: &mut O) -> Result<Option<Physical>, RunError> {
+    pub fn step<O: Observer<D>>(&mut self, obs: &mut O) -> Result<Option<Physical<D>>, RunError> {
         let (i, t) = self.tree.top();
         // What this event will touch first and whose address is known now: in large
         // systems each is a miss to memory, and loads issued together overlap.
@@ -553,7 +557,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 if self.far {
                     let cj = self.ev[j].cell as usize;
                     match &self.mix {
-                        None => self.cells.prefetch(&self.cells.nine(cj)),
+                        None => self.cells.prefetch(self.cells.block(cj).as_ref()),
                         Some(m) => m.prefetch_full(&self.cells, self.sys.p[j].radius, cj),
                     }
                 }
@@ -616,22 +620,16 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             _ => {
                 self.counts.cell_crossings += 1;
                 self.since_collision += 1;
-                let (dx, dy) = if s.cross_axis == 0 {
-                    (s.cross_dir as isize, 0)
-                } else {
-                    (0, s.cross_dir as isize)
-                };
                 let from = s.cell as usize;
-                let to = self.home(i).neighbour(from, dx, dy);
+                let to = self.home(i).across(from, s.cross_axis, s.cross_dir);
                 if self.far {
                     if s.cand_j != u32::MAX {
                         crate::core::mem::prefetch(&self.sys.p[s.cand_j as usize]);
                     }
                     match &self.mix {
-                        None => {
-                            self.cells
-                                .prefetch(&self.cells.new_row(to, s.cross_axis, s.cross_dir))
-                        }
+                        None => self
+                            .cells
+                            .prefetch(self.cells.entered(to, s.cross_axis, s.cross_dir).as_ref()),
                         Some(m) => m.prefetch_row(
                             &self.cells,
                             self.sys.p[i].radius,
@@ -665,11 +663,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     best = self.scan_mixed(i, to, r, best);
                 } else if row {
                     // Only the newly entered row of cells is new.
-                    let cs = self.cells.new_row(to, s.cross_axis, s.cross_dir);
-                    self.scan(i, &cs, &mut best);
+                    let cs = self.cells.entered(to, s.cross_axis, s.cross_dir);
+                    self.scan(i, cs.as_ref(), &mut best);
                 } else {
-                    let cs = self.cells.nine(to);
-                    self.scan(i, &cs, &mut best);
+                    let cs = self.cells.block(to);
+                    self.scan(i, cs.as_ref(), &mut best);
                 }
                 if best.1 != s.cand_j || !cand_valid {
                     self.set_candidate(i, best);
@@ -681,7 +679,11 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         }
     }
 
-    fn after_physical<O: Observer>(&mut self, e: Physical, obs: &mut O) -> Result<(), RunError> {
+    fn after_physical<O: Observer<D>>(
+        &mut self,
+        e: Physical<D>,
+        obs: &mut O,
+    ) -> Result<(), RunError> {
         obs.on_physical(e, &self.sys.p);
         if let Physical::Collision { i, j, t, .. } = e {
             self.watchdog
@@ -731,7 +733,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     /// Takes the samples due at or before the current time (a collision instant armed
     /// by the last event of a run), so that a run that ends on a scheduled instant
     /// records it.
-    pub fn sample_due<O: Observer>(&mut self, obs: &mut O) {
+    pub fn sample_due<O: Observer<D>>(&mut self, obs: &mut O) {
         while obs.next_due() <= self.now {
             let due = obs.next_due();
             obs.sample_system(&self.sys, due);
@@ -739,7 +741,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
     }
 
     /// Runs until `stop`, feeding `obs`.
-    pub fn run<O: Observer>(
+    pub fn run<O: Observer<D>>(
         &mut self,
         stop: Stop,
         obs: &mut O,

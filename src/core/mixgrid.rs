@@ -22,23 +22,25 @@
 //! meet before a crossing re-examines them); cell crossings and stale events are counted
 //! differently.
 
-use crate::core::cells::Cells;
+use crate::core::cells::{Cells, Neighbourhood};
 
-/// The coarse half of a mixture's two-level grid (the fine half is the engine's grid).
+/// The coarse half of a mixture's two-level grid (the fine half is the engine's grid), in
+/// `D` dimensions (2 unless named; [`plan`] builds it for disks only, so spheres keep one
+/// grid).
 #[derive(Clone, Debug)]
-pub struct MixGrid {
+pub struct MixGrid<const D: usize = 2> {
     /// Particles of radius above this are large.
     pub split: f64,
     /// Fine cells per coarse cell along each axis.
     pub k: usize,
     /// Coarse grid of the small particles.
-    small: Cells,
+    small: Cells<D>,
     /// Coarse grid of the large particles.
-    large: Cells,
-    /// Coarse column of each fine column, and coarse row times coarse columns of each fine
-    /// row: a fine cell's coarse cell without a division.
-    col: Vec<u32>,
-    row: Vec<u32>,
+    large: Cells<D>,
+    /// Per axis, each fine coordinate's coarse coordinate times the coarse stride along
+    /// that axis (the coarse column of a fine column, the coarse row times the coarse
+    /// columns of a fine row, …): a fine cell's coarse cell without a division.
+    maps: [Vec<u32>; D],
 }
 
 /// A mixture's two-level grid : pairs with a large particle are
@@ -69,11 +71,11 @@ pub enum GridChoice {
 
 /// The grids [`plan`] chose: the fine one and, for a mixture that gains from it, the
 /// coarse ones.
-pub struct Grids {
+pub struct Grids<const D: usize = 2> {
     /// The engine's grid: all particles, or the small ones of a two-level grid.
-    pub fine: Cells,
+    pub fine: Cells<D>,
     /// The coarse grids of a two-level grid.
-    pub mix: Option<MixGrid>,
+    pub mix: Option<MixGrid<D>>,
 }
 
 /// Estimated particles scanned per prediction with a two-level grid, as a fraction of
@@ -92,14 +94,17 @@ pub const MIX_GAIN: f64 = 0.15;
 
 /// The cells for particles of `radii` in a box `l`: one grid sized by the largest contact
 /// distance (at most `3n` cells), or, where the estimate of [`MIX_GAIN`] says it pays, a
-/// two-level grid split at one of the radii.
-pub fn plan(l: [f64; 2], radii: &[f64]) -> Grids {
+/// two-level grid split at one of the radii (disks only: spheres take one grid).
+pub fn plan<const D: usize>(l: [f64; D], radii: &[f64]) -> Grids<D> {
     plan_with(l, radii, GridChoice::Auto)
 }
 
 /// [`plan`] as `choice` asks.
-pub fn plan_with(l: [f64; 2], radii: &[f64], choice: GridChoice) -> Grids {
+pub fn plan_with<const D: usize>(l: [f64; D], radii: &[f64], choice: GridChoice) -> Grids<D> {
     let one = plan_one(l, radii);
+    if D != 2 {
+        return one;
+    }
     let gain = match choice {
         GridChoice::One => return one,
         GridChoice::Auto => MIX_GAIN,
@@ -112,7 +117,7 @@ pub fn plan_with(l: [f64; 2], radii: &[f64], choice: GridChoice) -> Grids {
 }
 
 /// One grid sized by the largest contact distance, at most `3n` cells.
-pub fn plan_one(l: [f64; 2], radii: &[f64]) -> Grids {
+pub fn plan_one<const D: usize>(l: [f64; D], radii: &[f64]) -> Grids<D> {
     let n = radii.len();
     let rmax = radii.iter().copied().fold(0.0, f64::max);
     let rmin = radii.iter().copied().fold(f64::INFINITY, f64::min);
@@ -135,7 +140,8 @@ struct Choice {
 /// Estimate: densities `n_S`, `n_L` of the two classes, number fractions `f_S`, `f_L`,
 /// fine side `w_f`, coarse `w_c`; a small particle scans `9 (n_S w_f² + n_L w_c²)`, a
 /// large one `9 n w_c²`, against `9 n w_c²` with one grid.
-fn choose(l: [f64; 2], radii: &[f64], nc: [usize; 2], gain: f64) -> Option<Choice> {
+/// Disks only (the first two axes).
+fn choose<const D: usize>(l: [f64; D], radii: &[f64], nc: [usize; D], gain: f64) -> Option<Choice> {
     let n = radii.len();
     if n < 2 {
         return None;
@@ -189,17 +195,19 @@ fn choose(l: [f64; 2], radii: &[f64], nc: [usize; 2], gain: f64) -> Option<Choic
     best.filter(|(e, _)| *e <= gain * one).map(|(_, c)| c)
 }
 
-fn build(l: [f64; 2], radii: &[f64], nc: [usize; 2], c: Choice) -> Grids {
+fn build<const D: usize>(l: [f64; D], radii: &[f64], nc: [usize; D], c: Choice) -> Grids<D> {
     let small_r = radii.iter().copied().filter(|&r| r <= c.split);
     let large_r = radii.iter().copied().filter(|&r| r > c.split);
     let ns = small_r.clone().count();
     let nl = large_r.clone().count();
     let rmin_s = small_r.fold(f64::INFINITY, f64::min);
     let rmin_l = large_r.fold(f64::INFINITY, f64::min);
-    let nf = [c.k * nc[0], c.k * nc[1]];
+    let nf: [usize; D] = std::array::from_fn(|a| c.k * nc[a]);
     let fine = Cells::with_nc(l, nf, rmin_s, ns);
-    let col = (0..nf[0]).map(|x| (x / c.k) as u32).collect();
-    let row = (0..nf[1]).map(|y| ((y / c.k) * nc[0]) as u32).collect();
+    let maps = std::array::from_fn(|a| {
+        let stride: usize = nc[..a].iter().product();
+        (0..nf[a]).map(|x| ((x / c.k) * stride) as u32).collect()
+    });
     Grids {
         fine,
         mix: Some(MixGrid {
@@ -207,13 +215,15 @@ fn build(l: [f64; 2], radii: &[f64], nc: [usize; 2], c: Choice) -> Grids {
             k: c.k,
             small: Cells::with_nc(l, nc, rmin_s, ns),
             large: Cells::with_nc(l, nc, rmin_l, nl),
-            col,
-            row,
+            maps,
         }),
     }
 }
 
-impl MixGrid {
+impl<const D: usize> MixGrid<D>
+where
+    Cells<D>: Neighbourhood,
+{
     /// Whether a particle of this radius is in the large class.
     #[inline(always)]
     pub fn is_large(&self, radius: f64) -> bool {
@@ -222,14 +232,18 @@ impl MixGrid {
 
     /// The coarse cell holding fine cell `c`.
     #[inline(always)]
-    pub fn coarse_of(&self, fine: &Cells, c: usize) -> usize {
-        let (x, y) = fine.split(c);
-        (self.row[y] + self.col[x]) as usize
+    pub fn coarse_of(&self, fine: &Cells<D>, c: usize) -> usize {
+        let k = fine.coords(c);
+        let mut cc = self.maps[D - 1][k[D - 1]];
+        for a in (0..D - 1).rev() {
+            cc += self.maps[a][k[a]];
+        }
+        cc as usize
     }
 
     /// The grid on which a particle of this radius has its cell and crosses.
     #[inline(always)]
-    pub fn home<'a>(&'a self, fine: &'a Cells, radius: f64) -> &'a Cells {
+    pub fn home<'a>(&'a self, fine: &'a Cells<D>, radius: f64) -> &'a Cells<D> {
         if self.is_large(radius) {
             &self.large
         } else {
@@ -238,13 +252,13 @@ impl MixGrid {
     }
 
     /// The coarse grid (same for both classes: the large one's cells).
-    pub fn coarse(&self) -> &Cells {
+    pub fn coarse(&self) -> &Cells<D> {
         &self.large
     }
 
     /// Enters particle `i` in its home cell `c` (and a small one in its coarse cell).
     #[inline(always)]
-    pub fn insert(&mut self, fine: &mut Cells, i: usize, radius: f64, c: usize) {
+    pub fn insert(&mut self, fine: &mut Cells<D>, i: usize, radius: f64, c: usize) {
         if self.is_large(radius) {
             self.large.insert(i, c);
         } else {
@@ -255,7 +269,7 @@ impl MixGrid {
 
     /// Removes particle `i` from its home cell `c` (and a small one from its coarse cell).
     #[inline(always)]
-    pub fn remove(&mut self, fine: &mut Cells, i: usize, radius: f64, c: usize) {
+    pub fn remove(&mut self, fine: &mut Cells<D>, i: usize, radius: f64, c: usize) {
         if self.is_large(radius) {
             self.large.remove(i, c);
         } else {
@@ -267,7 +281,7 @@ impl MixGrid {
     /// Moves particle `i` from home cell `from` to `to` (a crossing): for a small particle
     /// the coarse cell changes only where a coarse boundary is crossed.
     #[inline(never)]
-    pub fn cross(&mut self, fine: &mut Cells, i: usize, radius: f64, from: usize, to: usize) {
+    pub fn cross(&mut self, fine: &mut Cells<D>, i: usize, radius: f64, from: usize, to: usize) {
         if self.is_large(radius) {
             self.large.remove(i, from);
             self.large.insert(i, to);
@@ -285,14 +299,14 @@ impl MixGrid {
     /// Writes every particle a particle of this radius in home cell `c` can meet to the
     /// front of `out` (see [`Cells::gather`]); returns how many.
     #[inline(always)]
-    pub fn gather_full(&self, fine: &Cells, radius: f64, c: usize, out: &mut Vec<u32>) -> usize {
+    pub fn gather_full(&self, fine: &Cells<D>, radius: f64, c: usize, out: &mut Vec<u32>) -> usize {
         if self.is_large(radius) {
-            let k = self.small.gather(&self.small.nine(c), out);
-            self.large.gather_at(&self.large.nine(c), out, k)
+            let k = self.small.gather(self.small.block(c).as_ref(), out);
+            self.large.gather_at(self.large.block(c).as_ref(), out, k)
         } else {
-            let k = fine.gather(&fine.nine(c), out);
+            let k = fine.gather(fine.block(c).as_ref(), out);
             let cc = self.coarse_of(fine, c);
-            self.large.gather_at(&self.large.nine(cc), out, k)
+            self.large.gather_at(self.large.block(cc).as_ref(), out, k)
         }
     }
 
@@ -302,7 +316,7 @@ impl MixGrid {
     #[allow(clippy::too_many_arguments)]
     pub fn gather_row(
         &self,
-        fine: &Cells,
+        fine: &Cells<D>,
         radius: f64,
         from: usize,
         to: usize,
@@ -311,49 +325,53 @@ impl MixGrid {
         out: &mut Vec<u32>,
     ) -> usize {
         if self.is_large(radius) {
-            let k = self.small.gather(&self.small.new_row(to, axis, dir), out);
+            let k = self
+                .small
+                .gather(self.small.entered(to, axis, dir).as_ref(), out);
             self.large
-                .gather_at(&self.large.new_row(to, axis, dir), out, k)
+                .gather_at(self.large.entered(to, axis, dir).as_ref(), out, k)
         } else {
-            let k = fine.gather(&fine.new_row(to, axis, dir), out);
+            let k = fine.gather(fine.entered(to, axis, dir).as_ref(), out);
             let (a, b) = (self.coarse_of(fine, from), self.coarse_of(fine, to));
             if a == b {
                 k
             } else {
                 self.large
-                    .gather_at(&self.large.new_row(b, axis, dir), out, k)
+                    .gather_at(self.large.entered(b, axis, dir).as_ref(), out, k)
             }
         }
     }
 
     /// Starts loading the cells [`MixGrid::gather_full`] reads.
     #[inline(never)]
-    pub fn prefetch_full(&self, fine: &Cells, radius: f64, c: usize) {
+    pub fn prefetch_full(&self, fine: &Cells<D>, radius: f64, c: usize) {
         if self.is_large(radius) {
-            self.small.prefetch(&self.small.nine(c));
-            self.large.prefetch(&self.large.nine(c));
+            self.small.prefetch(self.small.block(c).as_ref());
+            self.large.prefetch(self.large.block(c).as_ref());
         } else {
-            fine.prefetch(&fine.nine(c));
+            fine.prefetch(fine.block(c).as_ref());
             let cc = self.coarse_of(fine, c);
-            self.large.prefetch(&self.large.nine(cc));
+            self.large.prefetch(self.large.block(cc).as_ref());
         }
     }
 
     /// Starts loading the cells [`MixGrid::gather_row`] reads.
     #[inline(never)]
-    pub fn prefetch_row(&self, fine: &Cells, radius: f64, to: usize, axis: u8, dir: i8) {
+    pub fn prefetch_row(&self, fine: &Cells<D>, radius: f64, to: usize, axis: u8, dir: i8) {
         if self.is_large(radius) {
-            self.small.prefetch(&self.small.new_row(to, axis, dir));
-            self.large.prefetch(&self.large.new_row(to, axis, dir));
+            self.small
+                .prefetch(self.small.entered(to, axis, dir).as_ref());
+            self.large
+                .prefetch(self.large.entered(to, axis, dir).as_ref());
         } else {
-            fine.prefetch(&fine.new_row(to, axis, dir));
+            fine.prefetch(fine.entered(to, axis, dir).as_ref());
         }
     }
 
     /// The coarse grid, for summaries.
     pub fn describe(&self) -> CoarseCells {
         CoarseCells {
-            cells: self.large.nc,
+            cells: [self.large.nc[0], self.large.nc[1]],
             fine_per_coarse: self.k,
             split_radius: self.split,
         }
@@ -361,7 +379,7 @@ impl MixGrid {
 
     /// Bytes used by the coarse grids.
     pub fn bytes(&self) -> usize {
-        self.small.bytes() + self.large.bytes() + 4 * (self.col.len() + self.row.len())
+        self.small.bytes() + self.large.bytes() + 4 * self.maps.iter().map(Vec::len).sum::<usize>()
     }
 }
 

@@ -457,15 +457,16 @@ impl crate::core::persist::Persist for Profiles {
     }
 }
 
-/// Records every physical event (for the reference tests and debugging).
+/// Records every physical event (for the reference tests and debugging), in `D`
+/// dimensions (2 unless named).
 #[derive(Clone, Debug, Default)]
-pub struct EventLog {
+pub struct EventLog<const D: usize = 2> {
     /// The events in order, times in the frame they happened in.
-    pub events: Vec<Physical>,
+    pub events: Vec<Physical<D>>,
 }
 
-impl Observer for EventLog {
-    fn on_physical(&mut self, e: Physical, _p: &[Particle]) {
+impl<const D: usize> Observer<D> for EventLog<D> {
+    fn on_physical(&mut self, e: Physical<D>, _p: &[Particle<D>]) {
         self.events.push(e);
     }
 }

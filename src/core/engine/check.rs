@@ -2,10 +2,15 @@
 //! particles it moved against their neighbours, their cells and the queue.
 
 use super::Engine;
+use crate::core::cells::{Cells, Neighbourhood};
 use crate::core::seams::{Baths, Boundary, Flight, PairRule};
 use crate::error::RunError;
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
+impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
+    Engine<P, B, F, W, D>
+where
+    Cells<D>: Neighbourhood,
+{
     /// Checks particle `i` against its neighbours and its cell.
     pub fn check_local(&self, i: usize) -> Result<(), RunError> {
         if W::CONTACTS
@@ -14,7 +19,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                 self.sys.position_at(i, self.now),
                 self.sys.p[i].radius,
                 self.now,
-                1e-9 * self.sys.l[0].max(self.sys.l[1]),
+                1e-9 * self.sys.l.iter().copied().fold(0.0, f64::max),
             )
         {
             return Err(self.state_error(format!("particle {i}: {w}")));
@@ -30,8 +35,8 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
         let grid = self.home(i);
         // The particle's virtual position now must lie in its cell (up to round-off).
         let pos = self.sys.position_at(i, self.now);
-        let cxy = [c % grid.nc[0], c / grid.nc[0]];
-        for axis in 0..2 {
+        let cxy = grid.coords(c);
+        for axis in 0..D {
             let (lo, hi) = grid.bounds(axis, cxy[axis]);
             let l = self.sys.l[axis];
             let mut d = pos[axis] - lo;
@@ -49,7 +54,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
             None if W::SHEAR => {
                 // Every disk of the rows around: across the sliding plane any column may
                 // hold a neighbour.
-                let [nx, ny] = self.cells.nc;
+                let (nx, ny) = (self.cells.nc[0], self.cells.nc[D - 1]);
                 let cy = c / nx;
                 let cs: Vec<usize> = [ny - 1, 0, 1]
                     .iter()
@@ -60,7 +65,7 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
                     .collect();
                 self.cells.gather(&cs, &mut around)
             }
-            None => self.cells.gather(&self.cells.nine(c), &mut around),
+            None => self.cells.gather(self.cells.block(c).as_ref(), &mut around),
             Some(m) => m.gather_full(&self.cells, self.sys.p[i].radius, c, &mut around),
         };
         for &j in &around[..k] {

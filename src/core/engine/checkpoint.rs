@@ -2,10 +2,15 @@
 //! candidates) rebuilt on load.
 
 use super::{Engine, EventCounts};
+use crate::core::cells::{Cells, Neighbourhood};
 use crate::core::persist::{CheckpointError, Persist, Reader, Writer};
 use crate::core::seams::{Baths, Boundary, Flight, PairRule};
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
+impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
+    Engine<P, B, F, W, D>
+where
+    Cells<D>: Neighbourhood,
+{
     /// Appends the engine's state (particles, physics, counters, the rebasing schedule and
     /// the watchdog) to a checkpoint. Queue, cells and stored candidates are derived
     /// data and are rebuilt by [`Engine::load`].

@@ -3,13 +3,17 @@
 //! as without them.
 
 use super::Engine;
-use crate::core::cells::Cells;
+use crate::core::cells::{Cells, Neighbourhood};
 use crate::core::seams::{Baths, Boundary, Flight, PairRule};
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
+impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
+    Engine<P, B, F, W, D>
+where
+    Cells<D>: Neighbourhood,
+{
     /// The grid on which particle `i` has its cell and crosses.
     #[inline(always)]
-    pub(super) fn home(&self, i: usize) -> &Cells {
+    pub(super) fn home(&self, i: usize) -> &Cells<D> {
         match &self.mix {
             None => &self.cells,
             Some(m) => m.home(&self.cells, self.sys.p[i].radius),

@@ -13,15 +13,23 @@
 //! it scans the whole opposite row.
 
 use super::Engine;
+use crate::core::cells::{Cells, Neighbourhood};
 use crate::core::seams::{Baths, Boundary, Flight, PairRule};
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> Engine<P, B, F, W> {
+impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
+    Engine<P, B, F, W, D>
+where
+    Cells<D>: Neighbourhood,
+{
     /// The cells around `c` (all of them with `row = None`; else those newly in reach
     /// after crossing into `c` along `axis` in direction `dir`), into the scratch lists:
     /// those on this side of the sliding plane, and those of the opposite boundary row.
     pub(super) fn sheared_cells(&mut self, c: usize, row: Option<(u8, i8)>) {
-        let [nx, ny] = self.cells.nc;
-        let (cx, cy) = self.cells.split(c);
+        // The flow and vertical axes (a sheared box is 2D: `LeesEdwards` is a
+        // `Boundary<2>`).
+        let (nx, ny) = (self.cells.nc[0], self.cells.nc[D - 1]);
+        let k = self.cells.coords(c);
+        let (cx, cy) = (k[0], k[D - 1]);
         let (out, across) = (&mut self.cs, &mut self.cs_across);
         out.clear();
         across.clear();
