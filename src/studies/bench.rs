@@ -1,6 +1,7 @@
 //! Throughput measurements for `edmd bench` and the criterion benches: the systems of
 //! the performance targets, each warmed up, then timed over a fixed number of collisions.
 
+use crate::core::cells::{Cells, Neighbourhood};
 use crate::core::engine::{Control, Engine, EventCounts, NoObserver, Observer, Stop};
 use crate::core::mixgrid::GridChoice;
 use crate::effects::{
@@ -76,13 +77,23 @@ pub fn paper_scene(r: f64, baths: bool, tc: Option<f64>) -> String {
 }
 
 /// Warms an engine up for `warm` collisions, then times `timed` more with observer `obs`.
-pub fn time_engine<P: PairRule, B: Baths, F: Flight, W: Boundary, O: Observer>(
+pub fn time_engine<
+    P: PairRule<D>,
+    B: Baths<D>,
+    F: Flight<D>,
+    W: Boundary<D>,
+    O: Observer<D>,
+    const D: usize,
+>(
     name: &str,
-    e: &mut Engine<P, B, F, W>,
+    e: &mut Engine<P, B, F, W, D>,
     warm: u64,
     timed: u64,
     obs: &mut O,
-) -> BenchResult {
+) -> BenchResult
+where
+    Cells<D>: Neighbourhood,
+{
     let stop = |c| Stop {
         collisions: c,
         time: None,
@@ -285,7 +296,58 @@ fn standard_once(scale: f64, max_n: usize) -> Vec<BenchResult> {
             &mut NoObserver,
         ));
     }
+    for (side, phi) in [(16usize, 0.2), (16, 0.4), (47, 0.2)] {
+        let n = side * side * side;
+        if n > max_n {
+            continue;
+        }
+        let (p, l) = sphere_lattice(side, phi, 1);
+        let sys = crate::core::system::System::new(p, l, vec![1.0], Elastic, NoBaths);
+        out.push(time_engine(
+            &format!("equal spheres, elastic, φ = {phi}, N = {n}"),
+            &mut Engine::new(sys, Checker::Off),
+            w(2.0 * n as f64),
+            k(5e6f64.max(5.0 * n as f64)),
+            &mut NoObserver,
+        ));
+    }
     out
+}
+
+/// `side³` equal spheres (radius 1, mass 1) on a simple cubic lattice in a periodic cube
+/// at volume fraction `phi`, with Maxwellian velocities at `T = 1` (seeded; zero total
+/// momentum): the 3D bench systems, run after a warm-up of two collisions per sphere
+/// that melts the lattice.
+pub fn sphere_lattice(
+    side: usize,
+    phi: f64,
+    seed: u64,
+) -> (Vec<crate::core::system::Particle<3>>, [f64; 3]) {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let n = side * side * side;
+    let l = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI / phi).cbrt();
+    let w = l / side as f64;
+    let mut p: Vec<crate::core::system::Particle<3>> = (0..n)
+        .map(|k| crate::core::system::Particle {
+            x: [
+                ((k % side) as f64 + 0.5) * w,
+                ((k / side % side) as f64 + 0.5) * w,
+                ((k / (side * side)) as f64 + 0.5) * w,
+            ],
+            v: std::array::from_fn(|_| crate::core::draw::gaussian(&mut rng)),
+            t: 0.0,
+            radius: 1.0,
+            count: 0,
+            species: 0,
+            mass: 1.0,
+        })
+        .collect();
+    let mean: [f64; 3] = std::array::from_fn(|a| p.iter().map(|q| q.v[a]).sum::<f64>() / n as f64);
+    for q in &mut p {
+        q.v = std::array::from_fn(|a| q.v[a] - mean[a]);
+    }
+    (p, [l; 3])
 }
 
 /// The cost of each effect alone on the paper's mixture, measured in one run:
