@@ -296,6 +296,24 @@ fn standard_once(scale: f64, max_n: usize) -> Vec<BenchResult> {
             &mut NoObserver,
         ));
     }
+    out.extend(spheres_once(scale, max_n));
+    out
+}
+
+/// The standard systems of equal spheres alone (`edmd bench --spheres`), in `rounds`
+/// interleaved rounds, the median round of each kept.
+pub fn spheres(scale: f64, max_n: usize, rounds: usize) -> Vec<BenchResult> {
+    let all: Vec<Vec<BenchResult>> = (0..rounds.max(1))
+        .map(|_| spheres_once(scale, max_n))
+        .collect();
+    median_rounds(&all)
+}
+
+/// Equal elastic spheres in a periodic cube: 4096 at φ = 0.2 and 0.4, 103 823 at 0.2.
+fn spheres_once(scale: f64, max_n: usize) -> Vec<BenchResult> {
+    let k = |c: f64| (c * scale).max(1000.0) as u64;
+    let w = |c: f64| (c * scale.min(1.0)).max(1000.0) as u64;
+    let mut out = vec![];
     for (side, phi) in [(16usize, 0.2), (16, 0.4), (47, 0.2)] {
         let n = side * side * side;
         if n > max_n {

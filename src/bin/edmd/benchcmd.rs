@@ -40,6 +40,7 @@ pub(crate) fn cmd_bench(
     n: Option<usize>,
     collisions: u64,
     max_n: usize,
+    spheres: bool,
     scale: f64,
     rounds: usize,
     grid: Option<&str>,
@@ -48,6 +49,12 @@ pub(crate) fn cmd_bench(
     committed: bool,
 ) -> Result<(), ExitError> {
     use granular_edmd::core::mixgrid::GridChoice;
+    if spheres && scene.is_some() {
+        return Err(ExitError::Usage(
+            "--spheres times the standard systems of spheres, not a scene: give one or the other"
+                .into(),
+        ));
+    }
     let grid = match grid {
         None => None,
         Some("auto") => Some(GridChoice::Auto),
@@ -132,6 +139,15 @@ pub(crate) fn cmd_bench(
             }
         );
         all["scene"] = serde_json::to_value(m).map_err(|e| ExitError::Failure(e.into()))?;
+    } else if spheres {
+        if committed {
+            return Err(ExitError::Usage(
+                "--spheres times only the spheres and cannot update the report's performance section; drop --report".into(),
+            ));
+        }
+        let rows = bench::spheres(scale, max_n, rounds);
+        print!("{}", print_bench(&rows));
+        all["standard"] = serde_json::to_value(&rows).map_err(|e| ExitError::Failure(e.into()))?;
     } else {
         let std_rows = bench::standard(scale, max_n, rounds);
         let t1 = print_bench(&std_rows);

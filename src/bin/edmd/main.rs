@@ -168,6 +168,10 @@ enum Cmd {
         /// Largest N of the standard systems.
         #[arg(long, default_value_t = 1_000_000)]
         max_n: usize,
+        /// Time only the standard systems of equal spheres (no effect table; not with
+        /// --report or a scene).
+        #[arg(long)]
+        spheres: bool,
         /// Scale of the timed collisions of the standard systems.
         #[arg(long, default_value_t = 1.0)]
         scale: f64,
@@ -329,6 +333,7 @@ fn main() {
             n,
             collisions,
             max_n,
+            spheres,
             scale,
             rounds,
             grid,
@@ -345,6 +350,7 @@ fn main() {
                 n,
                 collisions,
                 max_n,
+                spheres,
                 scale,
                 rounds,
                 grid.as_deref(),
