@@ -267,33 +267,7 @@ fn a_system_of_spheres_predicts_and_processes_its_events() {
 /// 27 spheres on a cubic lattice at φ = 0.2 with Maxwellian velocities (fixed seed, zero
 /// momentum), in a periodic cube.
 fn sphere_gas() -> (Vec<granular_edmd::core::system::Particle<3>>, [f64; 3]) {
-    use granular_edmd::core::draw::gaussian;
-    use granular_edmd::core::system::Particle;
-    use rand::SeedableRng;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-    let n = 27;
-    let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI / 0.2).cbrt();
-    let w = side / 3.0;
-    let mut p: Vec<Particle<3>> = (0..n)
-        .map(|k| Particle {
-            x: [
-                (k % 3) as f64 * w + 0.5 * w,
-                (k / 3 % 3) as f64 * w + 0.5 * w,
-                (k / 9) as f64 * w + 0.5 * w,
-            ],
-            v: std::array::from_fn(|_| gaussian(&mut rng)),
-            t: 0.0,
-            radius: 1.0,
-            count: 0,
-            species: 0,
-            mass: 1.0,
-        })
-        .collect();
-    let mean: [f64; 3] = std::array::from_fn(|a| p.iter().map(|q| q.v[a]).sum::<f64>() / n as f64);
-    for q in &mut p {
-        q.v = std::array::from_fn(|a| q.v[a] - mean[a]);
-    }
-    (p, [side; 3])
+    granular_edmd::studies::bench::sphere_lattice(3, 0.2, 7)
 }
 
 /// The brute-force reference engine in 3D (every pair through its 27 nearest images):
@@ -406,33 +380,9 @@ fn the_fast_engine_runs_spheres_as_the_reference_engine_does() {
     compare(Tc::new(0.9, 1e-3, 27), 3000);
 
     // 216 spheres at φ = 0.2 on a 6×6×6 lattice: the bigger grid, crossings and all.
-    use granular_edmd::core::draw::gaussian;
-    use granular_edmd::core::system::Particle;
-    use rand::SeedableRng;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
-    let side = (216.0 * 4.0 / 3.0 * std::f64::consts::PI / 0.2_f64).cbrt();
-    let w = side / 6.0;
-    let mut p: Vec<Particle<3>> = (0..216)
-        .map(|k| Particle {
-            x: [
-                (k % 6) as f64 * w + 0.5 * w,
-                (k / 6 % 6) as f64 * w + 0.5 * w,
-                (k / 36) as f64 * w + 0.5 * w,
-            ],
-            v: std::array::from_fn(|_| gaussian(&mut rng)),
-            t: 0.0,
-            radius: 1.0,
-            count: 0,
-            species: 0,
-            mass: 1.0,
-        })
-        .collect();
-    let mean: [f64; 3] = std::array::from_fn(|a| p.iter().map(|q| q.v[a]).sum::<f64>() / 216.0);
-    for q in &mut p {
-        q.v = std::array::from_fn(|a| q.v[a] - mean[a]);
-    }
+    let (p, l) = granular_edmd::studies::bench::sphere_lattice(6, 0.2, 8);
     let sys: System<Elastic, NoBaths, Ballistic, Periodic, 3> =
-        System::new(p, [side; 3], vec![1.0], Elastic, NoBaths);
+        System::new(p, l, vec![1.0], Elastic, NoBaths);
     let e0 = sys.kinetic_energy();
     let mut fast = Engine::new(sys, Checker::Local);
     while fast.sys.tally.collisions < 20_000 {
