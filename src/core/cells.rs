@@ -110,8 +110,10 @@ impl<const D: usize> Cells<D> {
         c
     }
 
-    /// The coordinates of cell `c`, one per axis (see [`Cells::split`] for the
-    /// division-free arithmetic).
+    /// The coordinates of cell `c`, one per axis. The row is `c / nc[0]` (within its
+    /// plane, in 3D), computed as the high word of `c · ⌈2⁶⁴/nc[0]⌉` (exact for `c < 2³²`:
+    /// the error `c·e/2⁶⁴` with `e < nc[0]` stays below `1/nc[0]`), and the plane likewise
+    /// with `nc[0] nc[1]`: a multiplication instead of a division on every prediction.
     #[inline(always)]
     pub fn coords(&self, c: usize) -> [usize; D] {
         debug_assert!(c < (1 << 32));
@@ -272,14 +274,11 @@ impl<const D: usize> Cells<D> {
 }
 
 impl Cells<2> {
-    /// Column and row of cell `c`. The row is `c / nc[0]`, computed as the high word of
-    /// `c · ⌈2⁶⁴/nc[0]⌉` (exact for `c < 2³²`: the error `c·e/2⁶⁴` with `e < nc[0]` stays
-    /// below `1/nc[0]`): a multiplication instead of a division on every prediction.
+    /// Column and row of cell `c` ([`Cells::coords`] as a pair).
     #[inline(always)]
     pub fn split(&self, c: usize) -> (usize, usize) {
-        debug_assert!(c < (1 << 32));
-        let cy = ((c as u128 * self.inv_nx as u128) >> 64) as usize;
-        (c - cy * self.nc[0], cy)
+        let [cx, cy] = self.coords(c);
+        (cx, cy)
     }
 
     /// The row of three cells that a particle crossing into `to` along `axis` in
@@ -344,23 +343,11 @@ impl Cells<3> {
     /// plane row by row: the 3D [`Cells::nine`].
     #[inline(always)]
     pub fn twenty_seven(&self, c: usize) -> [usize; 27] {
-        let [cx, cy, cz] = self.coords(c);
-        let xs = [
-            wrap_step(cx, -1, self.nc[0]),
-            cx,
-            wrap_step(cx, 1, self.nc[0]),
-        ];
-        let ys = [
-            wrap_step(cy, -1, self.nc[1]),
-            cy,
-            wrap_step(cy, 1, self.nc[1]),
-        ];
-        let zs = [
-            wrap_step(cz, -1, self.nc[2]),
-            cz,
-            wrap_step(cz, 1, self.nc[2]),
-        ];
-        std::array::from_fn(|k| self.at([xs[k % 3], ys[k / 3 % 3], zs[k / 9]]))
+        let k = self.coords(c);
+        // Per axis: the coordinate below, itself, the one above (periodic).
+        let r: [[usize; 3]; 3] =
+            std::array::from_fn(|a| [-1, 0, 1].map(|d| wrap_step(k[a], d, self.nc[a])));
+        std::array::from_fn(|m| self.at([r[0][m % 3], r[1][m / 3 % 3], r[2][m / 9]]))
     }
 
     /// The plane of nine cells that a particle crossing into `to` along `axis` in

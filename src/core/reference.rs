@@ -21,6 +21,9 @@ pub struct Reference<P, B, F = Ballistic, W = Periodic, const D: usize = 2> {
     since_rebase: u64,
     events: u64,
     watchdog: Watchdog,
+    /// The image offsets around a pair's minimum image: −1, 0, 1 on each periodic axis (0
+    /// between walls), the first axis varying slowest.
+    offsets: Vec<[f64; D]>,
 }
 
 impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
@@ -29,7 +32,26 @@ impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
     /// Wraps a system.
     pub fn new(sys: System<P, B, F, W, D>) -> Self {
         let n = sys.n();
+        let mut offsets: Vec<[f64; D]> = vec![[0.0; D]];
+        for axis in 0..D {
+            let range = if sys.boundary.periodic(axis) {
+                -1..=1
+            } else {
+                0..=0
+            };
+            offsets = offsets
+                .iter()
+                .flat_map(|o| {
+                    range.clone().map(move |k| {
+                        let mut o = *o;
+                        o[axis] = k as f64;
+                        o
+                    })
+                })
+                .collect();
+        }
         Reference {
+            offsets,
             sys,
             now: 0.0,
             rebase_every: 200 * n.max(64) as u64,
@@ -75,26 +97,6 @@ impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
     ) -> Result<Option<Physical<D>>, RunError> {
         let n = self.sys.n();
         let mut best = (f64::INFINITY, usize::MAX, usize::MAX);
-        // The image offsets −1, 0, 1 on each periodic axis (0 between walls), the first
-        // axis varying slowest.
-        let mut offsets: Vec<[f64; D]> = vec![[0.0; D]];
-        for axis in 0..D {
-            let range = if self.sys.boundary.periodic(axis) {
-                -1..=1
-            } else {
-                0..=0
-            };
-            offsets = offsets
-                .iter()
-                .flat_map(|o| {
-                    range.clone().map(move |k| {
-                        let mut o = *o;
-                        o[axis] = k as f64;
-                        o
-                    })
-                })
-                .collect();
-        }
         for i in 0..n {
             if !P::COLLIDES {
                 break;
@@ -120,7 +122,7 @@ impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
                     continue;
                 }
                 let k0 = self.sys.image_at(i, j, self.now);
-                for o in &offsets {
+                for o in &self.offsets {
                     let k = std::array::from_fn(|a| k0[a] + o[a]);
                     let t = self.sys.pair_time_image(i, j, k).max(self.now);
                     if t < best.0 {
