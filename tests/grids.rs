@@ -123,7 +123,7 @@ fn which_scenes_get_two_levels() {
     assert!(coarse.is_some());
     // What `edmd check` reports is what the engine takes.
     let (cells, plan) = granular_edmd::run::grid_plan(&big).unwrap();
-    assert_eq!((cells, plan), ([76, 76], coarse));
+    assert_eq!((cells, plan), (vec![76, 76], coarse));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_edmd"))
         .args(["check", "scenes/fig2-r0.95.toml"])
         .output()

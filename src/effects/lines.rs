@@ -1,7 +1,7 @@
 //! Heat-bath lines (the paper's Eq. (2)): one-particle events at fixed heights, and the
 //! post-collision reset next to a line.
 
-use crate::core::kinematics::{bath_speed, kinetic_energy};
+use crate::core::kinematics::{bath_speed, bath_speed_3d, kinetic_energy};
 use crate::core::persist::{CheckpointError, Reader, Writer};
 use crate::core::seams::{Baths, EnergyChange, Flight};
 use rand::{Rng, SeedableRng};
@@ -97,10 +97,27 @@ impl Lines {
     /// collision (`crossing == false`) the "always −" rule keeps the direction instead:
     /// reversing both partners of a collision next to a reflecting line would send them
     /// back into each other, forever.
-    fn reset(&mut self, line: usize, mass: f64, v: &mut [f64; 2], crossing: bool) -> EnergyChange {
+    ///
+    /// In 3D the line is a plane and the speed law is [`bath_speed_3d`] (PHYSICS-3D.md
+    /// §4): the disks' `√(−ln U)` would inject `T`, not the `3T/2` a sphere crossing a
+    /// plane carries. The dimension is a constant, so each build has one law.
+    fn reset<const D: usize>(
+        &mut self,
+        line: usize,
+        mass: f64,
+        v: &mut [f64; D],
+        crossing: bool,
+    ) -> EnergyChange {
         let before = kinetic_energy(mass, *v);
         self.last_line = line;
-        let speed = bath_speed(self.lines[line].temperature, mass, self.uniform_open0());
+        let t = self.lines[line].temperature;
+        let speed = if D == 3 {
+            let u = self.uniform_open0();
+            let g = crate::core::draw::gaussian(&mut self.rng);
+            bath_speed_3d(t, mass, u, g)
+        } else {
+            bath_speed(t, mass, self.uniform_open0())
+        };
         let sign = match self.lines[line].sign {
             SignMode::Plus => 1.0,
             SignMode::Minus if crossing => -1.0,
@@ -113,27 +130,36 @@ impl Lines {
                 }
             }
         };
-        let norm = (v[0] * v[0] + v[1] * v[1]).sqrt();
-        let dir = if norm > 0.0 {
-            [v[0] / norm, v[1] / norm]
+        let norm = crate::core::kinematics::dot(*v, *v).sqrt();
+        let dir: [f64; D] = if norm > 0.0 {
+            std::array::from_fn(|k| v[k] / norm)
         } else {
-            let phi = 2.0 * std::f64::consts::PI * self.uniform_open0();
-            [phi.cos(), phi.sin()]
+            self.random_direction()
         };
-        *v = [sign * speed * dir[0], sign * speed * dir[1]];
+        *v = std::array::from_fn(|k| sign * speed * dir[k]);
         kinetic_energy(mass, *v) - before
     }
 
-    /// Height above the lower line of the slab, `ζ`.
-    pub fn zeta(&self, i: usize) -> f64 {
-        self.zeta[i]
+    /// A uniformly random unit vector: an angle on the circle in 2D; in 3D a uniform
+    /// `cos θ` and azimuth (Archimedes: uniform `z` on a sphere is uniform area).
+    fn random_direction<const D: usize>(&mut self) -> [f64; D] {
+        let mut d = [0.0; D];
+        let phi = 2.0 * std::f64::consts::PI * self.uniform_open0();
+        if D == 3 {
+            let c = 2.0 * self.uniform_open0() - 1.0;
+            let s = (1.0 - c * c).max(0.0).sqrt();
+            d[0] = s * phi.cos();
+            d[1] = s * phi.sin();
+            d[2] = c;
+        } else {
+            d[0] = phi.cos();
+            d[1] = phi.sin();
+        }
+        d
     }
-}
 
-impl Baths for Lines {
-    const ACTIVE: bool = true;
-
-    fn init(&mut self, y: &[f64]) {
+    /// Sets up per-particle state from the initial heights `y` ([`Baths::init`]).
+    pub fn init(&mut self, y: &[f64]) {
         let m = self.lines.len();
         if m == 0 {
             // No lines: every particle in one slab that never ends.
@@ -158,31 +184,118 @@ impl Baths for Lines {
         }
     }
 
+    /// The particle moved vertically by `dy` ([`Baths::on_move`]).
     #[inline(always)]
-    fn on_move(&mut self, i: usize, dy: f64) {
+    pub fn on_move(&mut self, i: usize, dy: f64) {
         self.zeta[i] += dy;
     }
 
+    /// The slab particle `i` belongs to ([`Baths::slab`]).
+    pub fn slab(&self, i: usize) -> usize {
+        self.slab[i] as usize
+    }
+
+    /// Temperature of the line of the last reset ([`Baths::last_temperature`]).
+    pub fn last_temperature(&self) -> f64 {
+        self.lines
+            .get(self.last_line)
+            .map_or(0.0, |l| l.temperature)
+    }
+
+    /// Books the last reset's energy to its line ([`Baths::book`]).
     #[inline]
-    fn crossing_time<F: Flight>(&self, i: usize, t: f64, v: [f64; 2], flight: &F) -> f64 {
+    pub fn book(&mut self, de: f64) {
+        self.energy[self.last_line].add(de);
+    }
+
+    /// Starts the per-line accounts afresh at absolute time `t` ([`Baths::mark`]).
+    pub fn mark(&mut self, t: f64) {
+        self.energy
+            .iter_mut()
+            .for_each(|e| *e = crate::core::sum::NeumaierSum::default());
+        self.mark_t = t;
+    }
+
+    /// Energy each line injected since the mark, and the mark's time ([`Baths::line_energies`]).
+    pub fn line_energies(&self) -> (Vec<f64>, f64) {
+        (self.energy.iter().map(|e| e.value()).collect(), self.mark_t)
+    }
+
+    /// Appends the per-particle state and the stream to a checkpoint ([`Baths::save`]).
+    pub fn save(&self, w: &mut Writer) {
+        w.tag(b"LINE");
+        w.u32s(&self.slab);
+        w.f64s(&self.zeta);
+        w.u64(self.resets);
+        crate::core::persist::save_chacha(w, &self.rng);
+        w.u64(self.energy.len() as u64);
+        for e in &self.energy {
+            crate::core::persist::Persist::save(e, w);
+        }
+        w.f64(self.mark_t);
+    }
+
+    /// Restores what [`Lines::save`] wrote ([`Baths::load`]).
+    ///
+    /// # Errors
+    /// If the saved state does not fit.
+    pub fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
+        r.tag(b"LINE")?;
+        let n = self.slab.len();
+        self.slab = r.u32s("bath slab indices", Some(n))?;
+        self.zeta = r.f64s("bath heights", Some(n))?;
+        self.resets = r.u64()?;
+        self.rng = crate::core::persist::load_chacha(r)?;
+        if r.u64()? as usize != self.energy.len() {
+            return Err(CheckpointError::Mismatch(
+                "the checkpoint's bath lines differ from the scene's".into(),
+            ));
+        }
+        for e in &mut self.energy {
+            crate::core::persist::Persist::load(e, r)?;
+        }
+        self.mark_t = r.f64()?;
+        Ok(())
+    }
+
+    /// Height above the lower line of the slab, `ζ`.
+    pub fn zeta(&self, i: usize) -> f64 {
+        self.zeta[i]
+    }
+}
+
+impl<const D: usize> Baths<D> for Lines {
+    const ACTIVE: bool = true;
+
+    fn init(&mut self, y: &[f64]) {
+        Lines::init(self, y)
+    }
+
+    #[inline(always)]
+    fn on_move(&mut self, i: usize, dy: f64) {
+        Lines::on_move(self, i, dy)
+    }
+
+    #[inline]
+    fn crossing_time<F: Flight<D>>(&self, i: usize, t: f64, v: [f64; D], flight: &F) -> f64 {
         if self.lines.is_empty() {
             return f64::INFINITY;
         }
         let s = self.slab[i] as usize;
         let z = self.zeta[i];
-        let (dt, _) = flight.exit_time(1, v[1], z, self.widths[s] - z);
+        let (dt, _) = flight.exit_time(D - 1, v[D - 1], z, self.widths[s] - z);
         t + dt
     }
 
-    fn cross(&mut self, i: usize, mass: f64, y: &mut f64, v: &mut [f64; 2]) -> EnergyChange {
+    fn cross(&mut self, i: usize, mass: f64, y: &mut f64, v: &mut [f64; D]) -> EnergyChange {
         let m = self.lines.len();
         let s = self.slab[i] as usize;
         // Moving up, the particle meets the upper line of its slab (line s+1); moving
         // down, the lower one (line s).
-        let line = if v[1] > 0.0 { (s + 1) % m } else { s };
+        let line = if v[D - 1] > 0.0 { (s + 1) % m } else { s };
         *y = self.lines[line].z;
         let de = self.reset(line, mass, v, true);
-        if v[1] >= 0.0 {
+        if v[D - 1] >= 0.0 {
             // Into the slab above the line: at its lower edge.
             self.slab[i] = line as u32;
             self.zeta[i] = 0.0;
@@ -195,7 +308,7 @@ impl Baths for Lines {
         de
     }
 
-    fn after_collision(&mut self, i: usize, mass: f64, v: &mut [f64; 2]) -> Option<EnergyChange> {
+    fn after_collision(&mut self, i: usize, mass: f64, v: &mut [f64; D]) -> Option<EnergyChange> {
         if self.lines.is_empty() {
             return None;
         }
@@ -216,57 +329,28 @@ impl Baths for Lines {
     }
 
     fn slab(&self, i: usize) -> usize {
-        self.slab[i] as usize
+        Lines::slab(self, i)
     }
     fn last_temperature(&self) -> f64 {
-        self.lines
-            .get(self.last_line)
-            .map_or(0.0, |l| l.temperature)
+        Lines::last_temperature(self)
     }
     #[inline]
     fn book(&mut self, de: f64) {
-        self.energy[self.last_line].add(de);
+        Lines::book(self, de)
     }
     fn mark(&mut self, t: f64) {
-        self.energy
-            .iter_mut()
-            .for_each(|e| *e = crate::core::sum::NeumaierSum::default());
-        self.mark_t = t;
+        Lines::mark(self, t)
     }
     fn line_energies(&self) -> (Vec<f64>, f64) {
-        (self.energy.iter().map(|e| e.value()).collect(), self.mark_t)
+        Lines::line_energies(self)
     }
 
     fn save(&self, w: &mut Writer) {
-        w.tag(b"LINE");
-        w.u32s(&self.slab);
-        w.f64s(&self.zeta);
-        w.u64(self.resets);
-        crate::core::persist::save_chacha(w, &self.rng);
-        w.u64(self.energy.len() as u64);
-        for e in &self.energy {
-            crate::core::persist::Persist::save(e, w);
-        }
-        w.f64(self.mark_t);
+        Lines::save(self, w)
     }
 
     fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
-        r.tag(b"LINE")?;
-        let n = self.slab.len();
-        self.slab = r.u32s("bath slab indices", Some(n))?;
-        self.zeta = r.f64s("bath heights", Some(n))?;
-        self.resets = r.u64()?;
-        self.rng = crate::core::persist::load_chacha(r)?;
-        if r.u64()? as usize != self.energy.len() {
-            return Err(CheckpointError::Mismatch(
-                "the checkpoint's bath lines differ from the scene's".into(),
-            ));
-        }
-        for e in &mut self.energy {
-            crate::core::persist::Persist::load(e, r)?;
-        }
-        self.mark_t = r.f64()?;
-        Ok(())
+        Lines::load(self, r)
     }
 }
 

@@ -97,10 +97,16 @@ pub struct RunSummary {
     pub commit: String,
     /// Random number generator.
     pub rng: String,
-    /// Number of disks.
+    /// 2 (disks) or 3 (spheres).
+    pub dimension: usize,
+    /// Number of particles.
     pub n: usize,
-    /// Area fraction.
-    pub area_fraction: f64,
+    /// Area fraction (disks).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub area_fraction: Option<f64>,
+    /// Volume fraction (spheres).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volume_fraction: Option<f64>,
     /// Effects the scene compiled to.
     pub effects: Vec<String>,
     /// Warm-up collisions.
@@ -162,16 +168,16 @@ pub struct RunSummary {
     /// block SE (empty for smooth disks).
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub rot_temperature_by_species: std::collections::BTreeMap<String, MeanSe>,
-    /// Final total momentum.
-    pub momentum: [f64; 2],
+    /// Final total momentum (one component per axis, the vertical last).
+    pub momentum: Vec<f64>,
     /// Profile samples used.
     pub profile_samples: usize,
     /// Clustering index (variance of the local area fraction on a 16×16 grid over its
     /// squared mean), time average with block SE.
     pub clustering: MeanSe,
-    /// Cells per direction (for a mixture on a two-level grid, the fine grid of the small
-    /// particles).
-    pub cells: [usize; 2],
+    /// Cells per direction, the vertical last (for a mixture on a two-level grid, the
+    /// fine grid of the small particles).
+    pub cells: Vec<usize>,
     /// A mixture's two-level grid: coarse cells per direction, fine cells per coarse cell
     /// and the radius above which a particle is large (absent with one grid).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -238,8 +244,11 @@ pub struct RunOutput {
     pub summary: RunSummary,
     /// Profile rows.
     pub profiles: Vec<ProfileRow>,
-    /// Final positions at the end time (wrapped into the box), with radius and species.
+    /// Final positions at the end time (wrapped into the box), with radius and species
+    /// (disks; empty for spheres).
     pub final_particles: Vec<Particle>,
+    /// The same for spheres (empty for disks).
+    pub final_spheres: Vec<Particle<3>>,
     /// The rows of `timeseries.csv`.
     pub timeseries: crate::observe::series::TimeSeries,
     /// The rows of `rdf.csv` (empty without `[rdf]`).
@@ -299,9 +308,12 @@ pub fn profiles_csv(rows: &[ProfileRow]) -> Vec<u8> {
 }
 
 /// A snapshot of the disks to scale (like the paper's Fig. 1): small disks dark, larger
-/// species lighter, bath lines marked in red. `z` points up.
+/// species lighter, bath lines marked in red. `z` points up. Spheres are drawn as their
+/// projection on the x–z plane, the far ones (large `y`) first and paler, so that the
+/// near ones cover them.
 pub fn snapshot_svg(scene: &Scene, out: &RunOutput) -> String {
     let [lx, ly] = scene.box_l;
+    let depth = scene.box_y;
     let scale = 640.0 / lx.max(ly);
     let (w, h) = (lx * scale, ly * scale);
     let ns = scene.species.len();
@@ -327,19 +339,37 @@ pub fn snapshot_svg(scene: &Scene, out: &RunOutput) -> String {
     s.push_str(&format!(
         "<rect width=\"{w:.2}\" height=\"{h:.2}\" fill=\"white\" stroke=\"black\"/>\n"
     ));
-    for q in &out.final_particles {
-        let r = q.radius * scale;
-        let fill = shade(q.species as usize);
+    // (x, z, radius, species, paleness in [0, 1)): disks as they are, spheres far first.
+    let mut shapes: Vec<(f64, f64, f64, u32, f64)> = out
+        .final_particles
+        .iter()
+        .map(|q| (q.x[0], q.x[1], q.radius, q.species, 0.0))
+        .collect();
+    if let Some(dy) = depth {
+        let mut s3: Vec<&Particle<3>> = out.final_spheres.iter().collect();
+        s3.sort_by(|a, b| b.x[1].total_cmp(&a.x[1]));
+        shapes.extend(
+            s3.iter()
+                .map(|q| (q.x[0], q.x[2], q.radius, q.species, 0.6 * q.x[1] / dy)),
+        );
+    }
+    let pale = |fill: &str, f: f64| -> String {
+        if f <= 0.0 {
+            return fill.to_string();
+        }
+        let g = u8::from_str_radix(&fill[1..3], 16).unwrap_or(32) as f64;
+        let g = (g + f * (255.0 - g)) as u8;
+        format!("#{g:02x}{g:02x}{g:02x}")
+    };
+    for &(qx, qz, radius, species, f) in &shapes {
+        let r = radius * scale;
+        let fill = pale(&shade(species as usize), f);
         // Periodic images for disks that straddle an edge.
         for ox in [-lx, 0.0, lx] {
             for oy in [-ly, 0.0, ly] {
-                let x = q.x[0] + ox;
-                let y = q.x[1] + oy;
-                if x + q.radius < 0.0
-                    || x - q.radius > lx
-                    || y + q.radius < 0.0
-                    || y - q.radius > ly
-                {
+                let x = qx + ox;
+                let y = qz + oy;
+                if x + radius < 0.0 || x - radius > lx || y + radius < 0.0 || y - radius > ly {
                     continue;
                 }
                 s.push_str(&format!(

@@ -31,6 +31,7 @@ pub const SCENE_VERSION: u32 = 1;
 #[serde(deny_unknown_fields)]
 struct RawScene {
     version: u32,
+    dimension: Option<u32>,
     name: Option<String>,
     description: Option<String>,
     seed: Option<u64>,
@@ -57,6 +58,7 @@ struct RawScene {
 struct RawBox {
     lx: f64,
     ly: f64,
+    lz: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -117,8 +119,13 @@ pub struct Scene {
     pub description: String,
     /// Base seed of the run.
     pub seed: u64,
-    /// Box sides `[lx, ly]`.
+    /// 2 (disks) or 3 (spheres; `dimension = 3`).
+    pub dimension: usize,
+    /// Box sides along x and the vertical: `[lx, ly]` for disks, `[lx, lz]` for spheres
+    /// (whose third side is [`Scene::box_y`]); [`Scene::sides`] gives all of them.
     pub box_l: [f64; 2],
+    /// Spheres: the horizontal side `ly` across x and the vertical (`None` for disks).
+    pub box_y: Option<f64>,
     /// Walls along x and z (`None`: periodic along that axis), at `0` and the box length.
     pub walls: [Option<WallPair>; 2],
     /// Uniform acceleration `[g_x, g_z]` (`None`: free flight).
@@ -263,12 +270,14 @@ impl Scene {
     pub fn new(name: &str, box_l: [f64; 2], species: Vec<Species>) -> Result<Scene, SceneError> {
         let raw = RawScene {
             version: SCENE_VERSION,
+            dimension: None,
             name: Some(name.to_string()),
             description: None,
             seed: None,
             box_: RawBox {
                 lx: box_l[0],
                 ly: box_l[1],
+                lz: None,
             },
             species: species.iter().map(crate::io::sizes::to_raw).collect(),
             collisions: None,
@@ -296,12 +305,21 @@ impl Scene {
     pub fn check(&self) -> Result<Scene, SceneError> {
         let raw = RawScene {
             version: SCENE_VERSION,
+            dimension: (self.dimension != 2).then_some(self.dimension as u32),
             name: Some(self.name.clone()),
             description: Some(self.description.clone()),
             seed: Some(self.seed),
-            box_: RawBox {
-                lx: self.box_l[0],
-                ly: self.box_l[1],
+            box_: match self.box_y {
+                Some(ly) => RawBox {
+                    lx: self.box_l[0],
+                    ly,
+                    lz: Some(self.box_l[1]),
+                },
+                None => RawBox {
+                    lx: self.box_l[0],
+                    ly: self.box_l[1],
+                    lz: None,
+                },
             },
             species: self.species.iter().map(crate::io::sizes::to_raw).collect(),
             collisions: Some(RawCollisions {
@@ -406,8 +424,50 @@ impl Scene {
                 ),
             ));
         }
-        let lx = finite_positive("box.lx", raw.box_.lx)?;
-        let ly = finite_positive("box.ly", raw.box_.ly)?;
+        let dimension = match raw.dimension {
+            None | Some(2) => 2,
+            Some(3) => 3,
+            Some(d) => {
+                return Err(SceneError::field(
+                    "dimension",
+                    format!("must be 2 (disks) or 3 (spheres), got {d}"),
+                ));
+            }
+        };
+        let (box_l, box_y) = match (dimension, raw.box_.lz) {
+            (2, None) => (
+                [
+                    finite_positive("box.lx", raw.box_.lx)?,
+                    finite_positive("box.ly", raw.box_.ly)?,
+                ],
+                None,
+            ),
+            (2, Some(_)) => {
+                return Err(SceneError::field(
+                    "box.lz",
+                    "a disk scene has two sides, lx and ly (ly the vertical); add `dimension = 3` for spheres",
+                ));
+            }
+            (_, Some(lz)) => (
+                [
+                    finite_positive("box.lx", raw.box_.lx)?,
+                    finite_positive("box.lz", lz)?,
+                ],
+                Some(finite_positive("box.ly", raw.box_.ly)?),
+            ),
+            (_, None) => {
+                return Err(SceneError::field(
+                    "box.lz",
+                    "missing: a sphere scene (dimension = 3) has three sides lx, ly, lz (z the vertical)",
+                ));
+            }
+        };
+        if dimension == 3 {
+            spheres_offer(&raw)?;
+        }
+        // From here on `ly` is the vertical side (z of the lines and profiles).
+        let [lx, ly] = box_l;
+        let vertical = if dimension == 3 { "box.lz" } else { "box.ly" };
         if raw.species.is_empty() {
             return Err(SceneError::field(
                 "species",
@@ -445,7 +505,11 @@ impl Scene {
             .map(|s| s.min_radius())
             .fold(f64::INFINITY, f64::min);
         let sigma_max = 2.0 * rmax;
-        for (field, l) in [("box.lx", lx), ("box.ly", ly)] {
+        let mut sides = vec![("box.lx", lx), (vertical, ly)];
+        if let Some(y) = box_y {
+            sides.insert(1, ("box.ly", y));
+        }
+        for (field, l) in sides {
             if l < 4.0 * sigma_max * (1.0 + 1e-9) {
                 return Err(SceneError::field(
                     field,
@@ -456,9 +520,21 @@ impl Scene {
                 ));
             }
         }
+        if let Some(y) = box_y {
+            let phi = species.iter().map(Species::volume).sum::<f64>() / (lx * y * ly);
+            let close = std::f64::consts::PI / (3.0 * 2f64.sqrt());
+            if phi >= close {
+                return Err(SceneError::field(
+                    "species",
+                    format!(
+                        "volume fraction {phi:.4} is at or above close packing {close:.4}: the spheres cannot be placed"
+                    ),
+                ));
+            }
+        }
         let area: f64 = species.iter().map(Species::area).sum();
         let nu = area / (lx * ly);
-        if nu >= std::f64::consts::PI / (2.0 * 3f64.sqrt()) {
+        if box_y.is_none() && nu >= std::f64::consts::PI / (2.0 * 3f64.sqrt()) {
             return Err(SceneError::field(
                 "species",
                 format!(
@@ -694,7 +770,9 @@ impl Scene {
             name: raw.name.unwrap_or_else(|| default_name.to_string()),
             description: raw.description.unwrap_or_default(),
             seed: raw.seed.unwrap_or(1),
-            box_l: [lx, ly],
+            dimension,
+            box_l,
+            box_y,
             walls,
             gravity,
             rough,
@@ -732,6 +810,43 @@ impl Scene {
         })
     }
 
+    /// The box sides in `D` dimensions, the vertical last: `[lx, ly]` for disks,
+    /// `[lx, ly, lz]` for spheres.
+    ///
+    /// # Panics
+    /// If `D` is not the scene's [`Scene::dimension`] (a caller's mix-up, never input).
+    pub fn sides<const D: usize>(&self) -> [f64; D] {
+        assert_eq!(
+            D, self.dimension,
+            "a {}D scene asked for {D} sides",
+            self.dimension
+        );
+        let all = match self.box_y {
+            Some(y) => [self.box_l[0], y, self.box_l[1]],
+            None => [self.box_l[0], self.box_l[1], f64::NAN],
+        };
+        std::array::from_fn(|k| all[k])
+    }
+
+    /// The box's horizontal cross-section: `lx` for disks (a line), `lx ly` for spheres.
+    pub fn cross_section(&self) -> f64 {
+        self.box_l[0] * self.box_y.unwrap_or(1.0)
+    }
+
+    /// The box's area (disks) or volume (spheres).
+    pub fn box_measure(&self) -> f64 {
+        self.cross_section() * self.box_l[1]
+    }
+
+    /// Area fraction for disks, volume fraction `Σ (4π/3) a³ / V` for spheres.
+    pub fn packing_fraction(&self) -> f64 {
+        if self.dimension == 3 {
+            self.species.iter().map(Species::volume).sum::<f64>() / self.box_measure()
+        } else {
+            self.area_fraction()
+        }
+    }
+
     /// Total number of disks.
     pub fn n(&self) -> usize {
         self.species.iter().map(|s| s.count).sum()
@@ -753,4 +868,33 @@ impl Scene {
     pub fn max_radius(&self) -> f64 {
         self.species.iter().map(|s| s.radius).fold(0.0, f64::max)
     }
+}
+
+/// What a sphere scene (`dimension = 3`) can name today: periodic boxes, elastic,
+/// constant-`r` or TC collisions (or none), bath planes, the run, init and profile keys.
+/// Everything else is refused by name, so that no 2D-only effect runs on spheres.
+fn spheres_offer(raw: &RawScene) -> Result<(), SceneError> {
+    let absent = [
+        ("walls", raw.walls.is_some()),
+        ("gravity", raw.gravity.is_some()),
+        ("rough", raw.rough.is_some()),
+        ("shear", raw.shear.is_some()),
+        ("rdf", raw.rdf.is_some()),
+        ("velocities", raw.velocities.is_some()),
+        ("msd", raw.msd.is_some()),
+        ("timeseries", raw.timeseries.is_some()),
+    ];
+    for (key, present) in absent {
+        if present {
+            return Err(SceneError::field(
+                key,
+                format!(
+                    "`[{key}]` is not available for spheres (dimension = 3) in this build: \
+                     sphere scenes are periodic boxes with elastic, constant-r or TC collisions \
+                     and bath planes"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -73,6 +73,16 @@ impl Species {
         }
     }
 
+    /// Volume of all its spheres, `Σ (4π/3) a³` (a sphere scene).
+    pub fn volume(&self) -> f64 {
+        let v = |a: f64| 4.0 / 3.0 * std::f64::consts::PI * a * a * a;
+        if self.radii.is_empty() {
+            self.count as f64 * v(self.radius)
+        } else {
+            self.radii.iter().map(|&a| v(a)).sum()
+        }
+    }
+
     /// Smallest radius.
     pub fn min_radius(&self) -> f64 {
         self.radii.iter().copied().fold(self.radius, f64::min)

@@ -18,12 +18,12 @@ use crate::core::system::{Particle, System, wrap};
 use crate::observe::stats::{BlockAccumulator, mean_se};
 use serde::Serialize;
 
-/// Density and temperature profiles along `z` (the box's second axis).
+/// Density and temperature profiles along `z` (the vertical: the box's last axis).
 ///
 /// At each sampling time every particle is placed at its virtual position and binned:
 /// `ρ_k(Z) = n_k(Z)/N_k` (the fraction of species `k` in slice `Z`, so `Σ_Z ρ_k = 1`) and
-/// `τ_k(Z) = m_k⟨v²⟩/2` over the particles of species `k` in the slice (PHYSICS.md §4.1;
-/// 2D temperature of §0). Samples are grouped into 16–32 equal blocks; the standard
+/// `τ_k(Z) = m_k⟨v²⟩/d` over the particles of species `k` in the slice (PHYSICS.md §4.1;
+/// the temperature of §0 in `d` dimensions: `m⟨v²⟩/2` for disks, `m⟨v²⟩/3` for spheres). Samples are grouped into 16–32 equal blocks; the standard
 /// errors are those of the block means.
 #[derive(Clone, Debug)]
 pub struct Profiles {
@@ -49,6 +49,9 @@ pub struct Profiles {
     /// A sheared box: its rate `γ̇` and the sums of the lab-frame `v_x` by species and
     /// slice (the mean flow `u_x(z)`; the samples carry peculiar velocities).
     flow: Option<(f64, BlockAccumulator, Vec<f64>)>,
+    /// The box's horizontal cross-section (`l_x` for disks, `l_x l_y` for spheres): a
+    /// slice's volume is it times the slice width.
+    section: f64,
 }
 
 /// One row of a profile table.
@@ -161,6 +164,7 @@ impl Profiles {
             rot_buf: Vec::new(),
             last_cluster: f64::NAN,
             flow: None,
+            section: ly,
         }
     }
 
@@ -218,6 +222,7 @@ impl Profiles {
     /// [`Profiles::clustering`] (each disk's area counted from its own radius).
     pub fn with_geometry(mut self, lx: f64, grid: usize) -> Self {
         self.lx = lx;
+        self.section = lx;
         self.grid = grid.max(1);
         self.cells = vec![0.0; self.grid * self.grid];
         self
@@ -265,7 +270,7 @@ impl Profiles {
                 let t = mean_se(&temps);
                 let nt: Vec<f64> = blocks
                     .iter()
-                    .map(|b| b[idx + 1] / (bs * self.lx * width))
+                    .map(|b| b[idx + 1] / (bs * self.section * width))
                     .collect();
                 let nt = mean_se(&nt);
                 rows.push(ProfileRow {
@@ -345,10 +350,36 @@ impl Profiles {
     }
 }
 
-impl Observer for Profiles {
+impl Profiles {
+    /// Spheres: the box's side `ly` across x and the vertical, so that a slice's volume
+    /// is `l_x l_y dz` (after [`Profiles::with_geometry`]).
+    pub fn with_depth(mut self, ly: f64) -> Self {
+        self.section = self.lx * ly;
+        self
+    }
+}
+
+impl Profiles {
+    /// Time of the next sample (the observer's [`Observer::next_due`], in any dimension).
+    #[inline(always)]
+    pub fn next_due(&self) -> f64 {
+        self.next
+    }
+
+    /// Shifts stored times by `-offset` ([`Observer::rebase`]).
+    pub fn rebase(&mut self, offset: f64) {
+        self.next -= offset;
+    }
+}
+
+/// In `D` dimensions: the vertical is the last axis, a particle's temperature is
+/// `m v²/D` (PHYSICS.md §0, PHYSICS-3D.md §2), and the clustering index is taken on a
+/// grid over x and the vertical (columns through y for spheres), each particle counted
+/// by its area or volume.
+impl<const D: usize> Observer<D> for Profiles {
     #[inline(always)]
     fn next_due(&self) -> f64 {
-        self.next
+        Profiles::next_due(self)
     }
 
     fn spins(&mut self, _t: f64, omega: &[f64], inertia: &[f64]) {
@@ -359,7 +390,7 @@ impl Observer for Profiles {
         }
     }
 
-    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
+    fn sample<F: Flight<D>>(&mut self, p: &[Particle<D>], flight: &F, t: f64) {
         self.buf.iter_mut().for_each(|x| *x = 0.0);
         self.cells.iter_mut().for_each(|x| *x = 0.0);
         let rot = self.rot_acc.is_some() && self.rot.len() == p.len();
@@ -370,21 +401,31 @@ impl Observer for Profiles {
         for (i, q) in p.iter().enumerate() {
             let pos = position_at(flight, q, t);
             let v = velocity_at(flight, q, t);
-            let y = wrap(pos[1], self.ly);
+            let y = wrap(pos[D - 1], self.ly);
             let z = ((y / width) as usize).min(self.slices - 1);
             let k = q.species as usize;
             if rot {
                 self.rot_buf[k * self.slices + z] += self.rot[i];
             }
             if let Some((rate, _, fbuf)) = self.flow.as_mut() {
-                fbuf[k * self.slices + z] += v[0] + *rate * pos[1];
+                fbuf[k * self.slices + z] += v[0] + *rate * pos[D - 1];
             }
             let idx = (k * self.slices + z) * 2;
             self.buf[idx] += 1.0;
-            self.buf[idx + 1] += 0.5 * q.mass * (v[0] * v[0] + v[1] * v[1]);
+            let v2 = crate::core::kinematics::dot(v, v);
+            self.buf[idx + 1] += if D == 2 {
+                0.5 * q.mass * v2
+            } else {
+                q.mass * v2 / D as f64
+            };
             let x = wrap(pos[0], self.lx);
             let c = ((y / gy) as usize).min(g - 1) * g + ((x / gx) as usize).min(g - 1);
-            self.cells[c] += std::f64::consts::PI * q.radius * q.radius;
+            let a = q.radius;
+            self.cells[c] += if D == 3 {
+                4.0 / 3.0 * std::f64::consts::PI * a * a * a
+            } else {
+                std::f64::consts::PI * a * a
+            };
         }
         self.acc.push(&self.buf);
         if let Some(acc) = &mut self.rot_acc {
@@ -408,7 +449,7 @@ impl Observer for Profiles {
     }
 
     fn rebase(&mut self, offset: f64) {
-        self.next -= offset;
+        Profiles::rebase(self, offset);
     }
 }
 
@@ -474,7 +515,7 @@ impl<const D: usize> Observer<D> for EventLog<D> {
 /// Runs two observers side by side.
 pub struct Both<'a, A, C>(pub &'a mut A, pub &'a mut C);
 
-impl<A: Observer, C: Observer> Observer for Both<'_, A, C> {
+impl<const D: usize, A: Observer<D>, C: Observer<D>> Observer<D> for Both<'_, A, C> {
     #[inline(always)]
     fn next_due(&self) -> f64 {
         self.0.next_due().min(self.1.next_due())
@@ -487,7 +528,7 @@ impl<A: Observer, C: Observer> Observer for Both<'_, A, C> {
             self.1.spins(t, omega, inertia);
         }
     }
-    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
+    fn sample<F: Flight<D>>(&mut self, p: &[Particle<D>], flight: &F, t: f64) {
         if self.0.next_due() <= t {
             self.0.sample(p, flight, t);
         }
@@ -495,9 +536,9 @@ impl<A: Observer, C: Observer> Observer for Both<'_, A, C> {
             self.1.sample(p, flight, t);
         }
     }
-    fn sample_system<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+    fn sample_system<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>>(
         &mut self,
-        sys: &System<P, B, F, W>,
+        sys: &System<P, B, F, W, D>,
         t: f64,
     ) {
         if self.0.next_due() <= t {
@@ -512,12 +553,12 @@ impl<A: Observer, C: Observer> Observer for Both<'_, A, C> {
         self.0.stop_requested() || self.1.stop_requested()
     }
     #[inline(always)]
-    fn before_event<F: Flight>(&mut self, i: usize, q: &Particle, flight: &F, t: f64) {
+    fn before_event<F: Flight<D>>(&mut self, i: usize, q: &Particle<D>, flight: &F, t: f64) {
         self.0.before_event(i, q, flight, t);
         self.1.before_event(i, q, flight, t);
     }
     #[inline(always)]
-    fn on_physical(&mut self, e: Physical, p: &[Particle]) {
+    fn on_physical(&mut self, e: Physical<D>, p: &[Particle<D>]) {
         self.0.on_physical(e, p);
         self.1.on_physical(e, p);
     }
@@ -529,7 +570,9 @@ impl<A: Observer, C: Observer> Observer for Both<'_, A, C> {
 
 /// Extended XYZ frames (readable by OVITO and ASE) every `interval` of simulated time:
 /// per disk `species x y z radius vx vy vz` with `z = vz = 0`, the box as `Lattice`,
-/// periodic in x and y, and the absolute time in the comment line; rough disks add their
+/// periodic in x and y (spheres, [`XyzFrames::with_depth`]: three coordinates, the
+/// paper's vertical z the third, periodic in all three), and the absolute time in the
+/// comment line; rough disks add their
 /// angular velocity `omega` (counter-clockwise) as a last column. Frames are written to
 /// `.NAME.partial` beside the target and renamed into place by [`XyzFrames::finish`].
 #[derive(Debug)]
@@ -548,6 +591,8 @@ pub struct XyzFrames {
     frames: u64,
     error: Option<String>,
     omega: Vec<f64>,
+    /// Spheres: the side `l_y` (the box given to [`XyzFrames::create`] is `[l_x, l_z]`).
+    depth: Option<f64>,
 }
 
 impl XyzFrames {
@@ -592,6 +637,7 @@ impl XyzFrames {
             frames: 0,
             error: None,
             omega: Vec::new(),
+            depth: None,
         })
     }
 
@@ -666,13 +712,21 @@ fn partial_path(path: &std::path::Path) -> std::path::PathBuf {
     path.with_file_name(format!(".{name}.partial"))
 }
 
-impl Observer for XyzFrames {
+impl XyzFrames {
+    /// Spheres in a box of side `ly` across x and the vertical.
+    pub fn with_depth(mut self, ly: f64) -> Self {
+        self.depth = Some(ly);
+        self
+    }
+}
+
+impl<const D: usize> Observer<D> for XyzFrames {
     #[inline(always)]
     fn next_due(&self) -> f64 {
         self.next
     }
 
-    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
+    fn sample<F: Flight<D>>(&mut self, p: &[Particle<D>], flight: &F, t: f64) {
         use std::io::Write;
         self.next = t + self.interval;
         if self.error.is_some() {
@@ -690,11 +744,19 @@ impl Observer for XyzFrames {
         let f = self.file.as_mut().expect("opened above");
         let mut s = String::with_capacity(80 * p.len() + 200);
         let spin = !self.omega.is_empty();
+        let (lattice, pbc) = match self.depth {
+            Some(ly) => (
+                format!("{} 0 0 0 {ly} 0 0 0 {}", self.l[0], self.l[1]),
+                "T T T",
+            ),
+            None => (
+                format!("{} 0 0 0 {} 0 0 0 1", self.l[0], self.l[1]),
+                "T T F",
+            ),
+        };
         s.push_str(&format!(
-            "{}\nLattice=\"{} 0 0 0 {} 0 0 0 1\" Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3{} Time={:.17e} pbc=\"T T F\" {}\n",
+            "{}\nLattice=\"{lattice}\" Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3{} Time={:.17e} pbc=\"{pbc}\" {}\n",
             p.len(),
-            self.l[0],
-            self.l[1],
             if spin { ":omega:R:1" } else { "" },
             self.offset + t,
             self.info
@@ -703,11 +765,20 @@ impl Observer for XyzFrames {
             let pos = position_at(flight, q, t);
             let v = velocity_at(flight, q, t);
             let x = wrap(pos[0], self.l[0]);
-            let y = wrap(pos[1], self.l[1]);
-            s.push_str(&format!(
-                "{} {x:.10} {y:.10} 0 {} {:.10e} {:.10e} 0",
-                self.names[q.species as usize], q.radius, v[0], v[1]
-            ));
+            let z = wrap(pos[D - 1], self.l[1]);
+            let name = &self.names[q.species as usize];
+            if D == 3 {
+                let y = wrap(pos[1], self.depth.unwrap_or(f64::INFINITY));
+                s.push_str(&format!(
+                    "{name} {x:.10} {y:.10} {z:.10} {} {:.10e} {:.10e} {:.10e}",
+                    q.radius, v[0], v[1], v[2]
+                ));
+            } else {
+                s.push_str(&format!(
+                    "{name} {x:.10} {z:.10} 0 {} {:.10e} {:.10e} 0",
+                    q.radius, v[0], v[1]
+                ));
+            }
             if spin {
                 s.push_str(&format!(" {:.10e}", self.omega[i]));
             }

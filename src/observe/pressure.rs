@@ -68,13 +68,20 @@ pub struct Pressure {
     xz: Option<(Vec<f64>, Vec<f64>)>,
     /// Scratch: the flights a sample books crossings for.
     cand: Vec<u32>,
+    /// The box's side across x and the vertical (1 for disks, `l_y` for spheres): areas
+    /// of planes and walls are lengths times it, the box's measure `l_x l_z` times it.
+    depth: f64,
+    /// Spheres: the collisional `Σ r_α J_β` of the components disks do not have, `yy`,
+    /// `xy`, `yx`, `yz`, `zy`, since the previous sample (`None` for disks).
+    coll3: Option<[f64; 5]>,
 }
 
 const KIN: usize = 0;
 const COLL: usize = 3;
 const SLICES: usize = 6;
 
-/// The pressure tensor `(xx, zz, xz)`, one component's mean and block SE each.
+/// The pressure tensor `(xx, zz, xz)`, one component's mean and block SE each; for
+/// spheres also `yy`, `xy` and `yz` (the full symmetric tensor).
 #[derive(Clone, Copy, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct Tensor {
     /// `P_xx`.
@@ -83,6 +90,15 @@ pub struct Tensor {
     pub zz: MeanSe,
     /// `P_xz` (the symmetric part `(P_xz + P_zx)/2`).
     pub xz: MeanSe,
+    /// Spheres: `P_yy`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yy: Option<MeanSe>,
+    /// Spheres: `P_xy` (symmetric part).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub xy: Option<MeanSe>,
+    /// Spheres: `P_yz` (symmetric part).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yz: Option<MeanSe>,
 }
 
 /// What `summary.json` reports of the pressure.
@@ -94,10 +110,11 @@ pub struct PressureSummary {
     pub kinetic: Tensor,
     /// Collisional part `Σ r_α J_β / (A Δt)`.
     pub collisional: Tensor,
-    /// Isotropic pressure `(P_xx + P_zz)/2`.
+    /// Isotropic pressure: the trace over `d`, `(P_xx + P_zz)/2` for disks,
+    /// `(P_xx + P_yy + P_zz)/3` for spheres.
     pub p: MeanSe,
-    /// `Z = P A/(N T)`, `T = Σ ½ m v²/N`, where one temperature and one density apply to
-    /// the whole box (no bath lines, no walls); `None` otherwise.
+    /// `Z = P V/(N T)`, `T = Σ m v²/(d N)`, where one temperature and one density apply
+    /// to the whole box (no bath lines, no walls); `None` otherwise.
     pub z: Option<MeanSe>,
     /// Block values behind the means (each one sampling interval or more long).
     pub blocks: usize,
@@ -149,7 +166,26 @@ impl Pressure {
             rate: 0.0,
             xz: None,
             cand: Vec::new(),
+            depth: 1.0,
+            coll3: None,
         }
+    }
+
+    /// Spheres in a box whose side across x and the vertical is `ly` (the box given to
+    /// [`Pressure::new`] is then `[l_x, l_z]`): the full tensor, plane and wall areas.
+    pub fn with_depth(mut self, ly: f64) -> Self {
+        self.depth = ly;
+        self.coll3 = Some([0.0; 5]);
+        let dim = self.buf.len() + 6;
+        self.acc = BlockAccumulator::new(dim, 16);
+        self.buf = vec![0.0; dim];
+        self
+    }
+
+    /// Where the sphere components sit in a block: kinetic `yy, xy, yz`, then
+    /// collisional.
+    fn extra_base(&self) -> usize {
+        self.xz_base() + self.xz.as_ref().map_or(0, |_| 2 * self.slices)
     }
 
     /// A sheared box at rate `γ̇`: kinetic parts in the peculiar velocity
@@ -217,10 +253,36 @@ impl Pressure {
         let get = |k: usize| {
             self.component(move |b: &[f64]| b[base + k] + with.map_or(0.0, |w| b[w + k]))
         };
+        // The sphere components: kinetic at `e`, collisional at `e + 3`.
+        let e = self.extra_base();
+        let (eb, ew) = if base == KIN {
+            (e, with.map(|_| e + 3))
+        } else {
+            (e + 3, None)
+        };
+        let extra = |k: usize| {
+            self.coll3
+                .map(|_| self.component(move |b: &[f64]| b[eb + k] + ew.map_or(0.0, |w| b[w + k])))
+        };
         Tensor {
             xx: get(0),
             zz: get(1),
             xz: get(2),
+            yy: extra(0),
+            xy: extra(1),
+            yz: extra(2),
+        }
+    }
+
+    /// Per block: the trace of the total tensor and of its kinetic part.
+    fn traces(&self, b: &[f64]) -> (f64, f64) {
+        let e = self.extra_base();
+        if self.coll3.is_some() {
+            let kin = b[KIN] + b[KIN + 1] + b[e];
+            (kin + b[COLL] + b[COLL + 1] + b[e + 3], kin)
+        } else {
+            let kin = b[KIN] + b[KIN + 1];
+            (kin + b[COLL] + b[COLL + 1], kin)
         }
     }
 
@@ -234,8 +296,8 @@ impl Pressure {
                 .blocks()
                 .iter()
                 .map(|b| {
-                    let kin = b[KIN] + b[KIN + 1];
-                    (kin + b[COLL] + b[COLL + 1]) / kin
+                    let (tot, kin) = self.traces(b);
+                    tot / kin
                 })
                 .collect();
             mean_se(&v)
@@ -244,7 +306,11 @@ impl Pressure {
             total: self.tensor(KIN, Some(COLL)),
             kinetic: self.tensor(KIN, None),
             collisional: self.tensor(COLL, None),
-            p: self.component(|b| 0.5 * (b[KIN] + b[KIN + 1] + b[COLL] + b[COLL + 1])),
+            p: if self.coll3.is_some() {
+                self.component(|b| self.traces(b).0 / 3.0)
+            } else {
+                self.component(|b| 0.5 * (b[KIN] + b[KIN + 1] + b[COLL] + b[COLL + 1]))
+            },
             z,
             blocks: self.acc.blocks().len(),
             walls: (0..4)
@@ -333,11 +399,17 @@ impl Pressure {
     /// valid over the whole interval): every plane `z_k + m l_z` passed, with
     /// `m |v_z|` at the crossing.
     #[inline]
-    fn crossings<F: Flight>(&mut self, q: &Particle, flight: &F, t0: f64, t1: f64) {
-        let z0 = position_at(flight, q, t0)[1];
-        let z1 = position_at(flight, q, t1)[1];
-        let v0 = velocity_at(flight, q, t0)[1];
-        let g = flight.acceleration(1);
+    fn crossings<const D: usize, F: Flight<D>>(
+        &mut self,
+        q: &Particle<D>,
+        flight: &F,
+        t0: f64,
+        t1: f64,
+    ) {
+        let z0 = position_at(flight, q, t0)[D - 1];
+        let z1 = position_at(flight, q, t1)[D - 1];
+        let v0 = velocity_at(flight, q, t0)[D - 1];
+        let g = flight.acceleration(D - 1);
         if g == 0.0 {
             let w = q.mass * v0.abs();
             if self.xz.is_some() {
@@ -353,7 +425,7 @@ impl Pressure {
             let speed = move |z: f64| m * (v0 * v0 + 2.0 * g * (z - z0)).max(0.0).sqrt();
             let turn = t0 - v0 / g;
             if turn > t0 && turn < t1 {
-                let zt = position_at(flight, q, turn)[1];
+                let zt = position_at(flight, q, turn)[D - 1];
                 self.pass(z0, zt, speed);
                 self.pass(zt, z1, speed);
             } else {
@@ -468,13 +540,29 @@ impl Pressure {
     }
 }
 
-impl Observer for Pressure {
+impl Pressure {
+    /// Time of the next sample (the observer's [`Observer::next_due`], in any dimension).
     #[inline(always)]
-    fn next_due(&self) -> f64 {
+    pub fn next_due(&self) -> f64 {
         self.next
     }
 
-    fn sample<F: Flight>(&mut self, p: &[Particle], flight: &F, t: f64) {
+    /// Shifts stored times by `-offset` ([`Observer::rebase`]).
+    pub fn rebase(&mut self, offset: f64) {
+        self.next -= offset;
+        self.last -= offset;
+    }
+}
+
+/// In `D` dimensions: the vertical is the last axis; spheres (after
+/// [`Pressure::with_depth`]) also get `yy`, `xy` and `yz`.
+impl<const D: usize> Observer<D> for Pressure {
+    #[inline(always)]
+    fn next_due(&self) -> f64 {
+        Pressure::next_due(self)
+    }
+
+    fn sample<F: Flight<D>>(&mut self, p: &[Particle<D>], flight: &F, t: f64) {
         self.next = t + self.interval;
         let dt = t - self.last;
         if self.last.is_nan() || dt <= 0.0 {
@@ -489,12 +577,18 @@ impl Observer for Pressure {
                 flux.iter_mut().for_each(|x| *x = 0.0);
                 planes.iter_mut().for_each(|x| *x = 0.0);
             }
+            if let Some(c) = self.coll3.as_mut() {
+                *c = [0.0; 5];
+            }
             return;
         }
         let s = self.slices;
-        let area = self.l[0] * self.l[1];
+        // The box's area (disks) or volume (spheres); planes' and walls' measures.
+        let area = self.l[0] * self.l[1] * self.depth;
+        let section = self.l[0] * self.depth;
         self.buf.iter_mut().for_each(|x| *x = 0.0);
         let (mut kxx, mut kzz, mut kxz) = (0.0, 0.0, 0.0);
+        let (mut kyy, mut kxy, mut kyz) = (0.0, 0.0, 0.0);
         let last = self.last;
         // The crossings of the open flights so far, up to this sample. Most straight
         // flights cross no plane between the previous sample and this one, and which do
@@ -512,12 +606,18 @@ impl Observer for Pressure {
             let m = q.mass;
             let mut v = velocity_at(flight, q, t);
             if self.rate != 0.0 {
-                v[0] -= self.rate * position_at(flight, q, t)[1];
+                v[0] -= self.rate * position_at(flight, q, t)[D - 1];
             }
-            let (mx, mz) = (m * v[0], m * v[1]);
+            let (mx, mz) = (m * v[0], m * v[D - 1]);
             kxx += mx * v[0];
-            kzz += mz * v[1];
-            kxz += mx * v[1];
+            kzz += mz * v[D - 1];
+            kxz += mx * v[D - 1];
+            if D == 3 {
+                let my = m * v[1];
+                kyy += my * v[1];
+                kxy += mx * v[1];
+                kyz += my * v[D - 1];
+            }
             let t0 = q.t.max(last);
             if F::ACTIVE {
                 if t > t0 {
@@ -525,8 +625,8 @@ impl Observer for Pressure {
                 }
                 continue;
             }
-            let ua = position_at(flight, q, t0)[1] * inv - 0.5;
-            let ub = position_at(flight, q, t)[1] * inv - 0.5;
+            let ua = position_at(flight, q, t0)[D - 1] * inv - 0.5;
+            let ub = position_at(flight, q, t)[D - 1] * inv - 0.5;
             let may_cross = floor_i64(ua.min(ub) - 1e-8) != floor_i64(ua.max(ub) + 1e-8);
             self.cand[n_cand] = i as u32;
             n_cand += (may_cross & (t > t0)) as usize;
@@ -542,8 +642,8 @@ impl Observer for Pressure {
             self.buf[KIN + k] /= area;
         }
         for k in 0..s {
-            self.buf[SLICES + k] = self.flux[k] / (self.l[0] * dt);
-            self.buf[SLICES + s + k] = self.planes[k] / (self.l[0] * dt);
+            self.buf[SLICES + k] = self.flux[k] / (section * dt);
+            self.buf[SLICES + s + k] = self.planes[k] / (section * dt);
         }
         self.buf[COLL] = self.coll[0] / (area * dt);
         self.buf[COLL + 1] = self.coll[1] / (area * dt);
@@ -558,17 +658,27 @@ impl Observer for Pressure {
         }
         let wb = self.walls_base();
         for w in 0..4 {
-            self.buf[wb + w] = self.walls[w] / (self.l[1 - w / 2] * dt);
+            self.buf[wb + w] = self.walls[w] / (self.l[1 - w / 2] * self.depth * dt);
         }
         self.walls = [0.0; 4];
         let xb = self.xz_base();
         if let Some((flux, planes)) = self.xz.as_mut() {
             for k in 0..s {
-                self.buf[xb + k] = flux[k] / (self.l[0] * dt);
-                self.buf[xb + s + k] = planes[k] / (self.l[0] * dt);
+                self.buf[xb + k] = flux[k] / (section * dt);
+                self.buf[xb + s + k] = planes[k] / (section * dt);
             }
             flux.iter_mut().for_each(|x| *x = 0.0);
             planes.iter_mut().for_each(|x| *x = 0.0);
+        }
+        let eb = self.extra_base();
+        if let Some(c) = self.coll3.as_mut() {
+            self.buf[eb] = kyy / area;
+            self.buf[eb + 1] = kxy / area;
+            self.buf[eb + 2] = kyz / area;
+            self.buf[eb + 3] = c[0] / (area * dt);
+            self.buf[eb + 4] = 0.5 * (c[1] + c[2]) / (area * dt);
+            self.buf[eb + 5] = 0.5 * (c[3] + c[4]) / (area * dt);
+            *c = [0.0; 5];
         }
         self.last_tensor = [0, 1, 2].map(|k| self.buf[KIN + k] + self.buf[COLL + k]);
         self.acc.push(&self.buf);
@@ -582,20 +692,20 @@ impl Observer for Pressure {
     /// The stored states, never a peculiar snapshot: the flights open at the sample
     /// still have plane crossings to book.
     fn sample_system<
-        P: crate::core::seams::PairRule,
-        B: crate::core::seams::Baths,
-        F: Flight,
-        W: crate::core::seams::Boundary,
+        P: crate::core::seams::PairRule<D>,
+        B: crate::core::seams::Baths<D>,
+        F: Flight<D>,
+        W: crate::core::seams::Boundary<D>,
     >(
         &mut self,
-        sys: &crate::core::system::System<P, B, F, W>,
+        sys: &crate::core::system::System<P, B, F, W, D>,
         t: f64,
     ) {
         self.sample(&sys.p, &sys.flight, t);
     }
 
     #[inline]
-    fn before_event<F: Flight>(&mut self, _i: usize, q: &Particle, flight: &F, t: f64) {
+    fn before_event<F: Flight<D>>(&mut self, _i: usize, q: &Particle<D>, flight: &F, t: f64) {
         // The flight since the later of its start and the previous sample; nothing
         // before the first sample opens the window.
         if self.last.is_nan() {
@@ -608,15 +718,17 @@ impl Observer for Pressure {
     }
 
     #[inline]
-    fn on_physical(&mut self, e: Physical, p: &[Particle]) {
+    fn on_physical(&mut self, e: Physical<D>, p: &[Particle<D>]) {
         if let Physical::Boundary {
             i, impulse, wall, ..
         } = e
         {
+            // Walls `2·axis + side` with axis 0 (x) or 1 (the vertical).
             let w = (wall as usize).min(3);
-            self.walls[w] += impulse[w / 2].abs();
+            let axis = if w / 2 == 0 { 0 } else { D - 1 };
+            self.walls[w] += impulse[axis].abs();
             if w / 2 == 1 {
-                self.wall_planes(p[i].x[1], p[i].radius, w == 2, impulse[1].abs());
+                self.wall_planes(p[i].x[D - 1], p[i].radius, w == 2, impulse[D - 1].abs());
             }
             return;
         }
@@ -628,10 +740,20 @@ impl Observer for Pressure {
             ..
         } = e
         {
+            let z = D - 1;
             self.coll[0] += r[0] * g[0];
-            self.coll[1] += r[1] * g[1];
-            self.coll[2] += r[0] * g[1];
-            self.coll[3] += r[1] * g[0];
+            self.coll[1] += r[z] * g[z];
+            self.coll[2] += r[0] * g[z];
+            self.coll[3] += r[z] * g[0];
+            if D == 3
+                && let Some(c) = self.coll3.as_mut()
+            {
+                c[0] += r[1] * g[1];
+                c[1] += r[0] * g[1];
+                c[2] += r[1] * g[0];
+                c[3] += r[1] * g[z];
+                c[4] += r[z] * g[1];
+            }
             let ns = self.mass.len();
             let (a, b) = (p[i].species as usize, p[j].species as usize);
             self.pairs[a * ns + b] += 1.0;
@@ -641,12 +763,12 @@ impl Observer for Pressure {
             // the planes are the integers; the centres are at most one box from [0, l_z),
             // so k needs at most one shift by the number of planes.
             let inv = self.inv_dz;
-            let yb = wrap(p[j].x[1], self.l[1]) * inv - 0.5;
-            let ya = yb + r[1] * inv;
-            let (lo, hi, up) = if r[1] >= 0.0 {
-                (yb, ya, g[1])
+            let yb = wrap(p[j].x[z], self.l[1]) * inv - 0.5;
+            let ya = yb + r[z] * inv;
+            let (lo, hi, up) = if r[z] >= 0.0 {
+                (yb, ya, g[z])
             } else {
-                (ya, yb, -g[1])
+                (ya, yb, -g[z])
             };
             let n = self.slices as i64;
             let mut k = floor_i64(lo) + 1;
@@ -661,7 +783,7 @@ impl Observer for Pressure {
                 let m = m.clamp(0, n - 1) as usize;
                 self.planes[m] += up;
                 if let Some((_, planes)) = self.xz.as_mut() {
-                    planes[m] += if r[1] >= 0.0 { g[0] } else { -g[0] };
+                    planes[m] += if r[z] >= 0.0 { g[0] } else { -g[0] };
                 }
                 k += 1;
             }
@@ -669,8 +791,7 @@ impl Observer for Pressure {
     }
 
     fn rebase(&mut self, offset: f64) {
-        self.next -= offset;
-        self.last -= offset;
+        Pressure::rebase(self, offset);
     }
 }
 
@@ -687,6 +808,9 @@ impl Persist for Pressure {
         w.f64s(&self.flux);
         w.f64s(&self.pairs);
         w.f64s(&self.walls);
+        if let Some(c) = &self.coll3 {
+            w.f64s(c);
+        }
         self.acc.save(w);
     }
     fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
@@ -709,6 +833,9 @@ impl Persist for Pressure {
         self.pairs = r.f64s("pair counts", Some(ns * ns))?;
         let w = r.f64s("wall impulses", Some(4))?;
         self.walls.copy_from_slice(&w);
+        if let Some(c) = self.coll3.as_mut() {
+            c.copy_from_slice(&r.f64s("sphere stress components", Some(5))?);
+        }
         self.acc.load(r)
     }
 }

@@ -2,10 +2,11 @@
 //! scheduled instant (PHYSICS.md §10.1).
 //!
 //! Each row is the state at its instant, every disk carried there by its free flight:
-//! the energy (translational plus rotational), the temperatures `T = ⟨m v²⟩/2` (the 2D
-//! temperature of PHYSICS.md §0; all disks and per species, lab frame), the rotational
-//! temperatures `T_rot = ⟨I ω²⟩` of rough disks, the Sonine coefficient
-//! `a2 = ⟨v⁴⟩/(2⟨v²⟩²) − 1` per species (§10.3; the `a2` column is the count-weighted
+//! the energy (translational plus rotational), the temperatures `T = ⟨m v²⟩/d` (the
+//! temperature of PHYSICS.md §0 in `d` dimensions; all particles and per species, lab
+//! frame), the rotational temperatures `T_rot = ⟨I ω²⟩` of rough disks, the Sonine
+//! coefficient `a2 = d⟨v⁴⟩/((d + 2)⟨v²⟩²) − 1` per species (§10.3, for disks
+//! `⟨v⁴⟩/(2⟨v²⟩²) − 1`; the `a2` column is the count-weighted
 //! mean over species), the pressure tensor over the interval since the previous row
 //! (kinetic at the row's instant, collisional within the interval: the block of
 //! [`crate::observe::Pressure`]), the clustering index of [`crate::observe::Profiles`],
@@ -147,9 +148,9 @@ impl TimeSeries {
     }
 
     /// Appends the row of instant `t` (the engine's frame; the row stores absolute time).
-    pub fn record<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+    pub fn record<const D: usize, P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>>(
         &mut self,
-        sys: &System<P, B, F, W>,
+        sys: &System<P, B, F, W, D>,
         t: f64,
         ctx: RowContext,
     ) {
@@ -165,15 +166,21 @@ impl TimeSeries {
     /// [`TimeSeries::record`] from disks `p` already at hand: the stored states, or in a
     /// sheared box the peculiar snapshot at `t` ([`System::peculiar_at`]) the caller
     /// made for its other observers.
-    pub fn record_from<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+    pub fn record_from<
+        const D: usize,
+        P: PairRule<D>,
+        B: Baths<D>,
+        F: Flight<D>,
+        W: Boundary<D>,
+    >(
         &mut self,
-        sys: &System<P, B, F, W>,
-        p: &[Particle],
+        sys: &System<P, B, F, W, D>,
+        p: &[Particle<D>],
         t: f64,
         ctx: RowContext,
     ) {
         let facts = RowFacts {
-            l: sys.l,
+            l: [sys.l[0], sys.l[D - 1]],
             time_offset: sys.time_offset,
             rot: sys.rule.rotational_energy_by_species(),
             internal: sys.rule.internal_energy(),
@@ -189,9 +196,9 @@ impl TimeSeries {
     /// [`TimeSeries::record`] from the disks, their flight and the system's other
     /// facts (generic in the flight only).
     #[inline(never)]
-    fn record_row<F: Flight>(
+    fn record_row<const D: usize, F: Flight<D>>(
         &mut self,
-        p: &[Particle],
+        p: &[Particle<D>],
         flight: &F,
         facts: &RowFacts,
         t: f64,
@@ -205,7 +212,7 @@ impl TimeSeries {
         for q in p {
             let k = q.species as usize;
             let v = velocity_at(flight, q, t);
-            let s = v[0] * v[0] + v[1] * v[1];
+            let s = crate::core::kinematics::dot(v, v);
             ke[k] += 0.5 * q.mass * s;
             v2[k] += s;
             v4[k] += s * s;
@@ -217,20 +224,33 @@ impl TimeSeries {
         let rot = &facts.rot;
         let e_tr: f64 = ke.iter().sum();
         let energy = e_tr + facts.internal;
+        // The temperature per particle `m⟨v²⟩/d` (disks: the kinetic energy per disk).
+        let per = |e: f64, c: f64| {
+            if D == 2 {
+                e / c
+            } else {
+                2.0 * e / (D as f64 * c)
+            }
+        };
         let mut row = vec![
             facts.time_offset + t,
             ctx.collisions_per_particle,
             energy,
-            e_tr / n,
+            per(e_tr, n),
         ];
-        row.extend(ke.iter().zip(&self.counts).map(|(e, c)| e / c));
+        row.extend(ke.iter().zip(&self.counts).map(|(e, c)| per(*e, *c)));
         if self.rough {
             row.extend((0..ns).map(|k| 2.0 * rot.get(k).copied().unwrap_or(0.0) / self.counts[k]));
         }
         let a2: Vec<f64> = (0..ns)
             .map(|k| {
                 let (m2, m4) = (v2[k] / self.counts[k], v4[k] / self.counts[k]);
-                m4 / (2.0 * m2 * m2) - 1.0
+                if D == 2 {
+                    m4 / (2.0 * m2 * m2) - 1.0
+                } else {
+                    // `a2 = d⟨v⁴⟩/((d + 2)⟨v²⟩²) − 1` (PHYSICS-3D.md §2).
+                    D as f64 * m4 / ((D as f64 + 2.0) * m2 * m2) - 1.0
+                }
             })
             .collect();
         row.push(a2.iter().zip(&self.counts).map(|(a, c)| a * c).sum::<f64>() / n);
@@ -248,16 +268,23 @@ impl TimeSeries {
         } else {
             row.push((energy - self.e0) - (bath + wall + field - loss));
         }
+        // Disks only (a sphere scene refuses `[timeseries]`).
         if let Some(modes) = self.flow_modes {
             let l = facts.l;
             let x: Vec<[f64; 2]> = p
                 .iter()
                 .map(|q| {
                     let p = position_at(flight, q, t);
-                    [wrap(p[0], l[0]), wrap(p[1], l[1])]
+                    [wrap(p[0], l[0]), wrap(p[D - 1], l[1])]
                 })
                 .collect();
-            let v: Vec<[f64; 2]> = p.iter().map(|q| velocity_at(flight, q, t)).collect();
+            let v: Vec<[f64; 2]> = p
+                .iter()
+                .map(|q| {
+                    let v = velocity_at(flight, q, t);
+                    [v[0], v[D - 1]]
+                })
+                .collect();
             let m: Vec<f64> = p.iter().map(|q| q.mass).collect();
             let sp: Vec<usize> = p.iter().map(|q| q.species as usize).collect();
             let ts = crate::observe::flow::FlowFit::new(&x, &m, l, modes)

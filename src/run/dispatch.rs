@@ -7,16 +7,59 @@ use crate::effects::{
 };
 use crate::io::scene::Scene;
 
-/// Work done with a scene's effects as static types (see [`dispatch`]).
-pub trait WithEffects {
+/// Work done with a scene's effects as static types in `D` dimensions (see
+/// [`dispatch`] for disks, [`dispatch_spheres`] for spheres).
+pub trait WithEffects<const D: usize = 2> {
     /// What the work returns.
     type Output;
     /// Does the work with pair rule `P`, baths `B`, flight `F` and boundary `W`.
-    fn with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+    fn with<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>>(
         self,
         scene: &Scene,
         fx: Effects<P, B, F, W>,
     ) -> Self::Output;
+}
+
+/// How a dimension finishes a scene's effects once the normal rule is chosen: disks
+/// may be rough on top of it ([`Disks`]); spheres are smooth ([`Spheres`]).
+trait Rules<const D: usize> {
+    fn finish<V: WithEffects<D>, P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>>(
+        scene: &Scene,
+        v: V,
+        fx: Effects<P, B, F, W>,
+    ) -> V::Output;
+}
+
+/// Disks: smooth, or rough on top of the normal rule.
+struct Disks;
+/// Spheres: smooth (the scene refuses `[rough]`).
+struct Spheres;
+
+impl Rules<2> for Disks {
+    fn finish<V: WithEffects, P: PairRule, B: Baths, F: Flight, W: Boundary>(
+        scene: &Scene,
+        v: V,
+        fx: Effects<P, B, F, W>,
+    ) -> V::Output {
+        with_rule(scene, v, fx)
+    }
+}
+
+impl Rules<3> for Spheres {
+    fn finish<V: WithEffects<3>, P: PairRule<3>, B: Baths<3>, F: Flight<3>, W: Boundary<3>>(
+        scene: &Scene,
+        v: V,
+        fx: Effects<P, B, F, W>,
+    ) -> V::Output {
+        v.with(scene, fx)
+    }
+}
+
+/// The effects of a sphere scene (`dimension = 3`) as static types: a periodic box
+/// with free flight, elastic, constant `r`, the TC model or no collisions, with or
+/// without bath planes (the scene refuses the rest by name).
+pub fn dispatch_spheres<V: WithEffects<3>>(scene: &Scene, v: V) -> V::Output {
+    with_boundary::<3, Spheres, V, Ballistic, Periodic>(scene, v, Ballistic, Periodic)
 }
 
 /// The one place where a scene's effects become types: periodic or walled, elastic,
@@ -29,23 +72,23 @@ pub fn dispatch<V: WithEffects>(scene: &Scene, v: V) -> V::Output {
     }
     match scene.gravity {
         None => with_flight(scene, v, Ballistic),
-        Some(g) => with_flight(scene, v, Gravity { g }),
+        Some(g) => with_flight(scene, v, Gravity::<2> { g }),
     }
 }
 
 fn with_flight<V: WithEffects, F: Flight>(scene: &Scene, v: V, flight: F) -> V::Output {
     if scene.walls.iter().all(Option::is_none) {
-        with_boundary(scene, v, flight, Periodic)
+        with_boundary::<2, Disks, V, F, Periodic>(scene, v, flight, Periodic)
     } else {
         let mut walls = Walls::new(scene.walls, scene.box_l, walls_rng(scene.seed));
         if let Some(tc) = scene.tc {
             walls = walls.with_tc(tc, scene.n());
         }
-        with_boundary(scene, v, flight, walls)
+        with_boundary::<2, Disks, V, F, Walls>(scene, v, flight, walls)
     }
 }
 
-fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
+fn with_boundary<const D: usize, R: Rules<D>, V: WithEffects<D>, F: Flight<D>, W: Boundary<D>>(
     scene: &Scene,
     v: V,
     flight: F,
@@ -73,16 +116,16 @@ fn with_boundary<V: WithEffects, F: Flight, W: Boundary>(
     }
     if scene.lines.is_empty() {
         match (r < 1.0, scene.tc) {
-            (false, _) => with_rule(scene, v, fx(Elastic, NoBaths, f, w)),
-            (true, None) => with_rule(scene, v, fx(Constant(r), NoBaths, f, w)),
-            (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, n), NoBaths, f, w)),
+            (false, _) => R::finish(scene, v, fx(Elastic, NoBaths, f, w)),
+            (true, None) => R::finish(scene, v, fx(Constant(r), NoBaths, f, w)),
+            (true, Some(tc)) => R::finish(scene, v, fx(Tc::new(r, tc, n), NoBaths, f, w)),
         }
     } else {
         let lines = scene_lines(scene);
         match (r < 1.0, scene.tc) {
-            (false, _) => with_rule(scene, v, fx(Elastic, lines, f, w)),
-            (true, None) => with_rule(scene, v, fx(Constant(r), lines, f, w)),
-            (true, Some(tc)) => with_rule(scene, v, fx(Tc::new(r, tc, n), lines, f, w)),
+            (false, _) => R::finish(scene, v, fx(Elastic, lines, f, w)),
+            (true, None) => R::finish(scene, v, fx(Constant(r), lines, f, w)),
+            (true, Some(tc)) => R::finish(scene, v, fx(Tc::new(r, tc, n), lines, f, w)),
         }
     }
 }

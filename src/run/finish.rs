@@ -5,7 +5,7 @@ use super::*;
 
 /// What the end of a run needs of its engine, taken out of the typed engine so that
 /// [`finish`] is compiled once, not once per effect combination.
-pub(super) struct EndState {
+pub(super) struct EndState<const D: usize> {
     pub(super) e1: f64,
     pub(super) tally: crate::core::system::Tally,
     pub(super) counts: crate::core::engine::EventCounts,
@@ -16,22 +16,22 @@ pub(super) struct EndState {
     pub(super) kinetic_energy: Vec<f64>,
     pub(super) line_energies: (Vec<f64>, f64),
     pub(super) line_dt_end: f64,
-    pub(super) momentum: [f64; 2],
-    pub(super) cells: [usize; 2],
+    pub(super) momentum: [f64; D],
+    pub(super) cells: [usize; D],
     pub(super) coarse_cells: Option<crate::core::mixgrid::CoarseCells>,
     pub(super) bytes_per_particle: f64,
-    pub(super) final_particles: Vec<crate::core::system::Particle>,
+    pub(super) final_particles: Vec<crate::core::system::Particle<D>>,
     /// A sheared box: the shear work to the end and the image row's offset there.
     pub(super) shear: Option<(f64, f64)>,
 }
 
 /// The summary and tables of a finished run.
 #[inline(never)]
-pub(super) fn finish(
+pub(super) fn finish<const D: usize, X: Extras<D>>(
     scene: &Scene,
     names: &[String],
-    end: EndState,
-    prod: Production,
+    end: EndState<D>,
+    prod: Production<D, X>,
     reason: StopReason,
     e0: f64,
     (wall, cpu): (f64, f64),
@@ -58,6 +58,7 @@ pub(super) fn finish(
             );
         }
     }
+    let disks = prod.extras.disks();
     let ke = end.kinetic_energy;
     let temps = prod.prof.species_temperature();
     let freq = prod.press.frequencies();
@@ -75,8 +76,10 @@ pub(super) fn finish(
         version: VERSION.into(),
         commit: COMMIT.into(),
         rng: "ChaCha8 (rand_chacha 0.10): stream 0 initial state, stream 1 dynamics".into(),
+        dimension: D,
         n: scene.n(),
-        area_fraction: scene.area_fraction(),
+        area_fraction: (D == 2).then(|| scene.area_fraction()),
+        volume_fraction: (D == 3).then(|| scene.packing_fraction()),
         effects: effect_names(scene),
         warmup_collisions: scene.warmup_collisions,
         collisions: t.collisions,
@@ -131,7 +134,7 @@ pub(super) fn finish(
                     z: l.z,
                     temperature: l.temperature,
                     energy: e,
-                    power_per_length: e / (dt * scene.box_l[0]),
+                    power_per_length: e / (dt * scene.cross_section()),
                 })
                 .collect()
         },
@@ -140,55 +143,54 @@ pub(super) fn finish(
             .species_rot_temperature()
             .map(|t| names.iter().cloned().zip(t).collect())
             .unwrap_or_default(),
-        momentum: end.momentum,
+        momentum: end.momentum.to_vec(),
         profile_samples: prod.prof.samples(),
         clustering: prod.prof.clustering(),
-        cells: end.cells,
+        cells: end.cells.to_vec(),
         coarse_cells: end.coarse_cells,
         bytes_per_particle: end.bytes_per_particle,
         stop_reason: reason,
         schedule: effective_schedule(scene),
         timeseries_rows: prod.series.rows().len(),
         sampling_seconds: prod.sampling.as_secs_f64(),
-        rdf_contact: prod
-            .rdf
-            .as_ref()
+        rdf_contact: disks
+            .and_then(|d| d.rdf.as_ref())
             .map(|g| g.contacts(names))
             .unwrap_or_default(),
-        velocity_a2: prod
-            .velocities
-            .as_ref()
+        velocity_a2: disks
+            .and_then(|d| d.velocities.as_ref())
             .map(|v| names.iter().cloned().zip(v.a2()).collect())
             .unwrap_or_default(),
-        velocity_a2_by_slice: prod
-            .velocities
-            .as_ref()
+        velocity_a2_by_slice: disks
+            .and_then(|d| d.velocities.as_ref())
             .map(|v| v.slice_a2(names))
             .unwrap_or_default(),
         msd: std::collections::BTreeMap::new(),
         shear: end
             .shear
-            .map(|(_, offset)| shear_summary(scene, &prod, offset, t.crossings)),
+            .map(|(_, offset)| shear_summary(scene, &prod.press, offset, t.crossings)),
     };
-    let (msd_rows, msd_summary) = production::msd_outputs(scene, &prod, names);
+    let (msd_rows, msd_summary) = production::msd_outputs(scene, disks, &prod.press, names);
     let mut summary = summary;
     summary.msd = msd_summary;
     let mut profiles = prod.prof.table(names, scene.z_unit);
     crate::observe::attach_pzz(&mut profiles, &prod.press);
+    let rdf = disks
+        .and_then(|d| d.rdf.as_ref())
+        .map(|g| g.table(names))
+        .unwrap_or_default();
+    let velocities = disks
+        .and_then(|d| d.velocities.as_ref())
+        .map(|v| v.table(names))
+        .unwrap_or_default();
+    let (final_particles, final_spheres) = X::final_state(end.final_particles);
     RunOutput {
         profiles,
         summary,
-        final_particles: end.final_particles,
-        rdf: prod
-            .rdf
-            .as_ref()
-            .map(|g| g.table(names))
-            .unwrap_or_default(),
-        velocities: prod
-            .velocities
-            .as_ref()
-            .map(|v| v.table(names))
-            .unwrap_or_default(),
+        final_particles,
+        final_spheres,
+        rdf,
+        velocities,
         msd: msd_rows,
         timeseries: prod.series,
     }
@@ -198,7 +200,7 @@ pub(super) fn finish(
 /// temperature and (equal disks) the reduced rheology of [`crate::theory::shear`].
 fn shear_summary(
     scene: &Scene,
-    prod: &Production,
+    press: &crate::observe::Pressure,
     offset: f64,
     crossings: u64,
 ) -> crate::io::output::ShearSummary {
@@ -206,7 +208,7 @@ fn shear_summary(
     let sh = scene.shear.expect("a sheared scene");
     let [lx, lz] = scene.box_l;
     let (n, area) = (scene.n() as f64, lx * lz);
-    let blocks = prod.press.block_tensors();
+    let blocks = press.block_tensors();
     let temps: Vec<f64> = blocks
         .iter()
         .map(|(k, _)| (k[0] + k[1]) * area / (2.0 * n))

@@ -6,7 +6,7 @@ mod finish;
 pub mod init;
 mod production;
 
-pub use dispatch::{WithEffects, dispatch};
+pub use dispatch::{WithEffects, dispatch, dispatch_spheres};
 use finish::{EndState, finish};
 
 use crate::core::engine::{Control, Engine, NoObserver, Stop, StopReason};
@@ -18,7 +18,9 @@ use crate::io::scene::Scene;
 use crate::observe::XyzFrames;
 use crate::run::init::initial_particles;
 pub(crate) use production::new_production;
-use production::{Production, effective_schedule};
+use production::{
+    DiskExtras, Extras, Production, SphereExtras, effective_schedule, production_for,
+};
 use std::time::Instant;
 
 /// The cells a scene's engine will use: the grid's cells per direction and, for a mixture
@@ -29,11 +31,19 @@ use std::time::Instant;
 /// [`RunError`] if the initial state cannot be built.
 pub fn grid_plan(
     scene: &Scene,
-) -> Result<([usize; 2], Option<crate::core::mixgrid::CoarseCells>), RunError> {
+) -> Result<(Vec<usize>, Option<crate::core::mixgrid::CoarseCells>), RunError> {
+    if scene.dimension == 3 {
+        let radii: Vec<f64> = crate::run::init::initial_state::<3>(scene)?
+            .iter()
+            .map(|p| p.radius)
+            .collect();
+        let g = crate::core::mixgrid::plan_with(scene.sides::<3>(), &radii, scene.grid);
+        return Ok((g.fine.nc.to_vec(), None));
+    }
     let radii: Vec<f64> = initial_particles(scene)?.iter().map(|p| p.radius).collect();
     let g = crate::core::mixgrid::plan_with(scene.box_l, &radii, scene.grid);
     Ok((
-        g.fine.nc,
+        g.fine.nc.to_vec(),
         g.mix.as_ref().map(crate::core::mixgrid::MixGrid::describe),
     ))
 }
@@ -106,11 +116,28 @@ pub fn build_system_with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     scene: &Scene,
     fx: Effects<P, B, F, W>,
 ) -> Result<System<P, B, F, W>, RunError> {
-    let p = initial_particles(scene)?;
+    build_state_with::<2, P, B, F, W>(scene, fx)
+}
+
+/// [`build_system_with`] in the scene's dimension `D` (2 for disks, 3 for spheres).
+///
+/// # Errors
+/// [`RunError::Init`] if the packing cannot be placed.
+pub fn build_state_with<
+    const D: usize,
+    P: PairRule<D>,
+    B: Baths<D>,
+    F: Flight<D>,
+    W: Boundary<D>,
+>(
+    scene: &Scene,
+    fx: Effects<P, B, F, W>,
+) -> Result<System<P, B, F, W, D>, RunError> {
+    let p = crate::run::init::initial_state::<D>(scene)?;
     let mass = scene.species.iter().map(|s| s.mass).collect();
     Ok(System::with_flight(
         p,
-        scene.box_l,
+        scene.sides::<D>(),
         mass,
         fx.rule,
         fx.baths,
@@ -122,6 +149,9 @@ pub fn build_system_with<P: PairRule, B: Baths, F: Flight, W: Boundary>(
 /// Names of the effects of a scene, as compiled.
 pub fn effect_names(scene: &Scene) -> Vec<String> {
     let mut e = vec![];
+    if scene.dimension == 3 {
+        e.push("hard spheres (dimension 3)".into());
+    }
     if !scene.collisions_enabled {
         e.push("no collisions (ideal gas)".into());
     } else if scene.restitution < 1.0 {
@@ -176,8 +206,13 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
     }
     if !scene.lines.is_empty() {
         e.push(format!(
-            "{} bath lines, reset distance {}",
+            "{} bath {}, reset distance {}",
             scene.lines.len(),
+            if scene.dimension == 3 {
+                "planes (3D speed law)"
+            } else {
+                "lines"
+            },
             scene.reset_distance
         ));
     }
@@ -273,10 +308,25 @@ pub fn run_scene_full(
             scene: &Scene,
             fx: Effects<P, B, F, W>,
         ) -> Self::Output {
-            go(scene, fx, self.ctl, self.ck, self.xyz)
+            go::<2, DiskExtras, P, B, F, W>(scene, fx, self.ctl, self.ck, self.xyz)
         }
     }
-    dispatch(&scene, Go { ctl, ck, xyz })
+    impl WithEffects<3> for Go<'_, '_, '_> {
+        type Output = Result<RunOutput, RunError>;
+        fn with<P: PairRule<3>, B: Baths<3>, F: Flight<3>, W: Boundary<3>>(
+            self,
+            scene: &Scene,
+            fx: Effects<P, B, F, W>,
+        ) -> Self::Output {
+            go::<3, SphereExtras, P, B, F, W>(scene, fx, self.ctl, self.ck, self.xyz)
+        }
+    }
+    let go = Go { ctl, ck, xyz };
+    if scene.dimension == 3 {
+        dispatch_spheres(&scene, go)
+    } else {
+        dispatch(&scene, go)
+    }
 }
 
 fn apply_options(scene: &Scene, opts: RunOptions) -> Scene {
@@ -297,17 +347,27 @@ const PHASE_WARMUP: u64 = 0;
 const PHASE_PRODUCTION: u64 = 1;
 
 #[allow(clippy::too_many_arguments)]
-fn write_checkpoint<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+fn write_checkpoint<
+    const D: usize,
+    X: Extras<D>,
+    P: PairRule<D>,
+    B: Baths<D>,
+    F: Flight<D>,
+    W: Boundary<D>,
+>(
     path: &std::path::Path,
     scene: &Scene,
     text: &str,
-    eng: &Engine<P, B, F, W>,
-    prod: &mut Production,
+    eng: &Engine<P, B, F, W, D>,
+    prod: &mut Production<D, X>,
     phase: u64,
     e0: f64,
     (wall, cpu): (f64, f64),
     reason: &str,
-) -> Result<(), RunError> {
+) -> Result<(), RunError>
+where
+    crate::core::cells::Cells<D>: crate::core::cells::Neighbourhood,
+{
     use crate::io::checkpoint::{Persist, Writer};
     let mut w = Writer::default();
     w.tag(b"RUN1");
@@ -402,6 +462,10 @@ fn new_xyz(
                     scene.name, scene.seed
                 ),
             )
+            .map(|x| match scene.box_y {
+                Some(ly) => x.with_depth(ly),
+                None => x,
+            })
             .map_err(|e| RunError::Output(format!("{}: {e}", path.display())))
         })
         .transpose()
@@ -410,7 +474,8 @@ fn new_xyz(
 /// The production observer of a resumed run, read from the checkpoint (with its
 /// frames, if the run writes them).
 #[inline(never)]
-fn load_production(
+#[allow(clippy::too_many_arguments)]
+fn load_production<const D: usize, X: Extras<D>>(
     scene: &Scene,
     names: &[String],
     xyz_opt: Option<&(std::path::PathBuf, f64)>,
@@ -418,10 +483,10 @@ fn load_production(
     now: f64,
     offset: f64,
     e0: f64,
-) -> Result<Production, RunError> {
+) -> Result<Production<D, X>, RunError> {
     use crate::io::checkpoint::Persist;
     let bad = |e: crate::io::checkpoint::CheckpointError| RunError::Checkpoint(e.to_string());
-    let mut prod = new_production(scene, now, 0, e0);
+    let mut prod = production_for(scene, now, 0, e0);
     prod.load(r).map_err(bad)?;
     let has_xyz = r.u64().map_err(bad)? != 0;
     let mut xyz = new_xyz(scene, names, xyz_opt, now, offset)?;
@@ -460,18 +525,21 @@ fn resumed_wall(
     Ok((header.wall_seconds, header.cpu_seconds))
 }
 
-fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+fn go<const D: usize, X: Extras<D>, P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>>(
     scene: &Scene,
     fx: Effects<P, B, F, W>,
     ctl: &mut Control,
     ck: &Checkpointing,
     xyz_opt: Option<&(std::path::PathBuf, f64)>,
-) -> Result<RunOutput, RunError> {
-    let sys = build_system_with(scene, fx)?;
+) -> Result<RunOutput, RunError>
+where
+    crate::core::cells::Cells<D>: crate::core::cells::Neighbourhood,
+{
+    let sys = build_state_with::<D, P, B, F, W>(scene, fx)?;
     let mut e0 = sys.kinetic_energy() + sys.rule.internal_energy();
     let mut eng = Engine::with_grid(sys, scene.checker, scene.grid);
     let mut phase = PHASE_WARMUP;
-    let mut prod = new_production(scene, 0.0, 0, e0);
+    let mut prod: Production<D, X> = production_for(scene, 0.0, 0, e0);
     let names: Vec<String> = scene.species.iter().map(|s| s.name.clone()).collect();
     let (mut wall_before, mut cpu_before) = (0.0, 0.0);
     if let Some((header, body)) = &ck.resume {
@@ -498,8 +566,8 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
     };
     let mut last_ck = Instant::now();
     // Writes a checkpoint if the run keeps them (no-op otherwise).
-    let save = |eng: &Engine<P, B, F, W>,
-                prod: &mut Production,
+    let save = |eng: &Engine<P, B, F, W, D>,
+                prod: &mut Production<D, X>,
                 phase: u64,
                 why: &str|
      -> Result<(), RunError> {
@@ -538,7 +606,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             }
             phase = PHASE_PRODUCTION;
             eng.sys.baths.mark(eng.now + eng.sys.time_offset);
-            prod = new_production(scene, eng.now, done, e0);
+            prod = production_for(scene, eng.now, done, e0);
             prod.set_xyz(new_xyz(
                 scene,
                 &names,
@@ -639,10 +707,7 @@ fn go<P: PairRule, B: Baths, F: Flight, W: Boundary>(
             .map(|i| {
                 let mut q = sys.p[i];
                 let x = sys.position_at(i, now);
-                q.x = [
-                    crate::core::system::wrap(x[0], sys.l[0]),
-                    crate::core::system::wrap(x[1], sys.l[1]),
-                ];
+                q.x = std::array::from_fn(|k| crate::core::system::wrap(x[k], sys.l[k]));
                 q.t = now;
                 q
             })

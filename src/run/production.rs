@@ -21,19 +21,171 @@ use crate::observe::velocities::Velocities;
 use crate::observe::{Pressure, Profiles, XyzFrames};
 use std::time::{Duration, Instant};
 
-/// Profiles, pressure and the time series on one clock; frames beside them.
-pub(crate) struct Production {
-    pub clock: Clock,
-    pub prof: Profiles,
-    pub press: Pressure,
-    pub series: TimeSeries,
-    pub xyz: Option<XyzFrames>,
+/// The observers only disk scenes compile (a sphere scene refuses their keys): the
+/// radial distribution function, the velocity distributions, the mean squared
+/// displacement; each an empty slot where the scene does not ask for it.
+#[derive(Default)]
+pub(crate) struct DiskExtras {
     /// The radial distribution function, where the scene asks for it.
     pub rdf: Option<Rdf>,
     /// The velocity distributions, where the scene asks for them.
     pub velocities: Option<Velocities>,
     /// The mean squared displacement and velocity autocorrelation, where the scene asks.
     pub msd: Option<Msd>,
+}
+
+/// No disk-only observers (spheres).
+#[derive(Default)]
+pub(crate) struct SphereExtras;
+
+/// The observers of [`Production`] that depend on the dimension's own geometry: what
+/// the production loop asks of them.
+pub(crate) trait Extras<const D: usize>: Default {
+    /// The extras a scene asks for, sampling from time `start`.
+    fn for_scene(_scene: &Scene, _start: f64) -> Self {
+        Self::default()
+    }
+    /// Time of the extras' own next instant (the MSD's), infinite if none.
+    fn next_due(&self) -> f64 {
+        f64::INFINITY
+    }
+    /// Samples those that follow the scene's clock (given the particles every observer
+    /// samples: the stored states, or a sheared box's peculiar snapshot).
+    fn sample_clocked<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>>(
+        &mut self,
+        _sys: &System<P, B, F, W, D>,
+        _p: &[Particle<D>],
+        _t: f64,
+    ) {
+    }
+    /// Samples those with their own instants, when due at `t`.
+    fn sample_own<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>>(
+        &mut self,
+        _sys: &System<P, B, F, W, D>,
+        _t: f64,
+    ) {
+    }
+    /// See [`Observer::before_event`].
+    #[inline(always)]
+    fn before_event<F: Flight<D>>(&mut self, _i: usize, _q: &Particle<D>, _flight: &F, _t: f64) {}
+    /// See [`Observer::on_physical`].
+    #[inline(always)]
+    fn on_physical(&mut self, _e: Physical<D>, _p: &[Particle<D>]) {}
+    /// See [`Observer::rebase`].
+    fn rebase(&mut self, _offset: f64) {}
+    /// Writes their checkpoint state.
+    fn save(&self, _w: &mut Writer) {}
+    /// Reads what [`Extras::save`] wrote.
+    fn load(&mut self, _r: &mut Reader) -> Result<(), CheckpointError> {
+        Ok(())
+    }
+    /// The disk observers, for the outputs (`None` for spheres).
+    fn disks(&self) -> Option<&DiskExtras> {
+        None
+    }
+    /// The final particles as [`crate::io::output::RunOutput`] keeps them: disks, spheres.
+    fn final_state(p: Vec<Particle<D>>) -> (Vec<Particle>, Vec<Particle<3>>);
+}
+
+impl Extras<3> for SphereExtras {
+    fn final_state(p: Vec<Particle<3>>) -> (Vec<Particle>, Vec<Particle<3>>) {
+        (Vec::new(), p)
+    }
+}
+
+impl Extras<2> for DiskExtras {
+    fn for_scene(scene: &Scene, start: f64) -> Self {
+        disk_extras(scene, start)
+    }
+    fn next_due(&self) -> f64 {
+        self.msd.as_ref().map_or(f64::INFINITY, Observer::next_due)
+    }
+    fn sample_clocked<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+        &mut self,
+        sys: &System<P, B, F, W>,
+        p: &[Particle],
+        t: f64,
+    ) {
+        if let Some(g) = self.rdf.as_mut() {
+            if W::SHEAR {
+                g.set_image_offset(sys.boundary.image_row(t).0);
+            }
+            g.sample(p, &sys.flight, t);
+        }
+        if let Some(v) = self.velocities.as_mut() {
+            v.sample(p, &sys.flight, t);
+        }
+    }
+    fn sample_own<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+        &mut self,
+        sys: &System<P, B, F, W>,
+        t: f64,
+    ) {
+        if let Some(m) = self.msd.as_mut()
+            && m.next_due() <= t
+        {
+            m.sample(&sys.p, &sys.flight, t);
+        }
+    }
+    #[inline(always)]
+    fn before_event<F: Flight>(&mut self, i: usize, q: &Particle, flight: &F, t: f64) {
+        if let Some(m) = self.msd.as_mut() {
+            m.before_event(i, q, flight, t);
+        }
+    }
+    #[inline(always)]
+    fn on_physical(&mut self, e: Physical, p: &[Particle]) {
+        if let Some(m) = self.msd.as_mut() {
+            m.on_physical(e, p);
+        }
+    }
+    fn rebase(&mut self, offset: f64) {
+        if let Some(m) = self.msd.as_mut() {
+            Observer::rebase(m, offset);
+        }
+    }
+    fn save(&self, w: &mut Writer) {
+        if let Some(g) = &self.rdf {
+            g.save(w);
+        }
+        if let Some(v) = &self.velocities {
+            v.save(w);
+        }
+        if let Some(m) = &self.msd {
+            m.save(w);
+        }
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<(), CheckpointError> {
+        if let Some(g) = self.rdf.as_mut() {
+            g.load(r)?;
+        }
+        if let Some(v) = self.velocities.as_mut() {
+            v.load(r)?;
+        }
+        if let Some(m) = self.msd.as_mut() {
+            m.load(r)?;
+        }
+        Ok(())
+    }
+    fn disks(&self) -> Option<&DiskExtras> {
+        Some(self)
+    }
+    fn final_state(p: Vec<Particle>) -> (Vec<Particle>, Vec<Particle<3>>) {
+        (p, Vec::new())
+    }
+}
+
+/// Profiles, pressure and the time series on one clock; frames beside them; in `D`
+/// dimensions, with the disk-only observers `X` ([`DiskExtras`] for disks,
+/// [`SphereExtras`] for spheres).
+pub(crate) struct Production<const D: usize = 2, X = DiskExtras> {
+    pub clock: Clock,
+    pub prof: Profiles,
+    pub press: Pressure,
+    pub series: TimeSeries,
+    pub xyz: Option<XyzFrames>,
+    /// The observers only disks have.
+    pub extras: X,
     /// The earlier of the clock's and the frames' next instants.
     due: f64,
     /// End the run at the first row whose temperature is at or below this.
@@ -43,10 +195,10 @@ pub(crate) struct Production {
     pub sampling: Duration,
     /// A sheared box: the disks at the sample with their peculiar velocities
     /// ([`System::peculiar_at`]), what every observer but the pressure's samples.
-    peculiar: Vec<Particle>,
+    peculiar: Vec<Particle<D>>,
 }
 
-impl Production {
+impl<const D: usize, X: Extras<D>> Production<D, X> {
     pub fn new(
         clock: Clock,
         prof: Profiles,
@@ -61,9 +213,7 @@ impl Production {
             press,
             series,
             xyz: None,
-            rdf: None,
-            velocities: None,
-            msd: None,
+            extras: X::default(),
             due,
             stop_temperature,
             stop: false,
@@ -78,15 +228,12 @@ impl Production {
         self.refresh();
     }
 
-    /// Sets (or clears) the MSD observer and recomputes the next instant.
-    pub fn set_msd(&mut self, msd: Option<Msd>) {
-        self.msd = msd;
-        self.refresh();
-    }
-
     fn refresh(&mut self) {
-        let x = self.xyz.as_ref().map_or(f64::INFINITY, Observer::next_due);
-        let m = self.msd.as_ref().map_or(f64::INFINITY, Observer::next_due);
+        let x = self
+            .xyz
+            .as_ref()
+            .map_or(f64::INFINITY, Observer::<D>::next_due);
+        let m = self.extras.next_due();
         self.due = self.clock.next_due().min(x).min(m);
     }
 
@@ -97,15 +244,7 @@ impl Production {
         self.prof.save(w);
         self.press.save(w);
         self.series.save(w);
-        if let Some(g) = &self.rdf {
-            g.save(w);
-        }
-        if let Some(v) = &self.velocities {
-            v.save(w);
-        }
-        if let Some(m) = &self.msd {
-            m.save(w);
-        }
+        self.extras.save(w);
     }
 
     /// Reads what [`Production::save`] wrote.
@@ -115,36 +254,28 @@ impl Production {
         self.prof.load(r)?;
         self.press.load(r)?;
         self.series.load(r)?;
-        if let Some(g) = self.rdf.as_mut() {
-            g.load(r)?;
-        }
-        if let Some(v) = self.velocities.as_mut() {
-            v.load(r)?;
-        }
-        if let Some(m) = self.msd.as_mut() {
-            m.load(r)?;
-        }
+        self.extras.load(r)?;
         self.refresh();
         Ok(())
     }
 }
 
-impl Observer for Production {
+impl<const D: usize, X: Extras<D>> Observer<D> for Production<D, X> {
     #[inline(always)]
     fn next_due(&self) -> f64 {
         self.due
     }
 
-    fn sample_system<P: PairRule, B: Baths, F: Flight, W: Boundary>(
+    fn sample_system<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>>(
         &mut self,
-        sys: &System<P, B, F, W>,
+        sys: &System<P, B, F, W, D>,
         t: f64,
     ) {
         let start = Instant::now();
         // The peculiar motion in a sheared box (the stored states otherwise); the
         // pressure takes the stored states, whose open flights cross its planes.
         let mut snapshot = std::mem::take(&mut self.peculiar);
-        let p: &[Particle] = if W::SHEAR {
+        let p: &[Particle<D>] = if W::SHEAR {
             sys.peculiar_at(t, &mut snapshot);
             &snapshot
         } else {
@@ -152,19 +283,11 @@ impl Observer for Production {
         };
         if self.clock.next_due() <= t {
             if let Some((w, i)) = sys.rule.spins() {
-                self.prof.spins(t, w, i);
+                Observer::<D>::spins(&mut self.prof, t, w, i);
             }
             self.prof.sample(p, &sys.flight, t);
             self.press.sample(&sys.p, &sys.flight, t);
-            if let Some(g) = self.rdf.as_mut() {
-                if W::SHEAR {
-                    g.set_image_offset(sys.boundary.image_row(t).0);
-                }
-                g.sample(p, &sys.flight, t);
-            }
-            if let Some(v) = self.velocities.as_mut() {
-                v.sample(p, &sys.flight, t);
-            }
+            self.extras.sample_clocked(sys, p, t);
             self.series.record_from(
                 sys,
                 p,
@@ -184,34 +307,26 @@ impl Observer for Production {
             }
         }
         if let Some(x) = self.xyz.as_mut()
-            && x.next_due() <= t
+            && Observer::<D>::next_due(x) <= t
         {
             x.sample_system(sys, t);
         }
-        if let Some(m) = self.msd.as_mut()
-            && m.next_due() <= t
-        {
-            m.sample(&sys.p, &sys.flight, t);
-        }
+        self.extras.sample_own(sys, t);
         self.peculiar = snapshot;
         self.refresh();
         self.sampling += start.elapsed();
     }
 
     #[inline(always)]
-    fn before_event<F: Flight>(&mut self, i: usize, q: &Particle, flight: &F, t: f64) {
+    fn before_event<F: Flight<D>>(&mut self, i: usize, q: &Particle<D>, flight: &F, t: f64) {
         self.press.before_event(i, q, flight, t);
-        if let Some(m) = self.msd.as_mut() {
-            m.before_event(i, q, flight, t);
-        }
+        self.extras.before_event(i, q, flight, t);
     }
 
     #[inline(always)]
-    fn on_physical(&mut self, e: Physical, p: &[Particle]) {
+    fn on_physical(&mut self, e: Physical<D>, p: &[Particle<D>]) {
         self.press.on_physical(e, p);
-        if let Some(m) = self.msd.as_mut() {
-            m.on_physical(e, p);
-        }
+        self.extras.on_physical(e, p);
         if let Physical::Collision { t, .. } = e {
             self.clock.collision(t);
             self.due = self.due.min(self.clock.next_due());
@@ -225,14 +340,12 @@ impl Observer for Production {
 
     fn rebase(&mut self, offset: f64) {
         self.clock.rebase(offset);
-        self.prof.rebase(offset);
-        self.press.rebase(offset);
+        Observer::<D>::rebase(&mut self.prof, offset);
+        Observer::<D>::rebase(&mut self.press, offset);
         if let Some(x) = self.xyz.as_mut() {
-            x.rebase(offset);
+            Observer::<D>::rebase(x, offset);
         }
-        if let Some(m) = self.msd.as_mut() {
-            m.rebase(offset);
-        }
+        self.extras.rebase(offset);
         self.due -= offset;
     }
 }
@@ -247,6 +360,10 @@ fn new_profiles(scene: &Scene, start: f64) -> Profiles {
         scene.sample_interval,
     )
     .with_geometry(scene.box_l[0], 16);
+    let p = match scene.box_y {
+        Some(ly) => p.with_depth(ly),
+        None => p,
+    };
     let p = match scene.shear {
         Some(sh) => p.with_shear(sh.rate),
         None => p,
@@ -268,6 +385,10 @@ fn new_pressure(scene: &Scene, start: f64) -> Pressure {
         scene.sample_interval,
     )
     .with_walls([scene.walls[0].is_some(), scene.walls[1].is_some()]);
+    let p = match scene.box_y {
+        Some(ly) => p.with_depth(ly),
+        None => p,
+    };
     match scene.shear {
         Some(sh) => p.with_shear(sh.rate),
         None => p,
@@ -286,9 +407,20 @@ pub(crate) fn effective_schedule(scene: &Scene) -> crate::observe::schedule::Sch
     }
 }
 
-/// The production observer of a scene, sampling from time `start` with `collisions`
-/// done and the run's initial energy `e0`.
+/// The production observer of a disk scene, sampling from time `start` with
+/// `collisions` done and the run's initial energy `e0`.
 pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64) -> Production {
+    production_for(scene, start, collisions, e0)
+}
+
+/// [`new_production`] in `D` dimensions with the extras `X` ([`DiskExtras`] or
+/// [`SphereExtras`]).
+pub(crate) fn production_for<const D: usize, X: Extras<D>>(
+    scene: &Scene,
+    start: f64,
+    collisions: u64,
+    e0: f64,
+) -> Production<D, X> {
     let clock = crate::observe::schedule::Clock::new(
         effective_schedule(scene),
         scene.n(),
@@ -314,7 +446,14 @@ pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64
         series,
         scene.stop_temperature,
     );
-    p.rdf = scene.rdf.map(|r| {
+    p.extras = X::for_scene(scene, start);
+    p.refresh();
+    p
+}
+
+/// The disk observers a scene asks for.
+fn disk_extras(scene: &Scene, start: f64) -> DiskExtras {
+    let rdf = scene.rdf.map(|r| {
         let g = crate::observe::rdf::Rdf::new(
             r.range,
             r.bins,
@@ -329,7 +468,7 @@ pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64
             g
         }
     });
-    p.velocities = scene.velocities.map(|v| {
+    let velocities = scene.velocities.map(|v| {
         let h = crate::observe::velocities::Velocities::new(
             v.bins,
             v.c_max,
@@ -341,7 +480,7 @@ pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64
             h
         }
     });
-    p.set_msd(scene.msd.map(|m| {
+    let msd = scene.msd.map(|m| {
         let msd = Msd::new(
             m.lag_min,
             m.lag_max,
@@ -357,22 +496,27 @@ pub(crate) fn new_production(scene: &Scene, start: f64, collisions: u64, e0: f64
             Some(sh) => msd.sheared(sh.rate),
             None => msd,
         }
-    }));
-    p
+    });
+    DiskExtras {
+        rdf,
+        velocities,
+        msd,
+    }
 }
 
 /// `msd.csv` and the summary's `msd` entries: Enskog's `D_E` at the box-mean density
 /// and the measured temperatures, the VACF slope against the measured collision rates.
 pub(crate) fn msd_outputs(
     scene: &Scene,
-    prod: &Production,
+    disks: Option<&DiskExtras>,
+    press: &Pressure,
     names: &[String],
 ) -> (
     Vec<crate::observe::msd::MsdRow>,
     std::collections::BTreeMap<String, crate::io::output::MsdSummary>,
 ) {
     use crate::observe::stats::MeanSe;
-    let Some(m) = prod.msd.as_ref() else {
+    let Some(m) = disks.and_then(|d| d.msd.as_ref()) else {
         return (vec![], Default::default());
     };
     let area = scene.box_l[0] * scene.box_l[1];
@@ -409,7 +553,7 @@ pub(crate) fn msd_outputs(
     for (i, name) in names.iter().enumerate() {
         let from = smooth_constant.then(|| {
             let w = crate::theory::transients::vacf_slope_weights(&masses, i, scene.restitution);
-            prod.press.frequency_weighted(i, &w)
+            press.frequency_weighted(i, &w)
         });
         let last = &rows[i * nl + nl - 1];
         out.insert(

@@ -94,6 +94,12 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
         .iter()
         .map(|p| crate::load_scene(p))
         .collect::<Result<_, _>>()?;
+    if let Some((p, _)) = paths.iter().zip(&scenes).find(|(_, s)| s.dimension == 3) {
+        return Err(usage(format!(
+            "{}: the accuracy study runs disk scenes; this one has dimension = 3",
+            p.display()
+        )));
+    }
     let started = std::time::Instant::now();
     let mut studies = Vec::new();
     for s in &scenes {
@@ -138,6 +144,12 @@ pub fn cmd_accuracy(a: AccuracyArgs) -> Result<(), ExitError> {
     let (tc_scene, tc, tc_h) = match &tc_path {
         Some(p) => {
             let s = crate::load_scene(p)?;
+            if s.dimension == 3 {
+                return Err(usage(format!(
+                    "{}: the accuracy study runs disk scenes; this one has dimension = 3",
+                    p.display()
+                )));
+            }
             tracing::info!("{}: TC model t_c study", s.name);
             let g = GoldenFile::load(&a.golden, &s.name).ok();
             let rows = tc_study(

@@ -98,11 +98,16 @@ pub(crate) fn cmd_bench(
                     "--n needs a scene with one species and N ≥ 1".into(),
                 ));
             }
-            let nu = s.area_fraction();
-            let scale_l = (n as f64 / s.n() as f64).sqrt();
+            // The same packing fraction: sides scaled by (N'/N)^(1/d).
+            let ratio = n as f64 / s.n() as f64;
+            let scale_l = if s.dimension == 3 {
+                ratio.cbrt()
+            } else {
+                ratio.sqrt()
+            };
             s.species[0].count = n;
             s.box_l = [s.box_l[0] * scale_l, s.box_l[1] * scale_l];
-            let _ = nu;
+            s.box_y = s.box_y.map(|y| y * scale_l);
         }
         let out = run_scene(
             &s,
@@ -131,7 +136,14 @@ pub(crate) fn cmd_bench(
             m.event_counts.stale,
             m.bytes_per_particle,
             match m.coarse_cells {
-                None => format!("one grid of {}×{} cells", m.cells[0], m.cells[1]),
+                None => format!(
+                    "one grid of {} cells",
+                    m.cells
+                        .iter()
+                        .map(|c| c.to_string())
+                        .collect::<Vec<_>>()
+                        .join("×")
+                ),
                 Some(c) => format!(
                     "two levels: {}×{} coarse cells, {}×{} fine ones for radii up to {}",
                     c.cells[0], c.cells[1], m.cells[0], m.cells[1], c.split_radius

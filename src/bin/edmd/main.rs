@@ -242,17 +242,27 @@ fn cmd_check(path: &Path) -> Result<(), ExitError> {
         return Ok(());
     }
     let s = load_scene(path)?;
+    let (what, fraction) = if s.dimension == 3 {
+        ("spheres", "volume")
+    } else {
+        ("disks", "area")
+    };
     println!(
-        "{}: {} disks, area fraction {:.4}, effects: {}",
+        "{}: {} {what}, {fraction} fraction {:.4}, effects: {}",
         s.name,
         s.n(),
-        s.area_fraction(),
+        s.packing_fraction(),
         granular_edmd::run::effect_names(&s).join(", ")
     );
     let (cells, coarse) =
         granular_edmd::run::grid_plan(&s).map_err(|e| ExitError::Failure(e.into()))?;
+    let grid = cells
+        .iter()
+        .map(|c| c.to_string())
+        .collect::<Vec<_>>()
+        .join("×");
     match coarse {
-        None => println!("cells: one grid of {}×{}", cells[0], cells[1]),
+        None => println!("cells: one grid of {grid}"),
         Some(c) => println!(
             "cells: two levels, {}×{} coarse cells for pairs with a particle of radius above {}, {}×{} fine ones for the rest",
             c.cells[0], c.cells[1], c.split_radius, cells[0], cells[1]

@@ -174,7 +174,7 @@ pub(crate) fn cmd_report(
         provenance_line(cmd),
         dir.display(),
         s.n,
-        s.area_fraction,
+        s.area_fraction.unwrap_or(f64::NAN),
         s.effects.join("; "),
         s.collisions,
         s.warmup_collisions,

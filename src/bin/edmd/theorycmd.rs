@@ -112,6 +112,12 @@ type Second = (Vec<f64>, Vec<f64>, f64);
 pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
     let scene = Scene::from_file(&a.scene)
         .with_context(|| format!("{}: scene is not valid", a.scene.display()))?;
+    if scene.dimension == 3 {
+        bail!(
+            "{}: the kinetic theory of the profiles is written for disks; a sphere scene (dimension = 3) has none in this build",
+            a.scene.display()
+        );
+    }
     let measured = match &a.source_from {
         None => None,
         Some(dir) => Some(measured_powers(dir, &scene)?),

@@ -2,7 +2,7 @@
 //! predictions through the sliding images, the reference engine's image helpers, and
 //! the peculiar motion the observers and the energy budget use.
 
-use super::{Particle, System, pair_time_core, wrap};
+use super::{Particle, System, pair_time_core, wrap, xz};
 use crate::core::kinematics::{self, kinetic_energy};
 use crate::core::seams::{self, Baths, Boundary, Flight, PairRule};
 use crate::core::sum::NeumaierSum;
@@ -66,31 +66,50 @@ impl<P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>, const D: usize>
             Particle { x, v, t, ..*q }
         }));
     }
-}
 
-impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// The kinetic energy, its split by species and the momentum of the disks carried to
     /// `t` ([`System::peculiar_at`]: of the peculiar motion in a sheared box, where both
     /// change along every flight).
-    pub fn peculiar_totals_at(&self, t: f64) -> (f64, Vec<f64>, [f64; 2]) {
+    pub fn peculiar_totals_at(&self, t: f64) -> (f64, Vec<f64>, [f64; D]) {
         let mut p = Vec::new();
         self.peculiar_at(t, &mut p);
-        let (mut e, mut px, mut pz) = (
-            NeumaierSum::default(),
-            NeumaierSum::default(),
-            NeumaierSum::default(),
-        );
+        let mut e = NeumaierSum::default();
+        let mut mom = [NeumaierSum::default(); D];
         let mut by = vec![0.0; self.mass.len()];
         for q in &p {
             let k = kinetic_energy(q.mass, q.v);
             e.add(k);
             by[q.species as usize] += k;
-            px.add(q.mass * q.v[0]);
-            pz.add(q.mass * q.v[1]);
+            for (m, v) in mom.iter_mut().zip(q.v) {
+                m.add(q.mass * v);
+            }
         }
-        (e.value(), by, [px.value(), pz.value()])
+        (e.value(), by, mom.map(|m| m.value()))
     }
 
+    /// A sheared box: the work of the shear on the peculiar motion from the start of the
+    /// run to `t`, `−γ̇ (K + C)` with the flights still open at `t` included (zero in any
+    /// other box).
+    pub fn shear_work_at(&self, t: f64) -> f64 {
+        if !W::SHEAR {
+            return 0.0;
+        }
+        let rate = self.boundary.shear_rate();
+        let mut open = NeumaierSum::default();
+        for q in &self.p {
+            open.add(kinematics::flight_flux(
+                q.mass,
+                q.x[D - 1],
+                xz(q.v),
+                rate,
+                t - q.t,
+            ));
+        }
+        self.tally.shear_work(rate) - rate * open.value()
+    }
+}
+
+impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
     /// The start of the shear identities of PHYSICS-SHEAR.md §2, taken at the run's
     /// start (time 0, nothing booked yet): see [`System::shear_identity_residuals`].
     pub fn shear_identity_start(&self) -> ShearIdentityStart {
@@ -143,21 +162,6 @@ impl<P: PairRule, B: Baths, F: Flight, W: Boundary> System<P, B, F, W> {
             ((p1[0] - start.momentum_x) + rate * rise).abs() / start.scale,
             (p1[1] - start.momentum_z).abs() / start.scale_z,
         ]
-    }
-
-    /// A sheared box: the work of the shear on the peculiar motion from the start of the
-    /// run to `t`, `−γ̇ (K + C)` with the flights still open at `t` included (zero in any
-    /// other box).
-    pub fn shear_work_at(&self, t: f64) -> f64 {
-        if !W::SHEAR {
-            return 0.0;
-        }
-        let rate = self.boundary.shear_rate();
-        let mut open = NeumaierSum::default();
-        for q in &self.p {
-            open.add(kinematics::flight_flux(q.mass, q.x[1], q.v, rate, t - q.t));
-        }
-        self.tally.shear_work(rate) - rate * open.value()
     }
 }
 
