@@ -1,4 +1,5 @@
 //! Input and output: scenes, checkpoints, output files.
+mod box_keys;
 pub mod checkpoint;
 mod gravity_keys;
 mod observe_keys;

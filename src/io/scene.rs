@@ -8,6 +8,7 @@ pub use crate::core::engine::Checker;
 pub use crate::effects::lines::{BathLine, SignMode};
 pub use crate::effects::walls::{Wall, WallPair};
 use crate::error::SceneError;
+use crate::io::box_keys::{box_key, dimension_key, spheres_offer};
 use crate::io::gravity_keys::gravity_key;
 pub use crate::io::observe_keys::{MsdSpec, RdfSpec, VelocitySpec};
 use crate::io::observe_keys::{
@@ -424,46 +425,19 @@ impl Scene {
                 ),
             ));
         }
-        let dimension = match raw.dimension {
-            None | Some(2) => 2,
-            Some(3) => 3,
-            Some(d) => {
-                return Err(SceneError::field(
-                    "dimension",
-                    format!("must be 2 (disks) or 3 (spheres), got {d}"),
-                ));
-            }
-        };
-        let (box_l, box_y) = match (dimension, raw.box_.lz) {
-            (2, None) => (
-                [
-                    finite_positive("box.lx", raw.box_.lx)?,
-                    finite_positive("box.ly", raw.box_.ly)?,
-                ],
-                None,
-            ),
-            (2, Some(_)) => {
-                return Err(SceneError::field(
-                    "box.lz",
-                    "a disk scene has two sides, lx and ly (ly the vertical); add `dimension = 3` for spheres",
-                ));
-            }
-            (_, Some(lz)) => (
-                [
-                    finite_positive("box.lx", raw.box_.lx)?,
-                    finite_positive("box.lz", lz)?,
-                ],
-                Some(finite_positive("box.ly", raw.box_.ly)?),
-            ),
-            (_, None) => {
-                return Err(SceneError::field(
-                    "box.lz",
-                    "missing: a sphere scene (dimension = 3) has three sides lx, ly, lz (z the vertical)",
-                ));
-            }
-        };
+        let dimension = dimension_key(raw.dimension)?;
+        let (box_l, box_y) = box_key(dimension, raw.box_.lx, raw.box_.ly, raw.box_.lz)?;
         if dimension == 3 {
-            spheres_offer(&raw)?;
+            spheres_offer(&[
+                ("walls", raw.walls.is_some()),
+                ("gravity", raw.gravity.is_some()),
+                ("rough", raw.rough.is_some()),
+                ("shear", raw.shear.is_some()),
+                ("rdf", raw.rdf.is_some()),
+                ("velocities", raw.velocities.is_some()),
+                ("msd", raw.msd.is_some()),
+                ("timeseries", raw.timeseries.is_some()),
+            ])?;
         }
         // From here on `ly` is the vertical side (z of the lines and profiles).
         let [lx, ly] = box_l;
@@ -809,92 +783,4 @@ impl Scene {
             z_unit,
         })
     }
-
-    /// The box sides in `D` dimensions, the vertical last: `[lx, ly]` for disks,
-    /// `[lx, ly, lz]` for spheres.
-    ///
-    /// # Panics
-    /// If `D` is not the scene's [`Scene::dimension`] (a caller's mix-up, never input).
-    pub fn sides<const D: usize>(&self) -> [f64; D] {
-        assert_eq!(
-            D, self.dimension,
-            "a {}D scene asked for {D} sides",
-            self.dimension
-        );
-        let all = match self.box_y {
-            Some(y) => [self.box_l[0], y, self.box_l[1]],
-            None => [self.box_l[0], self.box_l[1], f64::NAN],
-        };
-        std::array::from_fn(|k| all[k])
-    }
-
-    /// The box's horizontal cross-section: `lx` for disks (a line), `lx ly` for spheres.
-    pub fn cross_section(&self) -> f64 {
-        self.box_l[0] * self.box_y.unwrap_or(1.0)
-    }
-
-    /// The box's area (disks) or volume (spheres).
-    pub fn box_measure(&self) -> f64 {
-        self.cross_section() * self.box_l[1]
-    }
-
-    /// Area fraction for disks, volume fraction `Σ (4π/3) a³ / V` for spheres.
-    pub fn packing_fraction(&self) -> f64 {
-        if self.dimension == 3 {
-            self.species.iter().map(Species::volume).sum::<f64>() / self.box_measure()
-        } else {
-            self.area_fraction()
-        }
-    }
-
-    /// Total number of disks.
-    pub fn n(&self) -> usize {
-        self.species.iter().map(|s| s.count).sum()
-    }
-
-    /// Area fraction `ν = Σ π a_k² N_k / (lx ly)`.
-    pub fn area_fraction(&self) -> f64 {
-        self.species.iter().map(Species::area).sum::<f64>() / (self.box_l[0] * self.box_l[1])
-    }
-
-    /// Index of the species with the largest radius (the last of equal ones).
-    pub fn largest_species(&self) -> usize {
-        (0..self.species.len())
-            .max_by(|&a, &b| self.species[a].radius.total_cmp(&self.species[b].radius))
-            .unwrap_or(0)
-    }
-
-    /// Largest radius.
-    pub fn max_radius(&self) -> f64 {
-        self.species.iter().map(|s| s.radius).fold(0.0, f64::max)
-    }
-}
-
-/// What a sphere scene (`dimension = 3`) can name today: periodic boxes, elastic,
-/// constant-`r` or TC collisions (or none), bath planes, the run, init and profile keys.
-/// Everything else is refused by name, so that no 2D-only effect runs on spheres.
-fn spheres_offer(raw: &RawScene) -> Result<(), SceneError> {
-    let absent = [
-        ("walls", raw.walls.is_some()),
-        ("gravity", raw.gravity.is_some()),
-        ("rough", raw.rough.is_some()),
-        ("shear", raw.shear.is_some()),
-        ("rdf", raw.rdf.is_some()),
-        ("velocities", raw.velocities.is_some()),
-        ("msd", raw.msd.is_some()),
-        ("timeseries", raw.timeseries.is_some()),
-    ];
-    for (key, present) in absent {
-        if present {
-            return Err(SceneError::field(
-                key,
-                format!(
-                    "`[{key}]` is not available for spheres (dimension = 3) in this build: \
-                     sphere scenes are periodic boxes with elastic, constant-r or TC collisions \
-                     and bath planes"
-                ),
-            ));
-        }
-    }
-    Ok(())
 }

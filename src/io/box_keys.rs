@@ -1,0 +1,133 @@
+//! The box of a scene: its dimension (`dimension = 2` or `3`), its sides, and the
+//! geometry the rest of the code asks of it; what a sphere scene may name.
+
+use crate::error::SceneError;
+use crate::io::scene::Scene;
+use crate::io::species::{Species, finite_positive};
+
+/// `dimension`: 2 (disks, the default) or 3 (spheres).
+pub(crate) fn dimension_key(raw: Option<u32>) -> Result<usize, SceneError> {
+    match raw {
+        None | Some(2) => Ok(2),
+        Some(3) => Ok(3),
+        Some(d) => Err(SceneError::field(
+            "dimension",
+            format!("must be 2 (disks) or 3 (spheres), got {d}"),
+        )),
+    }
+}
+
+/// `[box]`: `lx, ly` for disks (`ly` the vertical), `lx, ly, lz` for spheres (`lz` the
+/// vertical). Returns the sides along x and the vertical, and the spheres' `ly`.
+pub(crate) fn box_key(
+    dimension: usize,
+    lx: f64,
+    ly: f64,
+    lz: Option<f64>,
+) -> Result<([f64; 2], Option<f64>), SceneError> {
+    match (dimension, lz) {
+        (2, None) => Ok((
+            [
+                finite_positive("box.lx", lx)?,
+                finite_positive("box.ly", ly)?,
+            ],
+            None,
+        )),
+        (2, Some(_)) => Err(SceneError::field(
+            "box.lz",
+            "a disk scene has two sides, lx and ly (ly the vertical); add `dimension = 3` for spheres",
+        )),
+        (_, Some(lz)) => Ok((
+            [
+                finite_positive("box.lx", lx)?,
+                finite_positive("box.lz", lz)?,
+            ],
+            Some(finite_positive("box.ly", ly)?),
+        )),
+        (_, None) => Err(SceneError::field(
+            "box.lz",
+            "missing: a sphere scene (dimension = 3) has three sides lx, ly, lz (z the vertical)",
+        )),
+    }
+}
+
+/// What a sphere scene (`dimension = 3`) can name today: periodic boxes, elastic,
+/// constant-`r` or TC collisions (or none), bath planes, the run, init and profile keys.
+/// Every other table, given as `(key, present)`, is refused by name, so that no
+/// 2D-only effect runs on spheres.
+pub(crate) fn spheres_offer(tables: &[(&str, bool)]) -> Result<(), SceneError> {
+    for &(key, present) in tables {
+        if present {
+            return Err(SceneError::field(
+                key,
+                format!(
+                    "`[{key}]` is not available for spheres (dimension = 3) in this build: \
+                     sphere scenes are periodic boxes with elastic, constant-r or TC collisions \
+                     and bath planes"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl Scene {
+    /// The box sides in `D` dimensions, the vertical last: `[lx, ly]` for disks,
+    /// `[lx, ly, lz]` for spheres.
+    ///
+    /// # Panics
+    /// If `D` is not the scene's [`Scene::dimension`] (a caller's mix-up, never input).
+    pub fn sides<const D: usize>(&self) -> [f64; D] {
+        assert_eq!(
+            D, self.dimension,
+            "a {}D scene asked for {D} sides",
+            self.dimension
+        );
+        let all = match self.box_y {
+            Some(y) => [self.box_l[0], y, self.box_l[1]],
+            None => [self.box_l[0], self.box_l[1], f64::NAN],
+        };
+        std::array::from_fn(|k| all[k])
+    }
+
+    /// The box's horizontal cross-section: `lx` for disks (a line), `lx ly` for spheres.
+    pub fn cross_section(&self) -> f64 {
+        self.box_l[0] * self.box_y.unwrap_or(1.0)
+    }
+
+    /// The box's area (disks) or volume (spheres).
+    pub fn box_measure(&self) -> f64 {
+        self.cross_section() * self.box_l[1]
+    }
+
+    /// Area fraction for disks, volume fraction `Σ (4π/3) a³ / V` for spheres.
+    pub fn packing_fraction(&self) -> f64 {
+        if self.dimension == 3 {
+            self.species.iter().map(Species::volume).sum::<f64>() / self.box_measure()
+        } else {
+            self.area_fraction()
+        }
+    }
+
+    /// Total number of disks.
+    pub fn n(&self) -> usize {
+        self.species.iter().map(|s| s.count).sum()
+    }
+
+    /// Area fraction `ν = Σ π a_k² N_k / (lx ly)`.
+    pub fn area_fraction(&self) -> f64 {
+        self.species.iter().map(Species::area).sum::<f64>() / (self.box_l[0] * self.box_l[1])
+    }
+
+    /// Index of the species with the largest radius (the last of equal ones).
+    pub fn largest_species(&self) -> usize {
+        (0..self.species.len())
+            .max_by(|&a, &b| self.species[a].radius.total_cmp(&self.species[b].radius))
+            .unwrap_or(0)
+    }
+
+    /// Largest radius.
+    pub fn max_radius(&self) -> f64 {
+        self.species.iter().map(|s| s.radius).fold(0.0, f64::max)
+    }
+}
