@@ -396,3 +396,165 @@ fn the_fast_engine_runs_spheres_as_the_reference_engine_does() {
     // The cells are exercised: about one crossing per collision here.
     assert!(fast.counts.cell_crossings > 10_000, "{:?}", fast.counts);
 }
+
+/// The paper's mixture ratios in 3D between a hot and a cold bath plane (r = 0.8 on the
+/// TC model): every kind of saved state of a sphere run (the TC times, the planes' slabs,
+/// heights and random stream, the profiles' and the pressure's blocks with the sphere
+/// components).
+const SPHERE_SCENE: &str = r#"
+version = 1
+dimension = 3
+seed = 5
+[box]
+lx = 20.0
+ly = 20.0
+lz = 60.0
+[[species]]
+name = "small"
+radius = 1.0
+count = 400
+[[species]]
+name = "large"
+radius = 2.0
+count = 40
+[collisions]
+restitution = 0.8
+tc = 1e-4
+[[baths.line]]
+z = 15.0
+temperature = 3.0
+[[baths.line]]
+z = 45.0
+temperature = 1.0
+[run]
+warmup_collisions = 20_000
+collisions = 80_000
+sample_interval = 0.5
+[profiles]
+slices = 12
+"#;
+
+/// A sphere scene through `edmd run`'s library path: the summary says `dimension = 3`
+/// and gives the full tensor, the energy budget closes to round-off, the profiles lie
+/// along z, the large spheres' temperature is the 3D one (`m⟨v²⟩/3`, from the same
+/// sums as the time series'), and a run stopped in production and resumed from its
+/// checkpoint ends bit for bit where the straight run does.
+#[test]
+fn a_sphere_scene_runs_checkpoints_and_resumes_bit_identically() {
+    use granular_edmd::core::engine::Control;
+    use granular_edmd::io::checkpoint::read_file;
+    use granular_edmd::io::scene::Scene;
+    use granular_edmd::run::{Checkpointing, RunOptions, run_scene, run_scene_checkpointed};
+    let s = Scene::from_toml(SPHERE_SCENE, "spheres").unwrap();
+    assert_eq!((s.dimension, s.sides::<3>()), (3, [20.0, 20.0, 60.0]));
+    let straight = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    let sum = &straight.summary;
+    assert_eq!(sum.dimension, 3);
+    assert_eq!(sum.momentum.len(), 3);
+    assert_eq!(sum.cells.len(), 3);
+    assert!(sum.volume_fraction.is_some() && sum.area_fraction.is_none());
+    assert!(sum.pressure.total.yy.is_some() && sum.pressure.total.yz.is_some());
+    assert!(sum.energy.relative_residual < 1e-12, "{:?}", sum.energy);
+    assert!(sum.resets > 0 && sum.tc_elastic > 0 && sum.event_counts.line_crossings > 0);
+    assert!(straight.final_particles.is_empty());
+    assert_eq!(straight.final_spheres.len(), 440);
+    assert_eq!(straight.profiles.len(), 2 * 12);
+    let (lo, hi) = (straight.profiles[0].z_paper, straight.profiles[11].z_paper);
+    assert!((lo - 2.5 / 2.0).abs() < 1e-12 && (hi - 57.5 / 2.0).abs() < 1e-12);
+
+    let dir = std::env::temp_dir().join(format!("edmd-spheres-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ck.edmd");
+    let ck = Checkpointing {
+        write: Some(path.clone()),
+        every_seconds: f64::INFINITY,
+        scene_text: SPHERE_SCENE.into(),
+        resume: None,
+    };
+    let opts = RunOptions {
+        seed: None,
+        warmup: None,
+        collisions: Some(30_000),
+    };
+    run_scene_checkpointed(&s, opts, &mut Control::none(), &ck).unwrap();
+    let (header, body) = read_file(&path).unwrap();
+    let ck = Checkpointing {
+        resume: Some((header, body)),
+        ..Checkpointing::default()
+    };
+    let resumed =
+        run_scene_checkpointed(&s, RunOptions::default(), &mut Control::none(), &ck).unwrap();
+    let bits = |p: &[granular_edmd::core::system::Particle<3>]| {
+        p.iter()
+            .flat_map(|q| q.x.iter().chain(&q.v).map(|v| v.to_bits()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&straight.final_spheres), bits(&resumed.final_spheres));
+    assert_eq!(
+        straight.timeseries.rows().len(),
+        resumed.timeseries.rows().len()
+    );
+    for (a, b) in straight
+        .timeseries
+        .rows()
+        .iter()
+        .zip(resumed.timeseries.rows())
+    {
+        let bits = |r: &[f64]| r.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(a), bits(b));
+    }
+    for (a, b) in straight.profiles.iter().zip(&resumed.profiles) {
+        assert_eq!(a.density.to_bits(), b.density.to_bits());
+        assert_eq!(a.temperature.to_bits(), b.temperature.to_bits());
+        assert_eq!(a.p_zz.to_bits(), b.p_zz.to_bits());
+    }
+    let p = |o: &granular_edmd::run::RunOutput| serde_json::to_string(&o.summary.pressure).unwrap();
+    assert_eq!(p(&straight), p(&resumed));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The fast engine against the reference engine with two bath planes (r = 0.9): the
+/// crossings, the post-collision resets and the 3D speed law's draws, event by event
+/// and bit for bit, on the 27-sphere gas.
+#[test]
+fn the_fast_engine_matches_the_reference_with_bath_planes() {
+    use granular_edmd::core::engine::{Checker, Engine, NoObserver};
+    use granular_edmd::core::reference::Reference;
+    use granular_edmd::core::seams::{Ballistic, Periodic};
+    use granular_edmd::core::system::System;
+    use granular_edmd::effects::{BathLine, Constant, Lines, SignMode, dynamics_rng};
+    use granular_edmd::observe::EventLog;
+    let (p, l) = sphere_gas();
+    let planes = vec![
+        BathLine {
+            z: 0.25 * l[2],
+            temperature: 2.0,
+            sign: SignMode::Random,
+        },
+        BathLine {
+            z: 0.75 * l[2],
+            temperature: 1.0,
+            sign: SignMode::Random,
+        },
+    ];
+    let lines = Lines::new(planes, l[2], 1.0, dynamics_rng(3));
+    let sys: System<Constant, Lines, Ballistic, Periodic, 3> =
+        System::new(p, l, vec![1.0], Constant(0.9), lines);
+    let mut reference = Reference::new(sys.clone());
+    let mut fast = Engine::new(sys, Checker::Local);
+    let mut log = EventLog::<3>::default();
+    while log.events.len() < 3000 {
+        fast.step(&mut log).unwrap();
+    }
+    for (n, e) in log.events.iter().enumerate() {
+        let r = reference.step(&mut NoObserver).unwrap().unwrap();
+        assert_eq!(*e, r, "event {n}");
+    }
+    assert_eq!(fast.sys.p, reference.sys.p, "final states differ");
+    assert!(fast.sys.tally.line_crossings > 100 && fast.sys.tally.resets > 10);
+    let t = &fast.sys.tally;
+    assert_eq!(
+        t.bath_input.value().to_bits(),
+        reference.sys.tally.bath_input.value().to_bits()
+    );
+}

@@ -43,8 +43,18 @@ quick_groups!(
     quick_walls = "walls",
     quick_rough = "rough",
     quick_sizes = "sizes",
-    quick_shear = "shear"
+    quick_shear = "shear",
+    quick_spheres = "spheres"
 );
+
+/// The bath-plane identity for spheres fails when the planes draw the disks' speed law
+/// `√(−ln U)` (which injects `T` per crossing instead of `3T/2`).
+#[test]
+fn the_bath_plane_check_catches_the_disks_speed_law() {
+    let c = granular_edmd::studies::validate::bath_plane_check(4.0, true, Size::quick());
+    assert!(!c.pass, "{c:?}");
+    assert!((c.measured - 0.5).abs() < 0.05, "{c:?}");
+}
 
 /// The kinetic group, and the theory without its heat-flux terms failing the same run.
 #[test]

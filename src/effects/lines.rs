@@ -57,6 +57,9 @@ pub struct Lines {
     /// Energy injected by each line since the mark, and the mark's absolute time.
     energy: Vec<crate::core::sum::NeumaierSum>,
     mark_t: f64,
+    /// Spheres drawing the disks' speed law (a deliberately wrong rule, for the check
+    /// that must catch it; see [`Lines::with_disk_speed_law`]).
+    disk_law: bool,
 }
 
 impl Lines {
@@ -84,7 +87,16 @@ impl Lines {
             last_line: 0,
             energy: vec![crate::core::sum::NeumaierSum::default(); m],
             mark_t: 0.0,
+            disk_law: false,
         }
+    }
+
+    /// Planes that give spheres the disks' speed `√(2T/m)√(−ln U)`: the wrong law in 3D,
+    /// injecting `T` per crossing instead of `3T/2` (PHYSICS-3D.md §4). Only the check
+    /// that shows the ideal-gas identity failing under it uses this; disks are unchanged.
+    pub fn with_disk_speed_law(mut self) -> Self {
+        self.disk_law = true;
+        self
     }
 
     /// A uniform number in (0, 1], portable: `1 − k 2⁻⁵³` for a 53-bit integer `k`.
@@ -111,7 +123,7 @@ impl Lines {
         let before = kinetic_energy(mass, *v);
         self.last_line = line;
         let t = self.lines[line].temperature;
-        let speed = if D == 3 {
+        let speed = if D == 3 && !self.disk_law {
             let u = self.uniform_open0();
             let g = crate::core::draw::gaussian(&mut self.rng);
             bath_speed_3d(t, mass, u, g)

@@ -20,6 +20,18 @@ use crate::theory::Sp;
 use crate::theory::rough::weighted_ratio;
 use std::f64::consts::PI;
 
+/// Equation of state and collision frequency of equal hard spheres measured with
+/// Smallenburg's event-driven code (PHYSICS-3D.md §2: NVE, N = 4000, about 1.5·10⁷
+/// collisions per point): `(φ, Z, SE of Z, ω σ)` with `ω` in units of `√(T/m)/σ·σ`, i.e.
+/// `ω σ √(m/T)`. The sheet gives `ω` without an SE; through the exact identity
+/// `Z − 1 = (σω/6)√(πm/T)` its SE is `6/√π` times that of `Z`.
+pub const EDMD_EQUATION_OF_STATE: [(f64, f64, f64, f64); 4] = [
+    (0.2, 2.4094, 0.0004, 4.7701),
+    (0.3, 3.9843, 0.0009, 10.101),
+    (0.4, 6.9468, 0.0016, 20.127),
+    (0.45, 9.4055, 0.0028, 28.442),
+];
+
 /// Carnahan–Starling compressibility `Z = P/(nT) = (1 + φ + φ² − φ³)/(1 − φ)³`
 /// (J. Chem. Phys. 51, 635 (1969); PHYSICS-3D.md §2). It lies 0.13–0.30 % below the
 /// event-driven values of the sheet at φ = 0.2–0.45.

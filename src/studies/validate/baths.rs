@@ -13,7 +13,7 @@ use super::*;
 /// they weigh ∝ 1/|sin θ|), so only particles with `|sin θ| > 0.3` are used: the flight
 /// direction is kept for ever, so this selects on the initial state only, and each
 /// particle's own average has the same expectation whatever its direction.
-struct RenewalEnergy {
+pub(super) struct RenewalEnergy {
     start: f64,
     stop: f64,
     use_it: Vec<bool>,
@@ -23,13 +23,25 @@ struct RenewalEnergy {
 }
 
 impl RenewalEnergy {
-    fn new(p: &[crate::core::system::Particle], start: f64, stop: f64) -> Self {
+    pub(super) fn new<const D: usize>(
+        p: &[crate::core::system::Particle<D>],
+        start: f64,
+        stop: f64,
+    ) -> Self {
+        // |sin θ| of the flight against the lines: the vertical component over the speed.
+        let speed = |v: [f64; D]| {
+            if D == 2 {
+                v[0].hypot(v[1])
+            } else {
+                crate::core::kinematics::dot(v, v).sqrt()
+            }
+        };
         RenewalEnergy {
             start,
             stop,
             use_it: p
                 .iter()
-                .map(|q| q.v[1].abs() > 0.3 * q.v[0].hypot(q.v[1]))
+                .map(|q| q.v[D - 1].abs() > 0.3 * speed(q.v))
                 .collect(),
             open: vec![None; p.len()],
             reward: vec![],
@@ -37,7 +49,7 @@ impl RenewalEnergy {
         }
     }
     /// Ratio estimate with its delta-method SE, and the number of flights.
-    fn average(&self) -> (MeanSe, usize) {
+    pub(super) fn average(&self) -> (MeanSe, usize) {
         let sr: f64 = self.reward.iter().sum();
         let st: f64 = self.length.iter().sum();
         let r = sr / st;
@@ -57,11 +69,11 @@ impl RenewalEnergy {
     }
 }
 
-impl crate::core::engine::Observer for RenewalEnergy {
+impl<const D: usize> crate::core::engine::Observer<D> for RenewalEnergy {
     fn on_physical(
         &mut self,
-        e: crate::core::engine::Physical,
-        p: &[crate::core::system::Particle],
+        e: crate::core::engine::Physical<D>,
+        p: &[crate::core::system::Particle<D>],
     ) {
         if let crate::core::engine::Physical::Line { i, t } = e {
             if let Some((t0, e0)) = self.open[i].take() {
@@ -69,8 +81,7 @@ impl crate::core::engine::Observer for RenewalEnergy {
                 self.length.push(t - t0);
             }
             if t >= self.start && t < self.stop && self.use_it[i] {
-                let v = p[i].v;
-                self.open[i] = Some((t, 0.5 * (v[0] * v[0] + v[1] * v[1])));
+                self.open[i] = Some((t, 0.5 * crate::core::kinematics::dot(p[i].v, p[i].v)));
             }
         }
     }

@@ -22,6 +22,7 @@ mod long_runs;
 mod rough;
 mod shear;
 mod sizes;
+mod spheres;
 mod structure;
 mod transients;
 mod wall_contacts;
@@ -50,6 +51,10 @@ pub use shear::{
     SHEAR_SEED, USF_STATES, VISCOSITY_SEED, shear_checks, usf_scene, usf_state_checks,
 };
 pub use sizes::{EQUIPARTITION_SEED, POLY_SEED, equipartition_scene, poly_scene, size_checks};
+pub use spheres::{
+    SphereEngine, bath_plane_check, cube_for, ks_gamma32, sphere_checks, sphere_engine,
+    sphere_long_run_checks, sphere_text,
+};
 pub use structure::{STRUCTURE_SEED, contact_routes, msd_checks, rdf_scene};
 pub use transients::{
     HCS_STABLE, HCS_UNSTABLE, KNUDSEN_SCENE, SHEAR_WINDOW, TRANSIENT_SEED, TRANSIENTS_NOTE,
@@ -400,7 +405,7 @@ fn virial_block<P: PairRule, B: Baths>(
 }
 
 /// The check groups, in the order the suite runs and reports them.
-pub const GROUPS: [&str; 11] = [
+pub const GROUPS: [&str; 12] = [
     "equilibrium",
     "structure",
     "cooling",
@@ -412,6 +417,7 @@ pub const GROUPS: [&str; 11] = [
     "sizes",
     "shear",
     "kinetic",
+    "spheres",
 ];
 
 /// The checks of one group (a name of [`GROUPS`]); raw data for the plots go to `raw`.
@@ -439,6 +445,7 @@ pub fn run_group(group: &str, size: Size, raw: &mut Raw) -> Option<Vec<Check>> {
             raw.thermal_diffusion_without_heat_flux = Some(without);
             vec![td]
         }
+        "spheres" => sphere_checks(size),
         _ => return None,
     })
 }
