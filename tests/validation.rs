@@ -203,3 +203,39 @@ fn shear_checks_tell_a_stable_box_from_an_unstable_one() {
         "the unstable box passes the no-growth check: {unstable:?}"
     );
 }
+
+/// The spheres' Haff check catches restitution applied twice: replicas cooled with
+/// `r² = 0.81` while the theory is told `r = 0.9` miss the slope by far more than the
+/// check's tolerance (the slope scales with `1 − r²`).
+#[test]
+fn the_sphere_haff_check_catches_restitution_applied_twice() {
+    use granular_edmd::observe::stats::mean_se;
+    use granular_edmd::studies::validate::{cube_for, sphere_cooling_replica, sphere_text};
+    use granular_edmd::theory::spheres::{a2_hcs, haff_slope};
+    let mono = [(1.0, 1.0, 250usize)];
+    let l = cube_for(&mono, 0.2);
+    let slopes: Vec<f64> = (0..16)
+        .map(|k| {
+            let rep =
+                sphere_cooling_replica(&sphere_text(&mono, l, None, 9500 + k, ""), 0.81, 2.5, 40.0);
+            let pts: Vec<(f64, f64)> = rep
+                .iter()
+                .filter(|p| p.c >= 5.0)
+                .map(|p| (p.c, p.ln_t))
+                .collect();
+            let n = pts.len() as f64;
+            let (mx, my) = (
+                pts.iter().map(|p| p.0).sum::<f64>() / n,
+                pts.iter().map(|p| p.1).sum::<f64>() / n,
+            );
+            let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+            let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+            sxy / sxx
+        })
+        .collect();
+    let m = mean_se(&slopes);
+    let th = haff_slope(0.9, a2_hcs(0.9, 3.0));
+    let dth = (haff_slope(0.9, 1.15 * a2_hcs(0.9, 3.0)) - th).abs();
+    let tol = ((4.5 * m.se).powi(2) + dth * dth).sqrt();
+    assert!((m.mean - th).abs() > 10.0 * tol, "{m:?} vs {th} ± {tol}");
+}

@@ -23,6 +23,7 @@ mod rough;
 mod shear;
 mod sizes;
 mod spheres;
+mod spheres_hcs;
 mod structure;
 mod transients;
 mod wall_contacts;
@@ -55,6 +56,7 @@ pub use spheres::{
     SphereEngine, bath_plane_check, cube_for, ks_gamma32, sphere_checks, sphere_engine,
     sphere_long_run_checks, sphere_text,
 };
+pub use spheres_hcs::{SpherePoint, sphere_cooling_checks, sphere_cooling_replica};
 pub use structure::{STRUCTURE_SEED, contact_routes, msd_checks, rdf_scene};
 pub use transients::{
     HCS_STABLE, HCS_UNSTABLE, KNUDSEN_SCENE, SHEAR_WINDOW, TRANSIENT_SEED, TRANSIENTS_NOTE,

@@ -210,9 +210,17 @@ pub fn sphere_checks(size: Size) -> Vec<Check> {
         out.push(c);
     }
     out.push(bath_budget_check(size));
+    out.extend(super::spheres_hcs::sphere_cooling_checks(
+        size,
+        SPHERE_COOLING_SEED,
+    ));
     out.extend(sphere_long_run_checks(size.long_collisions));
     out
 }
+
+/// The first seed of the sphere cooling replicas (designed on seeds 9000 on, at full
+/// length and quick; these were run after).
+pub const SPHERE_COOLING_SEED: u64 = 7000;
 
 /// Equal spheres at φ = 0.2, 0.3, 0.4: Z against the event-driven values and
 /// Carnahan–Starling, the virial–collision identity, the collision frequency against
