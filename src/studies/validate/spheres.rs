@@ -110,17 +110,23 @@ fn equilibrium3(species: &[(f64, f64, usize)], phi: f64, seed: u64, size: Size) 
     };
     let s = Scene::from_toml(&sphere_text(species, l, None, seed, placement), "validate")
         .expect("validation scenes are valid");
-    let mut e = sphere_engine(&s, Elastic, NoBaths);
+    equilibrium_of(&s, size).1
+}
+
+/// [`equilibrium3`] of a sphere scene (species as the scene gives them: the size classes
+/// of a distribution), with its engine at the end.
+fn equilibrium_of(s: &Scene, size: Size) -> (SphereEngine<Elastic, NoBaths>, Equilibrium3) {
+    let mut e = sphere_engine(s, Elastic, NoBaths);
     let n = s.n();
-    let ns = species.len();
+    let ns = s.species.len();
     run3(&mut e, 50 * n as u64);
     let t = 2.0 * e.sys.kinetic_energy() / (3.0 * (n as f64 - 1.0));
     let per_block = (size.block_cpp * n as f64 / 2.0) as u64;
-    let counts: Vec<f64> = species.iter().map(|s| s.2 as f64).collect();
+    let counts: Vec<f64> = s.species.iter().map(|s| s.count as f64).collect();
     let mut out = Equilibrium3 {
         t,
         n: n as f64,
-        volume: l * l * l,
+        volume: s.box_measure(),
         z_excess: vec![],
         omega: vec![vec![vec![]; ns]; ns],
         axis_t: vec![],
@@ -149,7 +155,8 @@ fn equilibrium3(species: &[(f64, f64, usize)], phi: f64, seed: u64, size: Size) 
         let mut ke = vec![0.0; ns];
         for q in &e.sys.p {
             let k = q.species as usize;
-            let m = e.sys.mass[k];
+            // The sphere's own mass (a size class holds many).
+            let m = q.mass;
             for (a, v) in axis.iter_mut().zip(q.v) {
                 *a += m * v * v;
             }
@@ -165,7 +172,7 @@ fn equilibrium3(species: &[(f64, f64, usize)], phi: f64, seed: u64, size: Size) 
         }
     }
     out.collisions = e.sys.tally.collisions;
-    out
+    (e, out)
 }
 
 /// Kolmogorov–Smirnov statistic `√n · sup |F_n − F|` of `x` against Gamma(3/2, 1), the
@@ -195,6 +202,7 @@ fn scaled(m: MeanSe, f: f64) -> MeanSe {
 pub fn sphere_checks(size: Size) -> Vec<Check> {
     let mut out = equation_of_state_checks(size);
     out.extend(mixture_checks(size));
+    out.extend(polydisperse_checks(size));
     out.push(fixed_momentum_check(size));
     for t2 in [4.0, 9.0] {
         let mut c = bath_plane_check(t2, false, size);
@@ -379,6 +387,71 @@ fn mixture_checks(size: Size) -> Vec<Check> {
     }
     let _ = eq.n;
     out
+}
+
+/// Polydisperse spheres: 2000 radii uniform in [0.7, 1.3] with `m = a³`, two size
+/// classes, φ = 0.2, elastic: Z against BMCSL over the sampled radii (binned in 60
+/// classes of width 0.01, far finer than the contact values vary), and the two classes'
+/// temperatures equal (up to the fixed-momentum constraint, which moves them by
+/// `m_k/M` of order 1e-3).
+fn polydisperse_checks(size: Size) -> Vec<Check> {
+    let text = format!(
+        "version = 1\ndimension = 3\nseed = 340\n[box]\nlx = {l}\nly = {l}\nlz = {l}\n\
+         [[species]]\nname = \"grains\"\nradius = {{ distribution = \"uniform\", min = 0.7, max = 1.3 }}\n\
+         count = 2000\nclasses = [0.7, 1.0, 1.3]\n",
+        l = 35.7
+    );
+    let s = Scene::from_toml(&text, "poly-3d").expect("valid");
+    let (e, eq) = equilibrium_of(&s, size);
+    let phi = s.packing_fraction();
+    let mut bins = vec![(0.0, 0.0, 0usize); 60];
+    for q in &e.sys.p {
+        let k = (((q.radius - 0.7) / 0.01) as usize).min(59);
+        bins[k].0 += q.radius;
+        bins[k].1 += q.mass;
+        bins[k].2 += 1;
+    }
+    let sp: Vec<Sp> = bins
+        .iter()
+        .filter(|b| b.2 > 0)
+        .map(|&(a, m, c)| Sp {
+            a: a / c as f64,
+            m: m / c as f64,
+            n: c as f64 / eq.volume,
+            t: eq.t,
+        })
+        .collect();
+    let z_bmcsl = th3::pressure(&sp, 1.0) / (eq.n / eq.volume * eq.t);
+    let note = format!(
+        "2000 spheres, radii uniform in [0.7, 1.3], m = a³, φ = {phi:.4}, {} collisions, {} blocks",
+        eq.collisions,
+        eq.z_excess.len()
+    );
+    let ratio: Vec<f64> = eq.species_t[1]
+        .iter()
+        .zip(&eq.species_t[0])
+        .map(|(l, s)| l / s)
+        .collect();
+    vec![
+        check(
+            G,
+            "Z − 1, polydisperse spheres, against BMCSL",
+            mean_se(&eq.z_excess),
+            z_bmcsl - 1.0,
+            0.004 * z_bmcsl,
+            "BMCSL over the sampled radii (PHYSICS-3D.md §2); δ_th = 0.4 % of Z",
+            note.clone(),
+        ),
+        check(
+            G,
+            "equipartition T_large/T_small class, polydisperse spheres",
+            mean_se(&ratio),
+            1.0,
+            0.002,
+            "exact up to the fixed-momentum constraint (δ_th = 2e-3 covers it)",
+            note,
+        ),
+    ]
 }
 
 /// Fixed-momentum equipartition: 20 spheres and one ten times heavier in a periodic box
