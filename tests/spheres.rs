@@ -558,3 +558,55 @@ fn the_fast_engine_matches_the_reference_with_bath_planes() {
         reference.sys.tally.bath_input.value().to_bits()
     );
 }
+
+/// The fast engine against the reference engine with walls and gravity in 3D: hard walls
+/// along x, a hard floor and a thermal ceiling along z (two tangential components
+/// drawn), g = (0, 0, −0.1), r = 0.9: event by event and bit for bit on the 27-sphere
+/// gas, and the energy budget closing with the walls' input and gravity's work.
+#[test]
+fn the_fast_engine_matches_the_reference_with_walls_and_gravity() {
+    use granular_edmd::core::engine::{Checker, Engine, NoObserver};
+    use granular_edmd::core::reference::Reference;
+    use granular_edmd::core::seams::NoBaths;
+    use granular_edmd::core::system::System;
+    use granular_edmd::effects::{Constant, Gravity, Wall, WallPair, Walls, walls_rng};
+    use granular_edmd::observe::EventLog;
+    let (p, l) = sphere_gas();
+    let hard = Wall::Hard { restitution: 1.0 };
+    let walls = Walls::new(
+        [
+            Some(WallPair {
+                low: hard,
+                high: hard,
+            }),
+            Some(WallPair {
+                low: hard,
+                high: Wall::Thermal { temperature: 2.0 },
+            }),
+        ],
+        [l[0], l[2]],
+        walls_rng(4),
+    );
+    let g = Gravity {
+        g: [0.0, 0.0, -0.1],
+    };
+    let sys: System<Constant, NoBaths, Gravity<3>, Walls, 3> =
+        System::with_flight(p, l, vec![1.0], Constant(0.9), NoBaths, g, walls);
+    let mut reference = Reference::new(sys.clone());
+    let mut fast = Engine::new(sys, Checker::Local);
+    let mut log = EventLog::<3>::default();
+    while log.events.len() < 3000 {
+        fast.step(&mut log).unwrap();
+    }
+    for (n, e) in log.events.iter().enumerate() {
+        let r = reference.step(&mut NoObserver).unwrap().unwrap();
+        assert_eq!(*e, r, "event {n}");
+    }
+    assert_eq!(fast.sys.p, reference.sys.p, "final states differ");
+    assert!(
+        fast.sys.tally.boundary_contacts > 100,
+        "{}",
+        fast.sys.tally.boundary_contacts
+    );
+    fast.check_all().unwrap();
+}

@@ -306,13 +306,13 @@ impl Tampered {
 impl Boundary for Tampered {
     const CONTACTS: bool = true;
     fn periodic(&self, axis: usize) -> bool {
-        self.inner.periodic(axis)
+        Boundary::<2>::periodic(&self.inner, axis)
     }
     fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
-        self.inner.image_shift(axis, d, l)
+        Boundary::<2>::image_shift(&self.inner, axis, d, l)
     }
     fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
-        self.inner.wrap(axis, x, l)
+        Boundary::<2>::wrap(&self.inner, axis, x, l)
     }
     fn contact_time<F: Flight>(&self, i: usize, q: &Particle, flight: &F) -> f64 {
         if self.broken == Broken::Leaky {
@@ -520,13 +520,13 @@ struct StillRule(Walls);
 impl Boundary for StillRule {
     const CONTACTS: bool = true;
     fn periodic(&self, axis: usize) -> bool {
-        self.0.periodic(axis)
+        Boundary::<2>::periodic(&self.0, axis)
     }
     fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
-        self.0.image_shift(axis, d, l)
+        Boundary::<2>::image_shift(&self.0, axis, d, l)
     }
     fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
-        self.0.wrap(axis, x, l)
+        Boundary::<2>::wrap(&self.0, axis, x, l)
     }
     fn contact_time<F: Flight>(&self, i: usize, q: &Particle, flight: &F) -> f64 {
         self.0.contact_time(i, q, flight)

@@ -228,7 +228,29 @@ pub fn walls_rng(seed: u64) -> ChaCha8Rng {
     r
 }
 
-/// Walls along some axes, periodic along the others.
+/// The coordinate of wall axis `axis` (0: x, 1: the vertical, the last coordinate) in
+/// `D` dimensions.
+#[inline(always)]
+fn coord<const D: usize>(axis: usize) -> usize {
+    if axis == 0 { 0 } else { D - 1 }
+}
+
+/// The wall axis of coordinate `k` (`None`: an axis walls never bound, y of spheres).
+#[inline(always)]
+fn wall_axis<const D: usize>(k: usize) -> Option<usize> {
+    if D == 2 {
+        Some(k)
+    } else if k == 0 {
+        Some(0)
+    } else if k == D - 1 {
+        Some(1)
+    } else {
+        None
+    }
+}
+
+/// Walls along some axes, periodic along the others: walls may bound x and the vertical
+/// (the last axis), for disks and spheres alike; the y axis of spheres stays periodic.
 #[derive(Clone, Debug)]
 pub struct Walls {
     axes: [Option<WallPair>; 2],
@@ -325,14 +347,19 @@ impl Walls {
     /// the one with the smallest gap among those whose gap is closed (to round-off) and
     /// that the disk moves into (or, a fixed wall, sits at without normal velocity).
     /// `None` if no wall is touched (a vibrating wall's search bound).
-    fn touched<F: Flight>(&self, q: &Particle, flight: &F) -> Option<(usize, usize)> {
+    fn touched<const D: usize, F: Flight<D>>(
+        &self,
+        q: &Particle<D>,
+        flight: &F,
+    ) -> Option<(usize, usize)> {
         let mut best: Option<(f64, usize, usize)> = None;
         for axis in 0..2 {
             if self.axes[axis].is_none() {
                 continue;
             }
+            let k = coord::<D>(axis);
             for side in 0..2 {
-                let (y, vy) = self.inward(axis, side, q.x[axis], q.v[axis]);
+                let (y, vy) = self.inward(axis, side, q.x[k], q.v[k]);
                 let gap = y - q.radius;
                 let gap = match self.vib[2 * axis + side] {
                     None => {
@@ -348,7 +375,7 @@ impl Walls {
                     Some(vib) => {
                         let (yw, uw) = vib.face(q.t);
                         let (h, hd) = (gap - yw, vy - uw);
-                        let c = flight.acceleration(axis) * if side == 0 { 1.0 } else { -1.0 }
+                        let c = flight.acceleration(k) * if side == 0 { 1.0 } else { -1.0 }
                             - vib.acceleration(q.t);
                         if h > 4.0 * self.tol(axis) || hd > 0.0 || (hd == 0.0 && c >= 0.0) {
                             continue;
@@ -365,17 +392,25 @@ impl Walls {
     }
 }
 
-impl Boundary for Walls {
+impl Walls {
+    /// Whether coordinate `k` is periodic (no walls bound it).
+    #[inline(always)]
+    fn open<const D: usize>(&self, k: usize) -> bool {
+        wall_axis::<D>(k).is_none_or(|a| self.axes[a].is_none())
+    }
+}
+
+impl<const D: usize> Boundary<D> for Walls {
     const CONTACTS: bool = true;
 
     #[inline(always)]
     fn periodic(&self, axis: usize) -> bool {
-        self.axes[axis].is_none()
+        self.open::<D>(axis)
     }
 
     #[inline(always)]
     fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
-        if self.axes[axis].is_none() {
+        if self.open::<D>(axis) {
             kinematics::image_shift(d, l)
         } else {
             0.0
@@ -384,7 +419,7 @@ impl Boundary for Walls {
 
     #[inline(always)]
     fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
-        if self.axes[axis].is_none() {
+        if self.open::<D>(axis) {
             kinematics::wrap(x, l)
         } else {
             x
@@ -392,33 +427,34 @@ impl Boundary for Walls {
     }
 
     #[inline]
-    fn contact_time<F: Flight>(&self, _i: usize, q: &Particle, flight: &F) -> f64 {
+    fn contact_time<F: Flight<D>>(&self, _i: usize, q: &Particle<D>, flight: &F) -> f64 {
         let mut t = f64::INFINITY;
         for axis in 0..2 {
             if self.axes[axis].is_none() {
                 continue;
             }
+            let k = coord::<D>(axis);
             let l = self.l[axis];
             let (lo, hi) = (self.vib[2 * axis], self.vib[2 * axis + 1]);
             if lo.is_none() || hi.is_none() {
                 // Fixed walls: a closed form. A vibrating side is put out of reach (it
                 // is met before the disk could travel 2l that way).
                 let below = if lo.is_none() {
-                    q.x[axis] - q.radius
+                    q.x[k] - q.radius
                 } else {
                     2.0 * l
                 };
                 let above = if hi.is_none() {
-                    l - q.radius - q.x[axis]
+                    l - q.radius - q.x[k]
                 } else {
                     2.0 * l
                 };
-                t = t.min(q.t + flight.exit_time(axis, q.v[axis], below, above).0);
+                t = t.min(q.t + flight.exit_time(k, q.v[k], below, above).0);
             }
             for (side, vib) in [lo, hi].into_iter().enumerate() {
                 if let Some(vib) = vib {
-                    let (y, vy) = self.inward(axis, side, q.x[axis], q.v[axis]);
-                    let g = flight.acceleration(axis) * if side == 0 { 1.0 } else { -1.0 };
+                    let (y, vy) = self.inward(axis, side, q.x[k], q.v[k]);
+                    let g = flight.acceleration(k) * if side == 0 { 1.0 } else { -1.0 };
                     match vibrating_contact(&vib, q.t, y, vy, g, q.radius, self.tol(axis)) {
                         Search::Contact(tc) | Search::Bound(tc) => t = t.min(tc),
                         Search::Never => {}
@@ -429,14 +465,15 @@ impl Boundary for Walls {
         t
     }
 
-    fn contact<F: Flight>(
+    fn contact<F: Flight<D>>(
         &mut self,
         i: usize,
         mass: f64,
-        q: &mut Particle,
+        q: &mut Particle<D>,
         flight: &F,
-    ) -> Option<BoundaryContact> {
+    ) -> Option<BoundaryContact<D>> {
         let (axis, side) = self.touched(q, flight)?;
+        let k = coord::<D>(axis);
         let pair = self.axes[axis].expect("touched a walled axis");
         let wall = if side == 0 { pair.low } else { pair.high };
         let sign = if side == 0 { 1.0 } else { -1.0 };
@@ -460,46 +497,50 @@ impl Boundary for Walls {
         match wall {
             Wall::Hard { restitution } => {
                 let r = tc_elastic(restitution);
-                q.x[axis] = if side == 0 {
+                q.x[k] = if side == 0 {
                     q.radius
                 } else {
                     self.l[axis] - q.radius
                 };
-                q.v[axis] *= -r;
+                q.v[k] *= -r;
             }
             Wall::Thermal { temperature } => {
-                q.x[axis] = if side == 0 {
+                q.x[k] = if side == 0 {
                     q.radius
                 } else {
                     self.l[axis] - q.radius
                 };
+                // Flux-weighted normal speed, then a Gaussian for each tangential
+                // component in axis order (one for disks, two for spheres).
                 let s = (temperature / mass).sqrt();
                 let vn = s * (-2.0 * self.uniform_open0().ln()).sqrt();
-                let vt = s * self.gaussian();
-                q.v[axis] = sign * vn;
-                q.v[1 - axis] = vt;
+                for j in (0..D).filter(|&j| j != k) {
+                    q.v[j] = s * self.gaussian();
+                }
+                q.v[k] = sign * vn;
             }
             Wall::Vibrating { restitution, .. } => {
                 let r = tc_elastic(restitution);
                 let vib = self.vib[2 * axis + side].expect("a vibrating wall has its motion");
                 let (yw, uw) = vib.face(q.t);
                 let y = q.radius + yw;
-                q.x[axis] = if side == 0 { y } else { self.l[axis] - y };
-                let vy = sign * q.v[axis];
+                q.x[k] = if side == 0 { y } else { self.l[axis] - y };
+                let vy = sign * q.v[k];
                 let vy_after = uw - r * (vy - uw);
-                q.v[axis] = sign * vy_after;
+                q.v[k] = sign * vy_after;
             }
         }
-        let e = |v: [f64; 2]| 0.5 * mass * (v[0] * v[0] + v[1] * v[1]);
+        let e = |v: [f64; D]| 0.5 * mass * kinematics::dot(v, v);
         Some(BoundaryContact {
             energy: e(q.v) - e(before),
-            impulse: [mass * (q.v[0] - before[0]), mass * (q.v[1] - before[1])],
+            impulse: std::array::from_fn(|j| mass * (q.v[j] - before[j])),
             wall: (2 * axis + side) as u8,
         })
     }
 
-    fn violation(&self, x: [f64; 2], radius: f64, t: f64, tol: f64) -> Option<String> {
-        for (axis, &xa) in x.iter().enumerate() {
+    fn violation(&self, x: [f64; D], radius: f64, t: f64, tol: f64) -> Option<String> {
+        for axis in 0..2 {
+            let xa = x[coord::<D>(axis)];
             if self.axes[axis].is_some() {
                 let reach = |side: usize| self.vib[2 * axis + side].map_or(0.0, |v| v.face(t).0);
                 let (lo, hi) = (radius + reach(0), self.l[axis] - radius - reach(1));

@@ -51,10 +51,11 @@ pub(crate) fn box_key(
     }
 }
 
-/// What a sphere scene (`dimension = 3`) can name today: periodic boxes, elastic,
-/// constant-`r` or TC collisions (or none), bath planes, the run, init and profile keys.
-/// Every other table, given as `(key, present)`, is refused by name, so that no
-/// 2D-only effect runs on spheres.
+/// What a sphere scene (`dimension = 3`) can name today: walls along x and z (hard,
+/// thermal, vibrating; y stays periodic), gravity, elastic, constant-`r` or TC collisions
+/// (or none), bath planes, size distributions, the run, init and profile keys. Every
+/// other table, given as `(key, present)`, is refused by name, so that no 2D-only effect
+/// runs on spheres.
 pub(crate) fn spheres_offer(tables: &[(&str, bool)]) -> Result<(), SceneError> {
     for &(key, present) in tables {
         if present {
@@ -62,8 +63,8 @@ pub(crate) fn spheres_offer(tables: &[(&str, bool)]) -> Result<(), SceneError> {
                 key,
                 format!(
                     "`[{key}]` is not available for spheres (dimension = 3) in this build: \
-                     sphere scenes are periodic boxes with elastic, constant-r or TC collisions \
-                     and bath planes"
+                     sphere scenes have walls, gravity, elastic, constant-r or TC collisions, \
+                     bath planes and size distributions"
                 ),
             ));
         }
@@ -72,6 +73,18 @@ pub(crate) fn spheres_offer(tables: &[(&str, bool)]) -> Result<(), SceneError> {
 }
 
 impl Scene {
+    /// The uniform acceleration in `D` dimensions, the vertical last (`None`: free
+    /// flight).
+    pub fn gravity_vector<const D: usize>(&self) -> Option<[f64; D]> {
+        let g = self.gravity?;
+        let all = [g[0], self.gravity_y.unwrap_or(0.0), g[1]];
+        Some(if D == 2 {
+            std::array::from_fn(|k| g[k])
+        } else {
+            std::array::from_fn(|k| all[k])
+        })
+    }
+
     /// The box sides in `D` dimensions, the vertical last: `[lx, ly]` for disks,
     /// `[lx, ly, lz]` for spheres.
     ///

@@ -1,23 +1,40 @@
-//! The `[gravity]` table of a scene: `g = [g_x, g_z]`, with field-named errors.
+//! The `[gravity]` table of a scene: `g = [g_x, g_z]` for disks, `g = [g_x, g_y, g_z]`
+//! for spheres, with field-named errors.
 
 use crate::error::SceneError;
 
-/// Validates `[gravity]` (`None`: free flight).
-pub(crate) fn gravity_key(v: Option<&toml::Value>) -> Result<Option<[f64; 2]>, SceneError> {
+/// Validates `[gravity]` (`None`: free flight) in `dimension` 2 or 3: the components
+/// along x and the vertical, and (spheres) the one along y.
+pub(crate) fn gravity_key(
+    v: Option<&toml::Value>,
+    dimension: usize,
+) -> Result<Option<([f64; 2], Option<f64>)>, SceneError> {
+    let form = if dimension == 3 {
+        "g = [g_x, g_y, g_z]"
+    } else {
+        "g = [g_x, g_z]"
+    };
     Ok(match v {
         None => None,
         Some(v) => {
             let shape = || {
                 SceneError::field(
                     "gravity",
-                    "must be a table with one key, g = [g_x, g_z] (numbers), e.g. [gravity] g = [0.0, -1.0]",
+                    format!(
+                        "must be a table with one key, {form} (numbers), e.g. [gravity] g = {}",
+                        if dimension == 3 {
+                            "[0.0, 0.0, -1.0]"
+                        } else {
+                            "[0.0, -1.0]"
+                        }
+                    ),
                 )
             };
             let t = v.as_table().ok_or_else(shape)?;
             if let Some(k) = t.keys().find(|k| k.as_str() != "g") {
                 return Err(SceneError::field(
                     format!("gravity.{k}"),
-                    "unknown key (the only key is g = [g_x, g_z])",
+                    format!("unknown key (the only key is {form})"),
                 ));
             }
             let arr = t.get("g").and_then(|g| g.as_array()).ok_or_else(shape)?;
@@ -27,10 +44,9 @@ pub(crate) fn gravity_key(v: Option<&toml::Value>) -> Result<Option<[f64; 2]>, S
                 .map(num)
                 .collect::<Option<_>>()
                 .ok_or_else(shape)?;
-            if g.len() != 2 {
+            if g.len() != dimension {
                 return Err(shape());
             }
-            let g = [g[0], g[1]];
             for (k, x) in g.iter().enumerate() {
                 if !x.is_finite() {
                     return Err(SceneError::field(
@@ -39,7 +55,11 @@ pub(crate) fn gravity_key(v: Option<&toml::Value>) -> Result<Option<[f64; 2]>, S
                     ));
                 }
             }
-            Some(g)
+            if dimension == 3 {
+                Some(([g[0], g[2]], Some(g[1])))
+            } else {
+                Some(([g[0], g[1]], None))
+            }
         }
     })
 }

@@ -129,8 +129,12 @@ pub struct Scene {
     pub box_y: Option<f64>,
     /// Walls along x and z (`None`: periodic along that axis), at `0` and the box length.
     pub walls: [Option<WallPair>; 2],
-    /// Uniform acceleration `[g_x, g_z]` (`None`: free flight).
+    /// Uniform acceleration along x and the vertical, `[g_x, g_z]` (`None`: free flight);
+    /// [`Scene::gravity_vector`] gives all components.
     pub gravity: Option<[f64; 2]>,
+    /// Spheres: the acceleration's component along y (`None` for disks or without
+    /// gravity).
+    pub gravity_y: Option<f64>,
     /// Rough disks (PHYSICS.md §7); `None`: smooth.
     pub rough: Option<RoughSpec>,
     /// Uniform shear flow through Lees–Edwards boundaries (PHYSICS-SHEAR.md §1);
@@ -393,10 +397,11 @@ impl Scene {
             shear: self.shear.map(ShearSpec::to_raw),
             gravity: self.gravity.map(|g| {
                 let mut t = toml::Table::new();
-                t.insert(
-                    "g".into(),
-                    toml::Value::Array(vec![g[0].into(), g[1].into()]),
-                );
+                let v = match self.gravity_y {
+                    Some(y) => vec![g[0].into(), y.into(), g[1].into()],
+                    None => vec![g[0].into(), g[1].into()],
+                };
+                t.insert("g".into(), toml::Value::Array(v));
                 toml::Value::Table(t)
             }),
             walls: (self.walls.iter().any(Option::is_some)).then(|| {
@@ -429,8 +434,6 @@ impl Scene {
         let (box_l, box_y) = box_key(dimension, raw.box_.lx, raw.box_.ly, raw.box_.lz)?;
         if dimension == 3 {
             spheres_offer(&[
-                ("walls", raw.walls.is_some()),
-                ("gravity", raw.gravity.is_some()),
                 ("rough", raw.rough.is_some()),
                 ("shear", raw.shear.is_some()),
                 ("rdf", raw.rdf.is_some()),
@@ -679,7 +682,10 @@ impl Scene {
                 ));
             }
         }
-        let gravity = gravity_key(raw.gravity.as_ref())?;
+        let (gravity, gravity_y) = match gravity_key(raw.gravity.as_ref(), dimension)? {
+            Some((g, y)) => (Some(g), y),
+            None => (None, None),
+        };
         let rough = match &raw.rough {
             None => None,
             Some(v) => Some(RoughSpec::from_toml(v, &species)?),
@@ -749,6 +755,7 @@ impl Scene {
             box_y,
             walls,
             gravity,
+            gravity_y,
             rough,
             shear,
             species,

@@ -55,11 +55,14 @@ impl Rules<3> for Spheres {
     }
 }
 
-/// The effects of a sphere scene (`dimension = 3`) as static types: a periodic box
-/// with free flight, elastic, constant `r`, the TC model or no collisions, with or
-/// without bath planes (the scene refuses the rest by name).
+/// The effects of a sphere scene (`dimension = 3`) as static types: free flight or
+/// gravity, a periodic box or walls along x and z, elastic, constant `r`, the TC model or
+/// no collisions, with or without bath planes (the scene refuses the rest by name).
 pub fn dispatch_spheres<V: WithEffects<3>>(scene: &Scene, v: V) -> V::Output {
-    with_boundary::<3, Spheres, V, Ballistic, Periodic>(scene, v, Ballistic, Periodic)
+    match scene.gravity_vector::<3>() {
+        None => with_flight::<3, Spheres, V, Ballistic>(scene, v, Ballistic),
+        Some(g) => with_flight::<3, Spheres, V, Gravity<3>>(scene, v, Gravity { g }),
+    }
 }
 
 /// The one place where a scene's effects become types: periodic or walled, elastic,
@@ -71,20 +74,24 @@ pub fn dispatch<V: WithEffects>(scene: &Scene, v: V) -> V::Output {
         return with_shear(scene, v, LeesEdwards::new(sh.rate, scene.box_l, sh.offset));
     }
     match scene.gravity {
-        None => with_flight(scene, v, Ballistic),
-        Some(g) => with_flight(scene, v, Gravity::<2> { g }),
+        None => with_flight::<2, Disks, V, Ballistic>(scene, v, Ballistic),
+        Some(g) => with_flight::<2, Disks, V, Gravity>(scene, v, Gravity { g }),
     }
 }
 
-fn with_flight<V: WithEffects, F: Flight>(scene: &Scene, v: V, flight: F) -> V::Output {
+fn with_flight<const D: usize, R: Rules<D>, V: WithEffects<D>, F: Flight<D>>(
+    scene: &Scene,
+    v: V,
+    flight: F,
+) -> V::Output {
     if scene.walls.iter().all(Option::is_none) {
-        with_boundary::<2, Disks, V, F, Periodic>(scene, v, flight, Periodic)
+        with_boundary::<D, R, V, F, Periodic>(scene, v, flight, Periodic)
     } else {
         let mut walls = Walls::new(scene.walls, scene.box_l, walls_rng(scene.seed));
         if let Some(tc) = scene.tc {
             walls = walls.with_tc(tc, scene.n());
         }
-        with_boundary::<2, Disks, V, F, Walls>(scene, v, flight, walls)
+        with_boundary::<D, R, V, F, Walls>(scene, v, flight, walls)
     }
 }
 

@@ -301,7 +301,7 @@ fn random_placement<const D: usize>(
     Ok(placed)
 }
 
-/// A simple cubic lattice of spheres in a periodic box: `n_x n_y n_z ≥ N` sites with
+/// A simple cubic lattice of spheres: `n_x n_y n_z ≥ N` sites with
 /// the spacing along each axis as even as the sides allow, the sites chosen and the
 /// species assigned by a seeded shuffle (it holds volume fractions up to `π/6 ≈ 0.52`
 /// for a cube; the run's first collisions melt it).
@@ -309,7 +309,26 @@ fn cubic_placement<const D: usize>(
     scene: &Scene,
     rng: &mut ChaCha8Rng,
 ) -> Result<Vec<([f64; D], Disk)>, RunError> {
-    let l = scene.sides::<D>();
+    let sides = scene.sides::<D>();
+    let rmax = scene.max_radius();
+    // Between walls (x and the vertical) the lattice fills the band the largest centres
+    // can reach, beyond a vibrating wall's sweep, as the disks' lattice does.
+    let band = |k: usize| {
+        let walls = match k {
+            0 => scene.walls[0],
+            a if a == D - 1 => scene.walls[1],
+            _ => None,
+        };
+        match walls {
+            Some(p) => (
+                rmax + p.low.reach(),
+                sides[k] - 2.0 * rmax - p.low.reach() - p.high.reach(),
+            ),
+            None => (0.0, sides[k]),
+        }
+    };
+    let origin: [f64; D] = std::array::from_fn(|k| band(k).0);
+    let l: [f64; D] = std::array::from_fn(|k| band(k).1);
     let n = scene.n();
     let measure: f64 = l.iter().product();
     let spacing = (measure / n as f64).powf(1.0 / D as f64);
@@ -343,7 +362,7 @@ fn cubic_placement<const D: usize>(
             std::array::from_fn(|k| {
                 let c = s % nc[k];
                 s /= nc[k];
-                (c as f64 + 0.5) * l[k] / nc[k] as f64
+                origin[k] + (c as f64 + 0.5) * l[k] / nc[k] as f64
             })
         })
         .collect();

@@ -240,7 +240,10 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
         }
     }
     if let Some(g) = scene.gravity {
-        e.push(format!("gravity g = ({}, {})", g[0], g[1]));
+        e.push(match scene.gravity_y {
+            Some(y) => format!("gravity g = ({}, {y}, {})", g[0], g[1]),
+            None => format!("gravity g = ({}, {})", g[0], g[1]),
+        });
     }
     e.push(format!("profiles ({} slices)", scene.slices));
     if scene.checker != crate::io::scene::Checker::Off {
