@@ -3,12 +3,14 @@
 
 use crate::error::SceneError;
 
-/// Validates `[gravity]` (`None`: free flight) in `dimension` 2 or 3: the components
-/// along x and the vertical, and (spheres) the one along y.
+/// A scene's gravity: the components along x and the vertical, and (spheres) along y.
+pub(crate) type GravityKey = ([f64; 2], Option<f64>);
+
+/// Validates `[gravity]` (`None`: free flight) in `dimension` 2 or 3.
 pub(crate) fn gravity_key(
     v: Option<&toml::Value>,
     dimension: usize,
-) -> Result<Option<([f64; 2], Option<f64>)>, SceneError> {
+) -> Result<Option<GravityKey>, SceneError> {
     let form = if dimension == 3 {
         "g = [g_x, g_y, g_z]"
     } else {
