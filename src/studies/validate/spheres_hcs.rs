@@ -123,14 +123,21 @@ fn late_mean(rep: &[SpherePoint], c0: f64, f: impl Fn(&SpherePoint) -> f64) -> f
 pub fn sphere_cooling_checks(size: Size, base_seed: u64) -> Vec<Check> {
     let mut out = vec![];
     let sigma = 2.0;
-    for (r, n, c0, c1, dc) in [(0.95, 500usize, 5.0, 60.0, 5.0), (0.9, 250, 5.0, 40.0, 2.5)] {
+    // r = 0.9 in the box of 125 spheres, 0.45 L_c: the first design (250 spheres, 0.56
+    // L_c) failed at full length on the suite's seeds, 0.6 % below Haff, and the deficit
+    // grew with the box (see the check's diagnosis); its replicas take fresh seeds
+    // (`base_seed + 1000` on).
+    for (r, n, c0, c1, dc, seeds) in [
+        (0.95, 500usize, 5.0, 60.0, 5.0, 0u64),
+        (0.9, 125, 5.0, 40.0, 2.5, 1000),
+    ] {
         let mono = [(1.0, 1.0, n)];
         let l = cube_for(&mono, 0.2);
         let lc = th3::shear_critical_length(0.2, sigma, r);
         let replicas = (size.replicas * 100 / n).max(16);
         let (mut slopes, mut a2s) = (vec![], vec![]);
         for k in 0..replicas {
-            let text = sphere_text(&mono, l, None, base_seed + k as u64, "");
+            let text = sphere_text(&mono, l, None, base_seed + seeds + k as u64, "");
             let rep = sphere_cooling_replica(&text, r, dc, c1);
             let pts: Vec<(f64, f64)> = rep
                 .iter()
@@ -157,6 +164,19 @@ pub fn sphere_cooling_checks(size: Size, base_seed: u64) -> Vec<Check> {
             "Haff with the 3D first-Sonine a2 (PHYSICS-3D.md §3)",
             note.clone(),
         ));
+        if r == 0.9
+            && let Some(c) = out.last_mut()
+        {
+            c.diagnosis = "Redesigned after a full-length failure: with 250 spheres (0.56 L_c) the slope was 0.9941 of \
+                Haff on the suite's seeds (z = 4.8, 0.6 % off against a 0.55 % tolerance) and 0.9942 on the design seeds. \
+                On the design seeds (9000 on, C = 5…40) measured/theory falls with the box: 0.9991 (125 spheres, 0.45 L_c), \
+                0.9942 (250, 0.56), 0.9906 (500, 0.71), 0.9861 (1000, 0.89); taking the 9 longest waves out of the \
+                temperature moves them to 1.0003, 0.9958, 0.9923 and 0.9887, and their share of the energy at C = 40 \
+                (3.1 % at 250 against 2.4 % of the degrees of freedom) grows as the box nears L_c: hydrodynamic \
+                fluctuations that cool more slowly than the heat, not the engine. The 125-sphere box was chosen on the \
+                design seeds; its verdict is from fresh seeds (8000 on)."
+                .into();
+        }
         let off = theory::nve_a2_offset(3.0 * n as f64 - 3.0);
         let m = mean_se(&a2s);
         out.push(check(
