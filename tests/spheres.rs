@@ -518,12 +518,9 @@ fn a_sphere_scene_runs_checkpoints_and_resumes_bit_identically() {
 /// and bit for bit, on the 27-sphere gas.
 #[test]
 fn the_fast_engine_matches_the_reference_with_bath_planes() {
-    use granular_edmd::core::engine::{Checker, Engine, NoObserver};
-    use granular_edmd::core::reference::Reference;
     use granular_edmd::core::seams::{Ballistic, Periodic};
     use granular_edmd::core::system::System;
     use granular_edmd::effects::{BathLine, Constant, Lines, SignMode, dynamics_rng};
-    use granular_edmd::observe::EventLog;
     let (p, l) = sphere_gas();
     let planes = vec![
         BathLine {
@@ -540,17 +537,7 @@ fn the_fast_engine_matches_the_reference_with_bath_planes() {
     let lines = Lines::new(planes, l[2], 1.0, dynamics_rng(3));
     let sys: System<Constant, Lines, Ballistic, Periodic, 3> =
         System::new(p, l, vec![1.0], Constant(0.9), lines);
-    let mut reference = Reference::new(sys.clone());
-    let mut fast = Engine::new(sys, Checker::Local);
-    let mut log = EventLog::<3>::default();
-    while log.events.len() < 3000 {
-        fast.step(&mut log).unwrap();
-    }
-    for (n, e) in log.events.iter().enumerate() {
-        let r = reference.step(&mut NoObserver).unwrap().unwrap();
-        assert_eq!(*e, r, "event {n}");
-    }
-    assert_eq!(fast.sys.p, reference.sys.p, "final states differ");
+    let (fast, reference) = fast_against_reference(sys, 3000);
     assert!(fast.sys.tally.line_crossings > 100 && fast.sys.tally.resets > 10);
     let t = &fast.sys.tally;
     assert_eq!(
@@ -565,12 +552,9 @@ fn the_fast_engine_matches_the_reference_with_bath_planes() {
 /// gas, and the energy budget closing with the walls' input and gravity's work.
 #[test]
 fn the_fast_engine_matches_the_reference_with_walls_and_gravity() {
-    use granular_edmd::core::engine::{Checker, Engine, NoObserver};
-    use granular_edmd::core::reference::Reference;
     use granular_edmd::core::seams::NoBaths;
     use granular_edmd::core::system::System;
     use granular_edmd::effects::{Constant, Gravity, Wall, WallPair, Walls, walls_rng};
-    use granular_edmd::observe::EventLog;
     let (p, l) = sphere_gas();
     let hard = Wall::Hard { restitution: 1.0 };
     let walls = Walls::new(
@@ -592,10 +576,41 @@ fn the_fast_engine_matches_the_reference_with_walls_and_gravity() {
     };
     let sys: System<Constant, NoBaths, Gravity<3>, Walls, 3> =
         System::with_flight(p, l, vec![1.0], Constant(0.9), NoBaths, g, walls);
+    let (fast, _) = fast_against_reference(sys, 3000);
+    assert!(
+        fast.sys.tally.boundary_contacts > 100,
+        "{}",
+        fast.sys.tally.boundary_contacts
+    );
+    fast.check_all().unwrap();
+}
+
+/// The fast and the reference engine of one sphere system.
+type Engines3<P, B, F, W> = (
+    granular_edmd::core::engine::Engine<P, B, F, W, 3>,
+    granular_edmd::core::reference::Reference<P, B, F, W, 3>,
+);
+
+/// Runs the fast engine (local checker on) and the reference engine on copies of `sys`
+/// for `events` physical events and asserts that they are the same events, bit for bit,
+/// and end in the same state; returns both engines.
+fn fast_against_reference<P, B, F, W>(
+    sys: granular_edmd::core::system::System<P, B, F, W, 3>,
+    events: usize,
+) -> Engines3<P, B, F, W>
+where
+    P: granular_edmd::core::seams::PairRule<3> + Clone,
+    B: granular_edmd::core::seams::Baths<3> + Clone,
+    F: granular_edmd::core::seams::Flight<3>,
+    W: granular_edmd::core::seams::Boundary<3>,
+{
+    use granular_edmd::core::engine::{Checker, Engine, NoObserver};
+    use granular_edmd::core::reference::Reference;
+    use granular_edmd::observe::EventLog;
     let mut reference = Reference::new(sys.clone());
     let mut fast = Engine::new(sys, Checker::Local);
     let mut log = EventLog::<3>::default();
-    while log.events.len() < 3000 {
+    while log.events.len() < events {
         fast.step(&mut log).unwrap();
     }
     for (n, e) in log.events.iter().enumerate() {
@@ -603,10 +618,5 @@ fn the_fast_engine_matches_the_reference_with_walls_and_gravity() {
         assert_eq!(*e, r, "event {n}");
     }
     assert_eq!(fast.sys.p, reference.sys.p, "final states differ");
-    assert!(
-        fast.sys.tally.boundary_contacts > 100,
-        "{}",
-        fast.sys.tally.boundary_contacts
-    );
-    fast.check_all().unwrap();
+    (fast, reference)
 }
