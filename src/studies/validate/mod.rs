@@ -24,6 +24,7 @@ mod shear;
 mod sizes;
 mod spheres;
 mod spheres_hcs;
+mod spheres_walls;
 mod structure;
 mod transients;
 mod wall_contacts;
