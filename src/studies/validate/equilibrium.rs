@@ -75,12 +75,17 @@ fn equilibrium(species: &[(f64, f64, usize)], nu: f64, seed: u64, size: Size) ->
 
 /// Kolmogorov–Smirnov statistic `√n · sup |F_n − F|` of `x` against Exp(1).
 pub fn ks_exp(x: &[f64]) -> f64 {
+    ks_statistic(x, |xi| 1.0 - (-xi).exp())
+}
+
+/// Kolmogorov–Smirnov statistic `√n · sup |F_n − F|` of `x` against the CDF `cdf`.
+pub fn ks_statistic(x: &[f64], cdf: impl Fn(f64) -> f64) -> f64 {
     let mut v = x.to_vec();
     v.sort_by(f64::total_cmp);
     let n = v.len() as f64;
     let mut d = 0.0f64;
     for (k, &xi) in v.iter().enumerate() {
-        let f = 1.0 - (-xi).exp();
+        let f = cdf(xi);
         d = d
             .max((f - k as f64 / n).abs())
             .max(((k + 1) as f64 / n - f).abs());

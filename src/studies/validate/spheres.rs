@@ -79,7 +79,7 @@ pub fn sphere_engine_with<P: PairRule<3>, B: Baths<3>, F: Flight<3>, W: Boundary
     )
 }
 
-fn run3<P: PairRule<3>, B: Baths<3>>(e: &mut SphereEngine<P, B>, collisions: u64) {
+pub(super) fn run3<P: PairRule<3>, B: Baths<3>>(e: &mut SphereEngine<P, B>, collisions: u64) {
     let why = e
         .run(
             Stop {
@@ -189,17 +189,9 @@ fn equilibrium_of(s: &Scene, size: Size) -> (SphereEngine<Elastic, NoBaths>, Equ
 /// Kolmogorov–Smirnov statistic `√n · sup |F_n − F|` of `x` against Gamma(3/2, 1), the
 /// law of `m v²/(2T)` for a Maxwellian in 3D: `F(x) = erf(√x) − 2√(x/π) e^{−x}`.
 pub fn ks_gamma32(x: &[f64]) -> f64 {
-    let mut v = x.to_vec();
-    v.sort_by(f64::total_cmp);
-    let n = v.len() as f64;
-    let mut d = 0.0f64;
-    for (k, &xi) in v.iter().enumerate() {
-        let f = statrs::function::erf::erf(xi.sqrt()) - 2.0 * (xi / PI).sqrt() * (-xi).exp();
-        d = d
-            .max((f - k as f64 / n).abs())
-            .max(((k + 1) as f64 / n - f).abs());
-    }
-    d * n.sqrt()
+    super::equilibrium::ks_statistic(x, |xi| {
+        statrs::function::erf::erf(xi.sqrt()) - 2.0 * (xi / PI).sqrt() * (-xi).exp()
+    })
 }
 
 fn scaled(m: MeanSe, f: f64) -> MeanSe {
@@ -497,8 +489,15 @@ fn fixed_momentum_check(size: Size) -> Check {
         }
         ratios.push(th / tl);
     }
-    let m_tot = 30.0;
-    let theory = (1.0 - 10.0 / m_tot) / (1.0 - 1.0 / m_tot);
+    // The zero-momentum temperatures of the two species at a common T (any dimension).
+    let sp = species.map(|(a, m, c)| Sp {
+        a,
+        m,
+        n: c as f64,
+        t: 1.0,
+    });
+    let zm = theory::zero_momentum_temperatures(&sp);
+    let theory = zm[1] / zm[0];
     check(
         G,
         "fixed-momentum equipartition T_heavy/T_light, 20 spheres + 1 of mass 10",

@@ -43,17 +43,7 @@ pub fn sphere_cooling_replica(text: &str, r: f64, dc: f64, c_max: f64) -> Vec<Sp
     while c <= c_max + 1e-9 {
         let target = (c * n as f64 / 2.0).round() as u64;
         if target > e.sys.tally.collisions {
-            let why = e
-                .run(
-                    Stop {
-                        collisions: target,
-                        time: None,
-                    },
-                    &mut NoObserver,
-                    &mut Control::none(),
-                )
-                .expect("cooling runs do not fail");
-            assert_eq!(why, crate::core::engine::StopReason::Collisions);
+            super::spheres::run3(&mut e, target);
         }
         let mut ke = vec![0.0; ns];
         let (mut m2, mut m4, mut n0) = (0.0, 0.0, 0.0);
