@@ -442,9 +442,8 @@ slices = 12
 #[test]
 fn a_sphere_scene_runs_checkpoints_and_resumes_bit_identically() {
     use granular_edmd::core::engine::Control;
-    use granular_edmd::io::checkpoint::read_file;
     use granular_edmd::io::scene::Scene;
-    use granular_edmd::run::{Checkpointing, RunOptions, run_scene, run_scene_checkpointed};
+    use granular_edmd::run::{RunOptions, run_scene};
     let s = Scene::from_toml(SPHERE_SCENE, "spheres").unwrap();
     assert_eq!((s.dimension, s.sides::<3>()), (3, [20.0, 20.0, 60.0]));
     let straight = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
@@ -462,28 +461,7 @@ fn a_sphere_scene_runs_checkpoints_and_resumes_bit_identically() {
     let (lo, hi) = (straight.profiles[0].z_paper, straight.profiles[11].z_paper);
     assert!((lo - 2.5 / 2.0).abs() < 1e-12 && (hi - 57.5 / 2.0).abs() < 1e-12);
 
-    let dir = std::env::temp_dir().join(format!("edmd-spheres-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("ck.edmd");
-    let ck = Checkpointing {
-        write: Some(path.clone()),
-        every_seconds: f64::INFINITY,
-        scene_text: SPHERE_SCENE.into(),
-        resume: None,
-    };
-    let opts = RunOptions {
-        seed: None,
-        warmup: None,
-        collisions: Some(30_000),
-    };
-    run_scene_checkpointed(&s, opts, &mut Control::none(), &ck).unwrap();
-    let (header, body) = read_file(&path).unwrap();
-    let ck = Checkpointing {
-        resume: Some((header, body)),
-        ..Checkpointing::default()
-    };
-    let resumed =
-        run_scene_checkpointed(&s, RunOptions::default(), &mut Control::none(), &ck).unwrap();
+    let resumed = resumed_run(SPHERE_SCENE, "plain");
     let bits = |p: &[granular_edmd::core::system::Particle<3>]| {
         p.iter()
             .flat_map(|q| q.x.iter().chain(&q.v).map(|v| v.to_bits()))
@@ -510,7 +488,123 @@ fn a_sphere_scene_runs_checkpoints_and_resumes_bit_identically() {
     }
     let p = |o: &granular_edmd::run::RunOutput| serde_json::to_string(&o.summary.pressure).unwrap();
     assert_eq!(p(&straight), p(&resumed));
+}
+
+/// The scene `text` run to 30 000 collisions with a checkpoint written there, then
+/// resumed from that checkpoint to the scene's end.
+fn resumed_run(text: &str, tag: &str) -> granular_edmd::run::RunOutput {
+    use granular_edmd::core::engine::Control;
+    use granular_edmd::io::checkpoint::read_file;
+    use granular_edmd::io::scene::Scene;
+    use granular_edmd::run::{Checkpointing, RunOptions, run_scene_checkpointed};
+    let s = Scene::from_toml(text, "spheres").unwrap();
+    let dir = std::env::temp_dir().join(format!("edmd-spheres-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ck.edmd");
+    let ck = Checkpointing {
+        write: Some(path.clone()),
+        every_seconds: f64::INFINITY,
+        scene_text: text.into(),
+        resume: None,
+    };
+    let opts = RunOptions {
+        seed: None,
+        warmup: None,
+        collisions: Some(30_000),
+    };
+    run_scene_checkpointed(&s, opts, &mut Control::none(), &ck).unwrap();
+    let (header, body) = read_file(&path).unwrap();
+    let ck = Checkpointing {
+        resume: Some((header, body)),
+        ..Checkpointing::default()
+    };
+    let resumed =
+        run_scene_checkpointed(&s, RunOptions::default(), &mut Control::none(), &ck).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
+    resumed
+}
+
+/// Rough spheres (β = 0.3, q = 2/5 by default) on the same scene: the energy budget
+/// closes to round-off with the spins' energy and the planes' spin draws in it, the
+/// rotational temperatures are reported per rotational degree of freedom (near the
+/// translational ones, as bath planes that thermalize both keep them), and a resumed run
+/// ends bit for bit where the straight run does, spins included.
+#[test]
+fn a_rough_sphere_scene_closes_its_budget_and_resumes_bit_identically() {
+    use granular_edmd::core::engine::Control;
+    use granular_edmd::io::scene::Scene;
+    use granular_edmd::run::{RunOptions, run_scene};
+    let text = format!("{SPHERE_SCENE}[rough]\nbeta = 0.3\n");
+    let s = Scene::from_toml(&text, "rough-spheres").unwrap();
+    assert_eq!(s.rough.as_ref().unwrap().inertia, vec![0.4, 0.4]);
+    let straight = run_scene(&s, RunOptions::default(), &mut Control::none()).unwrap();
+    let sum = &straight.summary;
+    assert!(sum.energy.relative_residual < 1e-12, "{:?}", sum.energy);
+    let rot = &sum.rot_temperature_by_species;
+    let tr = &sum.temperature_by_species;
+    for k in ["small", "large"] {
+        let (a, b) = (rot[k].mean, tr[k].mean);
+        assert!(
+            a > 0.5 * b && a < 1.5 * b,
+            "{k}: T_rot {a} against T_tr {b}"
+        );
+    }
+    let resumed = resumed_run(&text, "rough");
+    let bits = |o: &granular_edmd::run::RunOutput| {
+        let p = o.final_spheres.iter();
+        p.flat_map(|q| q.x.iter().chain(&q.v).map(|v| v.to_bits()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&straight), bits(&resumed));
+    let j = |o: &granular_edmd::run::RunOutput| {
+        serde_json::to_string(&o.summary.rotational_temperature_by_species).unwrap()
+    };
+    assert_eq!(j(&straight), j(&resumed));
+}
+
+/// The fast engine against the reference engine for rough spheres (β = 0.4 between
+/// equal spheres, r = 0.9) between two bath planes that redraw the spins: event by
+/// event and bit for bit on the 27-sphere gas, spins included, and the energy budget
+/// closing with the spins' energy.
+#[test]
+fn the_fast_engine_matches_the_reference_with_rough_spheres() {
+    use granular_edmd::core::seams::{Ballistic, PairRule, Periodic};
+    use granular_edmd::core::system::System;
+    use granular_edmd::effects::rough::{LineSpin, Spin};
+    use granular_edmd::effects::{BathLine, Constant, Lines, Rough, SignMode, dynamics_rng};
+    let (p, l) = sphere_gas();
+    let planes = [0.25, 0.75].map(|f| BathLine {
+        z: f * l[2],
+        temperature: 4.0 * f,
+        sign: SignMode::Random,
+    });
+    let lines = Lines::new(planes.to_vec(), l[2], 1.0, dynamics_rng(3));
+    let spin = Spin::Thermal {
+        temperature: 1.0,
+        seed: 6,
+    };
+    let rule: Rough<Constant, 3> = Rough::with_lines(
+        Constant(0.9),
+        vec![0.4],
+        vec![0.4],
+        spin,
+        LineSpin::Thermal { seed: 6 },
+    );
+    let sys: System<_, Lines, Ballistic, Periodic, 3> = System::new(p, l, vec![1.0], rule, lines);
+    let e0 = sys.kinetic_energy() + sys.rule.internal_energy();
+    let (fast, reference) = fast_against_reference(sys, 3000);
+    let t = &fast.sys.tally;
+    let e1 = fast.sys.kinetic_energy() + fast.sys.rule.internal_energy();
+    let residual = e1 - e0 - t.bath_input.value() + t.collision_loss.value();
+    assert!(
+        residual.abs() < 1e-12 * t.bath_input.value().abs(),
+        "budget {residual}"
+    );
+    assert!(fast.sys.tally.line_crossings > 100 && fast.sys.tally.resets > 10);
+    let w = |r: &Rough<Constant, 3>| r.omega().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(w(&fast.sys.rule), w(&reference.sys.rule));
+    assert_eq!(fast.sys.rule.omega().len(), 3 * 27);
+    fast.check_all().unwrap();
 }
 
 /// The fast engine against the reference engine with two bath planes (r = 0.9): the

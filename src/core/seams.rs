@@ -98,8 +98,9 @@ pub trait PairRule<const D: usize = 2> {
     fn internal_energy(&self) -> f64 {
         0.0
     }
-    /// Angular velocities and moments of inertia of the disks (rough disks), for the
-    /// observers; `None` for smooth disks.
+    /// Angular velocities (`D(D − 1)/2` numbers per particle: one for a disk, three
+    /// for a sphere) and moments of inertia (rough particles), for the observers;
+    /// `None` for smooth ones.
     fn spins(&self) -> Option<(&[f64], &[f64])> {
         None
     }

@@ -1,24 +1,31 @@
-//! Rough disks (PHYSICS.md §7): an angular velocity per disk, a moment of inertia
-//! `I = q m a²` per disk (`q` per species; `m` and `a` the disk's own, so a size
-//! distribution gets each disk's inertia), and a constant tangential restitution `β ∈ [−1, 1]` per
+//! Rough disks (PHYSICS.md §7) and rough spheres (PHYSICS-3D.md §1): an angular
+//! velocity per particle (a scalar for disks, a 3-vector for spheres), a moment of inertia
+//! `I = q m a²` per particle (`q` per species; `m` and `a` the particle's own, so a size
+//! distribution gets each particle's inertia), and a constant tangential restitution `β ∈ [−1, 1]` per
 //! pair of species, on top of any normal rule (elastic, constant `r`, the TC model),
-//! through [`kinematics::rough_collide`]. `β = −1` is the smooth rule, bit for bit in
-//! positions and velocities. The spins are the rule's own state: the core never sees
+//! through [`kinematics::rough_collide`] (disks) or [`kinematics::rough_collide_3d`]
+//! (spheres). `β = −1` is the smooth rule, bit for bit in positions and velocities. The spins are the rule's own state: the core never sees
 //! them (free flight does not change them); the energy budget counts their energy
 //! through [`PairRule::internal_energy`].
 //!
 //! At a bath line (a crossing, or a reset after a collision) the spin is redrawn from
-//! the line's Maxwellian, `ω` Gaussian with `⟨I ω²⟩ = T_line` (the line thermalizes
+//! the line's Maxwellian, each component of `ω` Gaussian with `⟨I ω_k²⟩ = T_line` (the line thermalizes
 //! every degree of freedom it touches, as a wall of the same temperature would), from
 //! ChaCha8 stream 4 of the scene seed; [`LineSpin::Keep`] leaves spins to collisions.
 
-use crate::core::kinematics::{self, RoughDisk};
+use crate::core::kinematics::{self, RoughDisk, RoughSphere};
 use crate::core::persist::{CheckpointError, Reader, Writer};
 use crate::core::seams::{Contact, PairOutcome, PairRule};
 
-/// Rough disks on top of the normal rule `P`.
+/// Components of the angular velocity in `d` dimensions, `d(d − 1)/2`: one for disks
+/// (about the axis normal to the plane), three for spheres.
+pub const fn spin_components(d: usize) -> usize {
+    d * (d - 1) / 2
+}
+
+/// Rough disks (`D = 2`) or rough spheres (`D = 3`) on top of the normal rule `P`.
 #[derive(Clone, Debug)]
-pub struct Rough<P> {
+pub struct Rough<P, const D: usize = 2> {
     normal: P,
     /// `β` by species pair, row-major.
     beta: Vec<f64>,
@@ -30,7 +37,8 @@ pub struct Rough<P> {
     /// Radius and moment of inertia of each disk.
     radius: Vec<f64>,
     inertia: Vec<f64>,
-    /// Angular velocity of each disk.
+    /// Angular velocity of each particle, [`spin_components`]`(D)` numbers per
+    /// particle.
     omega: Vec<f64>,
     spin: Spin,
     line_spin: LineSpin,
@@ -62,8 +70,8 @@ fn gaussian(rng: &mut rand_chacha::ChaCha8Rng) -> f64 {
 pub enum Spin {
     /// `ω = 0` (for the relaxation check).
     Zero,
-    /// `ω` Gaussian with `⟨I ω²⟩ = T` (equipartition with the initial translation),
-    /// from ChaCha8 stream 3 of `seed` (so the translational initial state is the one
+    /// Each component of `ω` Gaussian with `⟨I ω_k²⟩ = T` (equipartition with the
+    /// initial translation), from ChaCha8 stream 3 of `seed` (so the translational initial state is the one
     /// the smooth scene has).
     Thermal {
         /// Rotational temperature.
@@ -73,7 +81,10 @@ pub enum Spin {
     },
 }
 
-impl<P: PairRule> Rough<P> {
+impl<P, const D: usize> Rough<P, D> {
+    /// Components of each particle's angular velocity.
+    const K: usize = spin_components(D);
+
     /// Rough disks with `q = I/(m a²)` by species and `β` by pair of species
     /// (`beta[a·ns + b]`, symmetric); each disk's radius, inertia, species and spin are
     /// set by [`PairRule::init`] from the initial state. Lines keep the spins.
@@ -112,7 +123,7 @@ impl<P: PairRule> Rough<P> {
         }
     }
 
-    /// The angular velocities.
+    /// The angular velocities, [`spin_components`]`(D)` numbers per particle.
     pub fn omega(&self) -> &[f64] {
         &self.omega
     }
@@ -123,7 +134,7 @@ impl<P: PairRule> Rough<P> {
     }
 }
 
-impl<P: PairRule> PairRule for Rough<P> {
+impl<P: PairRule<D>, const D: usize> PairRule<D> for Rough<P, D> {
     const COLLIDES: bool = P::COLLIDES;
 
     #[inline(always)]
@@ -132,36 +143,66 @@ impl<P: PairRule> PairRule for Rough<P> {
     }
 
     #[inline]
-    fn collide(&mut self, c: &Contact) -> PairOutcome {
+    fn collide(&mut self, c: &Contact<D>) -> PairOutcome<D> {
         let r = self.normal.restitution(c.a, c.b, c.t);
         let (sa, sb) = (self.species[c.a] as usize, self.species[c.b] as usize);
-        let d1 = RoughDisk {
-            v: c.va,
-            w: self.omega[c.a],
-            m: c.ma,
-            a: self.radius[c.a],
-            i: self.inertia[c.a],
-        };
-        let d2 = RoughDisk {
-            v: c.vb,
-            w: self.omega[c.b],
-            m: c.mb,
-            a: self.radius[c.b],
-            i: self.inertia[c.b],
-        };
-        let o = kinematics::rough_collide(d1, d2, c.n, r, self.beta[sa * self.ns + sb]);
-        self.omega[c.a] = o.w1;
-        self.omega[c.b] = o.w2;
-        PairOutcome {
-            v1: o.v1,
-            v2: o.v2,
-            vn: o.vn,
-            energy_loss: o.energy_loss,
-            r,
+        let beta = self.beta[sa * self.ns + sb];
+        // `D` is a constant: one branch is compiled out; the array copies are free.
+        if D == 2 {
+            let d1 = RoughDisk {
+                v: [c.va[0], c.va[1]],
+                w: self.omega[c.a],
+                m: c.ma,
+                a: self.radius[c.a],
+                i: self.inertia[c.a],
+            };
+            let d2 = RoughDisk {
+                v: [c.vb[0], c.vb[1]],
+                w: self.omega[c.b],
+                m: c.mb,
+                a: self.radius[c.b],
+                i: self.inertia[c.b],
+            };
+            let o = kinematics::rough_collide(d1, d2, [c.n[0], c.n[1]], r, beta);
+            self.omega[c.a] = o.w1;
+            self.omega[c.b] = o.w2;
+            PairOutcome {
+                v1: std::array::from_fn(|k| o.v1[k]),
+                v2: std::array::from_fn(|k| o.v2[k]),
+                vn: o.vn,
+                energy_loss: o.energy_loss,
+                r,
+            }
+        } else {
+            let w = |i: usize| -> [f64; 3] { std::array::from_fn(|k| self.omega[3 * i + k]) };
+            let s1 = RoughSphere {
+                v: std::array::from_fn(|k| c.va[k]),
+                w: w(c.a),
+                m: c.ma,
+                a: self.radius[c.a],
+                i: self.inertia[c.a],
+            };
+            let s2 = RoughSphere {
+                v: std::array::from_fn(|k| c.vb[k]),
+                w: w(c.b),
+                m: c.mb,
+                a: self.radius[c.b],
+                i: self.inertia[c.b],
+            };
+            let o = kinematics::rough_collide_3d(s1, s2, std::array::from_fn(|k| c.n[k]), r, beta);
+            self.omega[3 * c.a..3 * c.a + 3].copy_from_slice(&o.w1);
+            self.omega[3 * c.b..3 * c.b + 3].copy_from_slice(&o.w2);
+            PairOutcome {
+                v1: std::array::from_fn(|k| o.v1[k]),
+                v2: std::array::from_fn(|k| o.v2[k]),
+                vn: o.vn,
+                energy_loss: o.energy_loss,
+                r,
+            }
         }
     }
 
-    fn init(&mut self, p: &[crate::core::particle::Particle]) {
+    fn init(&mut self, p: &[crate::core::particle::Particle<D>]) {
         self.normal.init(p);
         self.species = p.iter().map(|q| q.species).collect();
         self.radius = p.iter().map(|q| q.radius).collect();
@@ -169,15 +210,17 @@ impl<P: PairRule> PairRule for Rough<P> {
             .iter()
             .map(|d| self.q[d.species as usize] * d.mass * d.radius * d.radius)
             .collect();
+        let k = Self::K;
         self.omega = match self.spin {
-            Spin::Zero => vec![0.0; p.len()],
+            Spin::Zero => vec![0.0; k * p.len()],
             Spin::Thermal { temperature, seed } => {
                 use rand::SeedableRng;
                 let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
                 rng.set_stream(3);
                 self.inertia
                     .iter()
-                    .map(|i| gaussian(&mut rng) * (temperature / i).sqrt())
+                    .flat_map(|i| std::iter::repeat_n((temperature / i).sqrt(), k))
+                    .map(|s| gaussian(&mut rng) * s)
                     .collect()
             }
         };
@@ -188,9 +231,14 @@ impl<P: PairRule> PairRule for Rough<P> {
             return 0.0;
         }
         let inertia = self.inertia[i];
-        let before = 0.5 * inertia * self.omega[i] * self.omega[i];
-        self.omega[i] = gaussian(&mut self.rng) * (temperature / inertia).sqrt();
-        0.5 * inertia * self.omega[i] * self.omega[i] - before
+        let k = Self::K;
+        let mut de = 0.0;
+        for w in &mut self.omega[k * i..k * i + k] {
+            let before = 0.5 * inertia * *w * *w;
+            *w = gaussian(&mut self.rng) * (temperature / inertia).sqrt();
+            de += 0.5 * inertia * *w * *w - before;
+        }
+        de
     }
 
     fn rebase(&mut self, offset: f64) {
@@ -207,7 +255,8 @@ impl<P: PairRule> PairRule for Rough<P> {
 
     fn rotational_energy_by_species(&self) -> Vec<f64> {
         let mut e = vec![0.0; self.ns];
-        for (i, &w) in self.omega.iter().enumerate() {
+        for (j, &w) in self.omega.iter().enumerate() {
+            let i = j / Self::K;
             e[self.species[i] as usize] += 0.5 * self.inertia[i] * w * w;
         }
         e
@@ -215,8 +264,8 @@ impl<P: PairRule> PairRule for Rough<P> {
 
     fn internal_energy(&self) -> f64 {
         let mut s = crate::core::sum::NeumaierSum::default();
-        for (i, &w) in self.omega.iter().enumerate() {
-            s.add(0.5 * self.inertia[i] * w * w);
+        for (j, &w) in self.omega.iter().enumerate() {
+            s.add(0.5 * self.inertia[j / Self::K] * w * w);
         }
         s.value()
     }

@@ -64,7 +64,7 @@ pub(crate) fn spheres_offer(tables: &[(&str, bool)]) -> Result<(), SceneError> {
                 format!(
                     "`[{key}]` is not available for spheres (dimension = 3) in this build: \
                      sphere scenes have walls, gravity, elastic, constant-r or TC collisions, \
-                     bath planes and size distributions"
+                     rough spheres, bath planes and size distributions"
                 ),
             ));
         }

@@ -123,8 +123,9 @@ pub struct RunSummary {
     pub resets: u64,
     /// Collisions the TC model made elastic.
     pub tc_elastic: u64,
-    /// Rough disks: the rotational temperature `⟨I ω²⟩` by species at the end of the run
-    /// (empty for smooth disks).
+    /// Rough particles: the rotational temperature per rotational degree of freedom by
+    /// species at the end of the run, `⟨I ω²⟩` for disks, `⟨I |ω|²⟩/3` for spheres
+    /// (empty for smooth particles).
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub rotational_temperature_by_species: std::collections::BTreeMap<String, f64>,
     /// Wall contacts (warm-up and production; zero in a periodic box).
@@ -164,8 +165,8 @@ pub struct RunSummary {
     /// (empty without lines).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub line_power: Vec<LinePower>,
-    /// Rough disks: time-averaged rotational temperature `I⟨ω²⟩` by species, with its
-    /// block SE (empty for smooth disks).
+    /// Rough particles: time-averaged rotational temperature (`I⟨ω²⟩` for disks,
+    /// `I⟨|ω|²⟩/3` for spheres) by species, with its block SE (empty for smooth ones).
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub rot_temperature_by_species: std::collections::BTreeMap<String, MeanSe>,
     /// Final total momentum (one component per axis, the vertical last).

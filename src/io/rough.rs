@@ -1,15 +1,15 @@
-//! The `[rough]` table of a scene: rough disks (PHYSICS.md §7) as a scene names them,
-//! with field-named errors.
+//! The `[rough]` table of a scene: rough disks (PHYSICS.md §7) and rough spheres
+//! (PHYSICS-3D.md §1) as a scene names them, with field-named errors.
 
 use crate::error::SceneError;
 use crate::io::species::Species;
 
-/// Rough disks as a scene names them: `[rough]` with `beta` (tangential restitution
+/// Rough disks or spheres as a scene names them: `[rough]` with `beta` (tangential restitution
 /// `β ∈ [−1, 1]`, one number for every pair or a table `"a-b" = β` naming every pair),
 /// `inertia` (`q` in `I = q m a²`, one number or a table by species; default 1/2, the
-/// uniform disk) and `spin` (`"thermal"`, the default: `⟨I ω²⟩ = T` at the initial
-/// temperature; or `"zero"`) and `line_spin` (`"thermal"`, the default: a bath line
-/// redraws the spin from its own temperature, `⟨I ω²⟩ = T_line`; or `"keep"`: lines
+/// uniform disk, or 2/5, the uniform sphere) and `spin` (`"thermal"`, the default: `⟨I ω_k²⟩ = T`
+/// per component at the initial temperature; or `"zero"`) and `line_spin` (`"thermal"`, the default: a bath line
+/// redraws the spin from its own temperature, `⟨I ω_k²⟩ = T_line`; or `"keep"`: lines
 /// reset translation only).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RoughSpec {
@@ -24,7 +24,11 @@ pub struct RoughSpec {
 }
 
 impl RoughSpec {
-    pub(crate) fn from_toml(v: &toml::Value, species: &[Species]) -> Result<RoughSpec, SceneError> {
+    pub(crate) fn from_toml(
+        v: &toml::Value,
+        species: &[Species],
+        dimension: usize,
+    ) -> Result<RoughSpec, SceneError> {
         let t = v.as_table().ok_or_else(|| {
             SceneError::field(
                 "rough",
@@ -114,7 +118,8 @@ impl RoughSpec {
                 ))
             }
         };
-        let mut inertia = vec![0.5; ns];
+        // The uniform disk, or the uniform sphere.
+        let mut inertia = vec![if dimension == 3 { 0.4 } else { 0.5 }; ns];
         match t.get("inertia") {
             None => {}
             Some(x) if num(x).is_some() => {

@@ -135,7 +135,7 @@ pub struct Scene {
     /// Spheres: the acceleration's component along y (`None` for disks or without
     /// gravity).
     pub gravity_y: Option<f64>,
-    /// Rough disks (PHYSICS.md §7); `None`: smooth.
+    /// Rough disks (PHYSICS.md §7) or spheres (PHYSICS-3D.md §1); `None`: smooth.
     pub rough: Option<RoughSpec>,
     /// Uniform shear flow through Lees–Edwards boundaries (PHYSICS-SHEAR.md §1);
     /// `None`: an unsheared box.
@@ -434,7 +434,6 @@ impl Scene {
         let (box_l, box_y) = box_key(dimension, raw.box_.lx, raw.box_.ly, raw.box_.lz)?;
         if dimension == 3 {
             spheres_offer(&[
-                ("rough", raw.rough.is_some()),
                 ("shear", raw.shear.is_some()),
                 ("rdf", raw.rdf.is_some()),
                 ("velocities", raw.velocities.is_some()),
@@ -688,7 +687,7 @@ impl Scene {
         };
         let rough = match &raw.rough {
             None => None,
-            Some(v) => Some(RoughSpec::from_toml(v, &species)?),
+            Some(v) => Some(RoughSpec::from_toml(v, &species, dimension)?),
         };
         let shear = shear_key(
             raw.shear,

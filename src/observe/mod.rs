@@ -185,8 +185,9 @@ impl Profiles {
         self.last_cluster
     }
 
-    /// Also profiles the rotational temperature `I⟨ω²⟩` by species and slice (rough
-    /// disks; the engine hands the spins to the observer before each sample).
+    /// Also profiles the rotational temperature `I⟨ω²⟩` (disks; `I⟨|ω|²⟩/3` for
+    /// spheres) by species and slice (rough particles; the engine hands the spins to the
+    /// observer before each sample).
     pub fn with_rotation(mut self) -> Self {
         let dim = self.mass.len() * self.slices;
         self.rot_acc = Some(BlockAccumulator::new(dim, 16));
@@ -388,8 +389,17 @@ impl<const D: usize> Observer<D> for Profiles {
     fn spins(&mut self, _t: f64, omega: &[f64], inertia: &[f64]) {
         if self.rot_acc.is_some() {
             self.rot.clear();
-            self.rot
-                .extend(omega.iter().zip(inertia).map(|(w, i)| i * w * w));
+            if D == 2 {
+                self.rot
+                    .extend(omega.iter().zip(inertia).map(|(w, i)| i * w * w));
+            } else {
+                // Three components: the temperature per rotational degree of freedom.
+                self.rot
+                    .extend(omega.chunks_exact(3).zip(inertia).map(|(w, i)| {
+                        i * crate::core::kinematics::dot([w[0], w[1], w[2]], [w[0], w[1], w[2]])
+                            / 3.0
+                    }));
+            }
         }
     }
 

@@ -193,7 +193,13 @@ impl<const D: usize> Observer<D> for XyzFrames {
         s.push_str(&format!(
             "{}\nLattice=\"{lattice}\" Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3{} Time={:.17e} pbc=\"{pbc}\" {}\n",
             p.len(),
-            if spin { ":omega:R:1" } else { "" },
+            if !spin {
+                ""
+            } else if D == 3 {
+                ":omega:R:3"
+            } else {
+                ":omega:R:1"
+            },
             self.offset + t,
             self.info
         ));
@@ -216,7 +222,10 @@ impl<const D: usize> Observer<D> for XyzFrames {
                 ));
             }
             if spin {
-                s.push_str(&format!(" {:.10e}", self.omega[i]));
+                let k = crate::effects::rough::spin_components(D);
+                for w in &self.omega[k * i..k * i + k] {
+                    s.push_str(&format!(" {w:.10e}"));
+                }
             }
             s.push('\n');
         }

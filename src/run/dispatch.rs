@@ -21,7 +21,7 @@ pub trait WithEffects<const D: usize = 2> {
 }
 
 /// How a dimension finishes a scene's effects once the normal rule is chosen: disks
-/// may be rough on top of it ([`Disks`]); spheres are smooth ([`Spheres`]).
+/// ([`Disks`]) and spheres ([`Spheres`]) may be rough on top of it.
 trait Rules<const D: usize> {
     fn finish<V: WithEffects<D>, P: PairRule<D>, B: Baths<D>, F: Flight<D>, W: Boundary<D>>(
         scene: &Scene,
@@ -32,7 +32,7 @@ trait Rules<const D: usize> {
 
 /// Disks: smooth, or rough on top of the normal rule.
 struct Disks;
-/// Spheres: smooth (the scene refuses `[rough]`).
+/// Spheres: smooth, or rough on top of the normal rule.
 struct Spheres;
 
 impl Rules<2> for Disks {
@@ -51,13 +51,14 @@ impl Rules<3> for Spheres {
         v: V,
         fx: Effects<P, B, F, W>,
     ) -> V::Output {
-        v.with(scene, fx)
+        with_rule::<3, V, P, B, F, W>(scene, v, fx)
     }
 }
 
 /// The effects of a sphere scene (`dimension = 3`) as static types: free flight or
 /// gravity, a periodic box or walls along x and z, elastic, constant `r`, the TC model or
-/// no collisions, with or without bath planes (the scene refuses the rest by name).
+/// no collisions, smooth or rough, with or without bath planes (the scene refuses the
+/// rest by name).
 pub fn dispatch_spheres<V: WithEffects<3>>(scene: &Scene, v: V) -> V::Output {
     match scene.gravity_vector::<3>() {
         None => with_flight::<3, Spheres, V, Ballistic>(scene, v, Ballistic),
@@ -166,8 +167,15 @@ fn scene_lines(scene: &Scene) -> Lines {
     )
 }
 
-/// Smooth disks, or the same normal rule with rough disks on top.
-fn with_rule<V: WithEffects, P: PairRule, B: Baths, F: Flight, W: Boundary>(
+/// Smooth particles, or the same normal rule with rough disks or spheres on top.
+fn with_rule<
+    const D: usize,
+    V: WithEffects<D>,
+    P: PairRule<D>,
+    B: Baths<D>,
+    F: Flight<D>,
+    W: Boundary<D>,
+>(
     scene: &Scene,
     v: V,
     fx: Effects<P, B, F, W>,
@@ -188,7 +196,7 @@ fn with_rule<V: WithEffects, P: PairRule, B: Baths, F: Flight, W: Boundary>(
             } else {
                 crate::effects::rough::LineSpin::Keep
             };
-            let rule = crate::effects::Rough::with_lines(
+            let rule = crate::effects::Rough::<P, D>::with_lines(
                 fx.rule,
                 spec.beta.clone(),
                 spec.inertia.clone(),

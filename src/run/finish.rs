@@ -93,7 +93,11 @@ pub(super) fn finish<const D: usize, X: Extras<D>>(
             .cloned()
             .zip(end.rotational_energy)
             .zip(&scene.species)
-            .map(|((name, e), s)| (name, 2.0 * e / s.count.max(1) as f64))
+            .map(|((name, e), s)| {
+                // Per rotational degree of freedom: one for a disk, three for a sphere.
+                let dof = crate::effects::rough::spin_components(D) as f64;
+                (name, 2.0 * e / (dof * s.count.max(1) as f64))
+            })
             .collect(),
         wall_contacts: t.boundary_contacts,
         tc_elastic_walls: end.tc_elastic_walls,
