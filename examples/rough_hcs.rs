@@ -3,7 +3,9 @@
 //! `-- engine R BETA N NU REPLICAS` (seeds 9000+k) prints the late ratio with the flow
 //! removed and in the lab frame; `-- dsmc R BETA N_PARTICLES SEED` the same ratio from a
 //! direct simulation of the homogeneous Boltzmann equation (molecular chaos exact, the
-//! distribution free to leave the Maxwellian).
+//! distribution free to leave the Maxwellian); `-- engine3 …` and `-- dsmc3 …` the same
+//! for rough spheres; `-- relax3 N PHI REPLICAS` the elastic perfectly rough spheres'
+//! relaxation from spins at rest against the mean field.
 use granular_edmd::studies::validate::{ROUGH_Q, Size, rough_checks, settle, table};
 use granular_edmd::theory::rough::RoughCooling;
 
@@ -87,6 +89,73 @@ fn main() {
                 lab.se,
                 co.ratio()
             );
+        }
+        "engine3" | "dsmc3" => {
+            // Rough spheres, seeds 9000+k (engine) or the given seed (DSMC):
+            // `-- engine3 R BETA N PHI REPLICAS`, `-- dsmc3 R BETA N_PARTICLES SEED`.
+            use granular_edmd::studies::validate::{ROUGH_SPHERE_Q, rough_sphere_curves, settle3};
+            use granular_edmd::theory::spheres::RoughCooling3;
+            let (r, beta) = (arg(2), arg(3));
+            let co = RoughCooling3::new(r, beta, ROUGH_SPHERE_Q);
+            let c0 = settle3(&co);
+            let ms = |v: &[f64]| granular_edmd::observe::stats::mean_se(v);
+            let late = if mode == "dsmc3" {
+                let pts = granular_edmd::theory::spheres::boltzmann_dsmc(
+                    r,
+                    beta,
+                    ROUGH_SPHERE_Q,
+                    arg(4) as usize,
+                    c0 + 20.0,
+                    arg(5) as u64,
+                );
+                let v: Vec<f64> = pts.iter().filter(|p| p.c >= c0).map(|p| p.ratio).collect();
+                vec![v.iter().sum::<f64>() / v.len() as f64]
+            } else {
+                let (n, phi, reps) = (arg(4) as usize, arg(5), arg(6) as usize);
+                let curves = rough_sphere_curves(r, beta, n, phi, 1.0, reps, 1.0, c0 + 20.0, 9000);
+                curves
+                    .iter()
+                    .map(|rep| {
+                        let v: Vec<f64> = rep
+                            .iter()
+                            .filter(|p| p.c >= c0 - 1e-9)
+                            .map(|p| p.t_rot / p.t)
+                            .collect();
+                        v.iter().sum::<f64>() / v.len() as f64
+                    })
+                    .collect()
+            };
+            let m = ms(&late);
+            println!(
+                "{mode} r={r} beta={beta}: late ratio {:.5} ± {:.5} over C = {c0}..{}; mean field {:.5}",
+                m.mean,
+                m.se,
+                c0 + 20.0,
+                co.ratio()
+            );
+        }
+        "relax3" => {
+            // `-- relax3 N PHI REPLICAS`: rough spheres r = β = 1 from ω = 0 (seeds 9100+k):
+            // T_rot/T_tr at C = 0.5, 1, 1.5, 2 over the mean field's.
+            use granular_edmd::studies::validate::{ROUGH_SPHERE_Q, rough_sphere_curves};
+            use granular_edmd::theory::spheres::RoughCooling3;
+            let (n, phi, reps) = (arg(2) as usize, arg(3), arg(4) as usize);
+            let co = RoughCooling3::new(1.0, 1.0, ROUGH_SPHERE_Q);
+            let curves = rough_sphere_curves(1.0, 1.0, n, phi, 0.0, reps, 0.5, 2.0, 9100);
+            for k in 1..=4 {
+                let v: Vec<f64> = curves
+                    .iter()
+                    .map(|rep| {
+                        let (a, b) = co.evolve(rep[0].t, 0.0, rep[k].c);
+                        (rep[k].t_rot / rep[k].t) / (b / a)
+                    })
+                    .collect();
+                let m = granular_edmd::observe::stats::mean_se(&v);
+                println!(
+                    "relax3 N={n} phi={phi}: C = {}: {:.5} ± {:.5}",
+                    curves[0][k].c, m.mean, m.se
+                );
+            }
         }
         "equipartition" => {
             // `-- equipartition SEED SNAPSHOTS`: per-disk ⟨m v²/2⟩/(E/(N−1)) against 1 − m/M.

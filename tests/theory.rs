@@ -368,8 +368,27 @@ mod spheres {
             let (dtr, drot) = c.rates(1.0, ratio);
             assert!(near(drot / ratio, dtr, 1e-4));
         }
+        // The exact solution: its derivative is the rates, it tends to R, and for
+        // r = β = 1 the difference T_tr − T_rot e-folds in (3/8)(1 + q)²/q collisions.
+        for (r, beta) in [(0.9, 0.0), (0.95, -0.5), (0.7, 0.8)] {
+            let c = RoughCooling3::new(r, beta, 0.4);
+            let (a, b) = c.evolve(1.0, 0.2, 0.7);
+            let h = 1e-5;
+            let (a1, b1) = c.evolve(1.0, 0.2, 0.7 + h);
+            let (a0, b0) = c.evolve(1.0, 0.2, 0.7 - h);
+            let (da, db) = c.rates(a, b);
+            assert!(near((a1 - a0) / (2.0 * h), da, 1e-7));
+            assert!(near((b1 - b0) / (2.0 * h), db, 1e-7));
+            let (a, b) = c.evolve(1.0, 0.2, 400.0);
+            assert!(near(b / a, c.ratio(), 1e-9));
+            assert_eq!(c.evolve(1.0, 0.2, 0.0), (1.0, 0.2));
+        }
         let elastic = RoughCooling3::new(1.0, 1.0, 0.4);
         assert!(near(elastic.ratio(), 1.0, 1e-12));
+        let tau = 3.0 / 8.0 * 1.4f64.powi(2) / 0.4;
+        let (a, b) = elastic.evolve(1.0, 0.0, tau);
+        assert!(near(a - b, (-1.0f64).exp(), 1e-12), "{a} {b}");
+        assert!(near(a + b, 1.0, 1e-12));
         assert_eq!(RoughCooling3::new(0.9, -1.0, 0.4).ratio(), 0.0);
         // The engine's rough-sphere rule averaged over Maxwellians at (T_tr, T_rot) =
         // (1, 0.3) gives the mean field's rates within 4.5 SE each (false alarm 7e-6

@@ -44,8 +44,17 @@ quick_groups!(
     quick_rough = "rough",
     quick_sizes = "sizes",
     quick_shear = "shear",
-    quick_spheres = "spheres"
+    quick_spheres = "spheres",
+    quick_rough_spheres = "rough-spheres"
 );
+
+/// The dilute rough-sphere check fails when the engine's tangential restitution is not
+/// the theory's (β = 0.3 against the Boltzmann solution for β = 0).
+#[test]
+fn the_dilute_rough_sphere_check_catches_a_wrong_beta() {
+    let c = granular_edmd::studies::validate::boltzmann_check3(0.9, 0.3, 0.0, Size::quick());
+    assert!(!c.pass, "{c:?}");
+}
 
 /// The bath-plane identity for spheres fails when the planes draw the disks' speed law
 /// `√(−ln U)` (which injects `T` per crossing instead of `3T/2`).

@@ -292,6 +292,28 @@ impl RoughCooling3 {
     pub fn decay(&self) -> f64 {
         self.a - self.b * self.ratio()
     }
+
+    /// `(T_tr, T_rot)` after `c` collisions per sphere from `(t_tr, t_rot)`: the exact
+    /// solution of the linear system of [`RoughCooling3::rates`], `exp(M c)` by the two
+    /// real eigenvalues of the symmetric `M = (4/3)[[−A, B], [B, −C]]`.
+    pub fn evolve(&self, t_tr: f64, t_rot: f64, c: f64) -> (f64, f64) {
+        let k = 4.0 / 3.0;
+        let (m11, m12, m22) = (-k * self.a, k * self.b, -k * self.c);
+        let half_tr = 0.5 * (m11 + m22);
+        let disc = (0.25 * (m11 - m22).powi(2) + m12 * m12).sqrt();
+        if disc == 0.0 {
+            return (t_tr * (m11 * c).exp(), t_rot * (m22 * c).exp());
+        }
+        let (l1, l2) = (half_tr + disc, half_tr - disc);
+        // exp(M c) = (e1 (M − l2) − e2 (M − l1)) / (l1 − l2).
+        let (e1, e2) = ((l1 * c).exp(), (l2 * c).exp());
+        let w = 1.0 / (l1 - l2);
+        let p = |mij: f64, d: f64| w * (e1 * (mij - l2 * d) - e2 * (mij - l1 * d));
+        (
+            p(m11, 1.0) * t_tr + p(m12, 0.0) * t_rot,
+            p(m12, 0.0) * t_tr + p(m22, 1.0) * t_rot,
+        )
+    }
 }
 
 /// [`RoughCooling3::rates`] without the formulas: pairs of equal spheres (`m = a = 1`,

@@ -24,6 +24,7 @@ mod shear;
 mod sizes;
 mod spheres;
 mod spheres_hcs;
+mod spheres_rough;
 mod spheres_walls;
 mod structure;
 mod transients;
@@ -57,7 +58,13 @@ pub use spheres::{
     SphereEngine, bath_plane_check, cube_for, ks_gamma32, sphere_checks, sphere_engine,
     sphere_long_run_checks, sphere_text,
 };
-pub use spheres_hcs::{SpherePoint, sphere_cooling_checks, sphere_cooling_replica};
+pub use spheres_hcs::{
+    SpherePoint, sphere_cooling_checks, sphere_cooling_replica, sphere_cooling_replica_with,
+};
+pub use spheres_rough::{
+    DENSE_SPHERES, DILUTE_SPHERES, ROUGH_SPHERE_Q, ROUGH_SPHERE_STATES, boltzmann_check3,
+    rough_sphere_checks, rough_sphere_curves, rough_sphere_shear_length, settle3,
+};
 pub use structure::{STRUCTURE_SEED, contact_routes, msd_checks, rdf_scene};
 pub use transients::{
     HCS_STABLE, HCS_UNSTABLE, KNUDSEN_SCENE, SHEAR_WINDOW, TRANSIENT_SEED, TRANSIENTS_NOTE,
@@ -408,7 +415,7 @@ fn virial_block<P: PairRule, B: Baths>(
 }
 
 /// The check groups, in the order the suite runs and reports them.
-pub const GROUPS: [&str; 12] = [
+pub const GROUPS: [&str; 13] = [
     "equilibrium",
     "structure",
     "cooling",
@@ -421,6 +428,7 @@ pub const GROUPS: [&str; 12] = [
     "shear",
     "kinetic",
     "spheres",
+    "rough-spheres",
 ];
 
 /// The checks of one group (a name of [`GROUPS`]); raw data for the plots go to `raw`.
@@ -449,6 +457,7 @@ pub fn run_group(group: &str, size: Size, raw: &mut Raw) -> Option<Vec<Check>> {
             vec![td]
         }
         "spheres" => sphere_checks(size),
+        "rough-spheres" => rough_sphere_checks(size),
         _ => return None,
     })
 }

@@ -27,13 +27,27 @@ pub struct SpherePoint {
     /// `T_2/T_1`, each species' temperature mapped back from the zero-momentum
     /// constraint (NaN with one species).
     pub gamma: f64,
+    /// Rough spheres: `T_rot = Σ I |ω|²/(3N)` (NaN for smooth ones).
+    pub t_rot: f64,
+    /// `T = Σ m v²/(3(N − 1))`.
+    pub t: f64,
 }
 
 /// One free-cooling replica of the scene `text` under constant `r`, checkpoints every
 /// `dc` collisions per particle up to `c_max`.
 pub fn sphere_cooling_replica(text: &str, r: f64, dc: f64, c_max: f64) -> Vec<SpherePoint> {
+    sphere_cooling_replica_with(text, Constant(r), dc, c_max)
+}
+
+/// [`sphere_cooling_replica`] under any pair rule (rough spheres: `T_rot` too).
+pub fn sphere_cooling_replica_with<P: PairRule<3>>(
+    text: &str,
+    rule: P,
+    dc: f64,
+    c_max: f64,
+) -> Vec<SpherePoint> {
     let s = Scene::from_toml(text, "hcs-3d").expect("valid");
-    let mut e = sphere_engine(&s, Constant(r), NoBaths);
+    let mut e = sphere_engine(&s, rule, NoBaths);
     let n = s.n();
     let ns = s.species.len();
     let counts: Vec<f64> = s.species.iter().map(|x| x.count as f64).collect();
@@ -65,11 +79,19 @@ pub fn sphere_cooling_replica(text: &str, r: f64, dc: f64, c_max: f64) -> Vec<Sp
         } else {
             f64::NAN
         };
+        let rot = e.sys.rule.rotational_energy_by_species();
+        let t_rot = if rot.is_empty() {
+            f64::NAN
+        } else {
+            2.0 * rot.iter().sum::<f64>() / (3.0 * n as f64)
+        };
         out.push(SpherePoint {
             c,
             ln_t: t.ln(),
             a2: 3.0 * m4 / (5.0 * m2 * m2) - 1.0,
             gamma,
+            t_rot,
+            t,
         });
         c += dc;
     }
