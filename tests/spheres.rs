@@ -714,3 +714,79 @@ where
     assert_eq!(fast.sys.p, reference.sys.p, "final states differ");
     (fast, reference)
 }
+
+/// The Knudsen check of spheres fails for the disks' thermal wall carried into 3D (it
+/// draws one tangential component and leaves `v_y` as it was), and the barometric
+/// check fails for a field 20 % too strong; the correct walls and field pass (the
+/// quick validation suite runs them too).
+#[test]
+fn the_sphere_wall_checks_catch_a_missing_tangential_draw_and_a_wrong_field() {
+    use granular_edmd::effects::{Gravity, Walls, walls_rng};
+    use granular_edmd::studies::validate::{
+        Size, barometric_checks3, knudsen_checks_with, knudsen_scene3,
+    };
+    let s = knudsen_scene3(1.0, 4.0);
+    let walls = Walls::new(s.walls, s.box_l, walls_rng(s.seed));
+    let [total, y] = knudsen_checks_with(1.0, 4.0, OneTangent(walls), Size::quick());
+    assert!(!y.pass, "{y:?}");
+    assert!(y.measured < 0.7, "{y:?}");
+    assert!(!total.pass, "{total:?}");
+    let wrong = barometric_checks3(
+        Gravity {
+            g: [0.0, 0.0, -0.06],
+        },
+        Size::quick().knudsen_time,
+    );
+    assert!(!wrong[0].pass, "{:?}", wrong[0]);
+}
+
+// The boundary seam in three dimensions (the calls below name it to pick `D = 3`).
+use granular_edmd::core::seams::Boundary;
+/// Walls that keep `v_y` through every contact: the 2D thermal wall's one tangential
+/// component, the mistake a 3D port can make.
+#[derive(Clone, Debug)]
+struct OneTangent(granular_edmd::effects::Walls);
+
+impl Boundary<3> for OneTangent {
+    const CONTACTS: bool = true;
+    fn periodic(&self, axis: usize) -> bool {
+        <granular_edmd::effects::Walls as Boundary<3>>::periodic(&self.0, axis)
+    }
+    fn image_shift(&self, axis: usize, d: f64, l: f64) -> f64 {
+        <granular_edmd::effects::Walls as Boundary<3>>::image_shift(&self.0, axis, d, l)
+    }
+    fn wrap(&self, axis: usize, x: f64, l: f64) -> f64 {
+        <granular_edmd::effects::Walls as Boundary<3>>::wrap(&self.0, axis, x, l)
+    }
+    fn contact_time<F: granular_edmd::core::seams::Flight<3>>(
+        &self,
+        i: usize,
+        q: &granular_edmd::core::system::Particle<3>,
+        flight: &F,
+    ) -> f64 {
+        <granular_edmd::effects::Walls as Boundary<3>>::contact_time(&self.0, i, q, flight)
+    }
+    fn contact<F: granular_edmd::core::seams::Flight<3>>(
+        &mut self,
+        i: usize,
+        mass: f64,
+        q: &mut granular_edmd::core::system::Particle<3>,
+        flight: &F,
+    ) -> Option<granular_edmd::core::seams::BoundaryContact<3>> {
+        let vy = q.v[1];
+        let mut c = <granular_edmd::effects::Walls as Boundary<3>>::contact(
+            &mut self.0,
+            i,
+            mass,
+            q,
+            flight,
+        )?;
+        c.energy += 0.5 * mass * (vy * vy - q.v[1] * q.v[1]);
+        c.impulse[1] += mass * (vy - q.v[1]);
+        q.v[1] = vy;
+        Some(c)
+    }
+    fn violation(&self, x: [f64; 3], radius: f64, t: f64, tol: f64) -> Option<String> {
+        <granular_edmd::effects::Walls as Boundary<3>>::violation(&self.0, x, radius, t, tol)
+    }
+}

@@ -469,5 +469,15 @@ mod spheres {
                 1e-7
             ));
         }
+        // The integrated profile: barometric when dilute, and P(z) + ∫ m g n dz
+        // constant when dense (the pressure at the bottom carries the column).
+        let k = m * g / t;
+        let dilute = hydrostatic_profile3(1e-12, [0.0, 50.0], 500, sigma, k);
+        assert!(rel(dilute[500], 1e-12 * (-k * 50.0).exp(), 1e-9));
+        let n0 = density(0.35, sigma);
+        let dense = hydrostatic_profile3(n0, [0.0, 50.0], 2000, sigma, k);
+        let p = |n: f64| n * t * cs_z(PI / 6.0 * n * sigma.powi(3));
+        let column: f64 = dense.windows(2).map(|w| 0.5 * (w[0] + w[1]) * 0.025).sum();
+        assert!(rel(p(n0) - p(dense[2000]), m * g * column, 1e-6));
     }
 }

@@ -230,6 +230,33 @@ pub fn hydrostatic_slope(n: f64, sigma: f64, m: f64, g: f64, t: f64) -> f64 {
     -(m * g / t) * n * (1.0 - phi).powi(4) / (1.0 + 4.0 * phi + 4.0 * p2 - 4.0 * p2 * phi + p2 * p2)
 }
 
+/// The density `n(z)` of an elastic sphere gas in hydrostatic balance with the
+/// Carnahan–Starling equation of state (local-density approximation,
+/// [`hydrostatic_slope`]) at inverse gravity length `k = m g/T`, from `n(z0) = n0`
+/// upwards: `steps + 1` values at `z0 + j (z1 − z0)/steps`, by fourth-order Runge–Kutta.
+pub fn hydrostatic_profile3(
+    n0: f64,
+    [z0, z1]: [f64; 2],
+    steps: usize,
+    sigma: f64,
+    k: f64,
+) -> Vec<f64> {
+    let h = (z1 - z0) / steps as f64;
+    let f = |n: f64| hydrostatic_slope(n, sigma, k, 1.0, 1.0);
+    let mut out = Vec::with_capacity(steps + 1);
+    let mut y = n0;
+    out.push(y);
+    for _ in 0..steps {
+        let k1 = f(y);
+        let k2 = f(y + 0.5 * h * k1);
+        let k3 = f(y + 0.5 * h * k2);
+        let k4 = f(y + h * k3);
+        y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        out.push(y);
+    }
+    out
+}
+
 /// Homogeneous cooling of equal rough spheres in the mean-field (Maxwellian)
 /// approximation (PHYSICS-3D.md §5; the structure of Huthmann & Zippelius, PRE 56, R6275
 /// (1997)): with `T_tr = m⟨v²⟩/3`, `T_rot = I⟨ω²⟩/3`, `I = q m a²`,

@@ -119,7 +119,8 @@ enum Cmd {
         #[arg(long)]
         quick: bool,
         /// Run only these check groups (comma-separated: equilibrium, structure,
-        /// cooling, transients, baths, long-run, walls, rough, sizes, shear, kinetic, spheres); not with
+        /// cooling, transients, baths, long-run, walls, rough, sizes, shear, kinetic, spheres,
+        /// rough-spheres); not with
         /// --report, whose section holds every group.
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,

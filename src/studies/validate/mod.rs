@@ -23,6 +23,7 @@ mod rough;
 mod shear;
 mod sizes;
 mod spheres;
+mod spheres_gravity;
 mod spheres_hcs;
 mod spheres_rough;
 mod spheres_walls;
@@ -58,6 +59,9 @@ pub use spheres::{
     SphereEngine, bath_plane_check, cube_for, ks_gamma32, sphere_checks, sphere_engine,
     sphere_long_run_checks, sphere_text,
 };
+pub use spheres_gravity::{
+    barometric_checks3, contact_theorem_checks3, hydrostatic_check3, sphere_wall_checks,
+};
 pub use spheres_hcs::{
     SpherePoint, sphere_cooling_checks, sphere_cooling_replica, sphere_cooling_replica_with,
 };
@@ -65,6 +69,7 @@ pub use spheres_rough::{
     DENSE_SPHERES, DILUTE_SPHERES, ROUGH_SPHERE_Q, ROUGH_SPHERE_STATES, boltzmann_check3,
     rough_sphere_checks, rough_sphere_curves, rough_sphere_shear_length, settle3,
 };
+pub use spheres_walls::{knudsen_checks, knudsen_checks_with, knudsen_scene3};
 pub use structure::{STRUCTURE_SEED, contact_routes, msd_checks, rdf_scene};
 pub use transients::{
     HCS_STABLE, HCS_UNSTABLE, KNUDSEN_SCENE, SHEAR_WINDOW, TRANSIENT_SEED, TRANSIENTS_NOTE,

@@ -221,7 +221,10 @@ pub fn sphere_checks(size: Size) -> Vec<Check> {
         out.push(c);
     }
     out.push(bath_budget_check(size));
-    out.extend(super::spheres_walls::knudsen_checks(1.0, 4.0, size));
+    for t2 in [4.0, 9.0] {
+        out.extend(super::spheres_walls::knudsen_checks(1.0, t2, size));
+    }
+    out.extend(super::spheres_gravity::sphere_wall_checks(size));
     out.extend(super::spheres_hcs::sphere_cooling_checks(
         size,
         SPHERE_COOLING_SEED,

@@ -3,6 +3,7 @@
 
 use super::spheres::{sphere_engine_with, sphere_text};
 use super::*;
+use crate::core::seams::Boundary;
 use crate::effects::{Ballistic, Walls, walls_rng};
 use crate::run::Effects;
 use crate::theory::spheres as th3;
@@ -49,7 +50,18 @@ impl crate::core::engine::Observer<3> for WallFlights {
 /// per sphere is `(3/2)√(T1 T2)` and each component's share `√(T1 T2)/2`, the tangential
 /// ones drawn by both walls (PHYSICS-3D.md §4). Returns the total's check and the y
 /// component's (the second tangential component, which a disk's wall does not have).
-pub(super) fn knudsen_checks(t1: f64, t2: f64, size: Size) -> [Check; 2] {
+pub fn knudsen_checks(t1: f64, t2: f64, size: Size) -> [Check; 2] {
+    let s = knudsen_scene3(t1, t2);
+    knudsen_checks_with(
+        t1,
+        t2,
+        Walls::new(s.walls, s.box_l, walls_rng(s.seed)),
+        size,
+    )
+}
+
+/// The scene of [`knudsen_checks`] (seed 334).
+pub fn knudsen_scene3(t1: f64, t2: f64) -> Scene {
     let text = sphere_text(
         &[(1.0, 1.0, 400)],
         30.0,
@@ -59,8 +71,13 @@ pub(super) fn knudsen_checks(t1: f64, t2: f64, size: Size) -> [Check; 2] {
             "[walls.z]\nlow = {{ kind = \"thermal\", temperature = {t1} }}\nhigh = {{ kind = \"thermal\", temperature = {t2} }}\n"
         ),
     );
-    let s = Scene::from_toml(&text, "knudsen-3d").expect("valid");
-    let walls = Walls::new(s.walls, s.box_l, walls_rng(s.seed));
+    Scene::from_toml(&text, "knudsen-3d").expect("valid")
+}
+
+/// [`knudsen_checks`] with the given walls (the scene's own, or deliberately broken
+/// ones).
+pub fn knudsen_checks_with<W: Boundary<3>>(t1: f64, t2: f64, walls: W, size: Size) -> [Check; 2] {
+    let s = knudsen_scene3(t1, t2);
     let mut e = sphere_engine_with(
         &s,
         Effects {
