@@ -481,3 +481,45 @@ mod spheres {
         assert!(rel(p(n0) - p(dense[2000]), m * g * column, 1e-6));
     }
 }
+
+/// The steady kinetic theory of spheres between bath planes (`edmd theory` on a sphere
+/// scene): the solution holds the scene's spheres, the planes' modelled powers balance
+/// the gas's energy loss over the box (`(3/2) n T ζ` per unit volume), the profile of two planes of one temperature half a
+/// box apart is symmetric about each, and the denser, colder middle is where the heat
+/// flux vanishes; a mixture is refused with a sentence.
+#[test]
+fn the_steady_theory_of_spheres_between_planes() {
+    use granular_edmd::io::scene::Scene;
+    use granular_edmd::theory::hydro::Gas;
+    use granular_edmd::theory::steady::{profile_rows, scene_theory3};
+    let s = Scene::from_file(std::path::Path::new("scenes/mono3d-r0.95.toml")).unwrap();
+    let th = scene_theory3(&s, None).unwrap();
+    let sol = th.host.solve(400).unwrap();
+    let m = sol.n.len();
+    let h = 160.0 / m as f64;
+    let area = 30.0 * 30.0;
+    assert!((area * h * sol.n.iter().sum::<f64>() / 5000.0 - 1.0).abs() < 1e-10);
+    let cooling: f64 = (0..m)
+        .map(|i| 1.5 * sol.n[i] * sol.t[i] * th.host.gas.cooling_rate(sol.n[i], sol.t[i]) * h)
+        .sum();
+    let input: f64 = sol.powers.iter().sum();
+    assert!((cooling / input - 1.0).abs() < 1e-8, "{cooling} {input}");
+    // Nodes from the plane at z = 30: the other plane at node m/2; mirror images.
+    for k in 1..m / 4 {
+        assert!((sol.t[k] / sol.t[m / 2 - k] - 1.0).abs() < 1e-8);
+        assert!((sol.t[k] / sol.t[m - k] - 1.0).abs() < 1e-8);
+    }
+    let (coldest, _) =
+        sol.t.iter().enumerate().fold(
+            (0, f64::INFINITY),
+            |b, (i, &t)| if t < b.1 { (i, t) } else { b },
+        );
+    assert!(coldest == m / 4 || coldest == 3 * m / 4, "{coldest}");
+    assert!(sol.q[m / 4].abs() < 1e-9 * sol.q[m / 8].abs());
+    let rows = profile_rows(&s, &th, &sol, None);
+    let total: f64 = rows.iter().map(|r| r.mean_count).sum();
+    assert!((total / 5000.0 - 1.0).abs() < 2e-3, "{total}");
+    let mixture = Scene::from_file(std::path::Path::new("scenes/paper3d-r0.95.toml")).unwrap();
+    let why = scene_theory3(&mixture, None).unwrap_err();
+    assert!(why.contains("one species"), "{why}");
+}

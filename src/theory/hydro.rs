@@ -153,6 +153,65 @@ impl Transport {
     }
 }
 
+/// What the steady solver ([`super::periodic::PeriodicGas`]) asks of a gas's transport,
+/// in any dimension: disks ([`Transport`]) or spheres ([`super::hydro3::Transport3`]).
+pub trait Gas: Clone + std::fmt::Debug + PartialEq {
+    /// Normal restitution.
+    fn restitution(&self) -> f64;
+    /// Packing fraction at number density `n`.
+    fn packing(&self, n: f64) -> f64;
+    /// Reduced pressure `p/(nT)` at packing fraction `phi`.
+    fn reduced_pressure(&self, phi: f64) -> f64;
+    /// Density at pressure `p` and temperature `t`.
+    fn density_at(&self, p: f64, t: f64) -> f64;
+    /// Cooling rate `ζ = −d ln T/dt` of the homogeneous gas at density `n` and temperature `t`.
+    fn cooling_rate(&self, n: f64, t: f64) -> f64;
+    /// Kinetic energy per particle over `T`, `d/2`: the energy balance loses `(d/2) n T ζ`
+    /// per unit volume.
+    fn heat_capacity(&self) -> f64;
+    /// Conductivity at constant pressure `K` (`q = −K dT/dz`).
+    fn constant_p_conductivity(&self, n: f64, t: f64) -> f64;
+    /// Enskog mean free path at density `n`.
+    fn mean_free_path(&self, n: f64) -> f64;
+    /// Power a bath line (plane) at `t_line` injects per unit length (area) into the
+    /// local state `(n, t)` in the Maxwellian crossing model: crossings at the rate
+    /// `2 n √(T/(2π m))`, each replacing the crosser's flux-weighted energy `(d + 1) T/2`
+    /// by the line's mean `d T_line/2`.
+    fn crossing_power(&self, n: f64, t: f64, t_line: f64) -> f64;
+}
+
+impl Gas for Transport {
+    fn restitution(&self) -> f64 {
+        self.r
+    }
+    fn packing(&self, n: f64) -> f64 {
+        self.phi(n)
+    }
+    fn reduced_pressure(&self, phi: f64) -> f64 {
+        self.p_star(phi)
+    }
+    fn density_at(&self, p: f64, t: f64) -> f64 {
+        self.density(p, t)
+    }
+    fn cooling_rate(&self, n: f64, t: f64) -> f64 {
+        self.zeta(n, t)
+    }
+    fn heat_capacity(&self) -> f64 {
+        1.0
+    }
+    fn constant_p_conductivity(&self, n: f64, t: f64) -> f64 {
+        self.conductivity_at_constant_p(n, t)
+    }
+    /// `λ = 1/(2√2 n σ χ)`.
+    fn mean_free_path(&self, n: f64) -> f64 {
+        1.0 / (2.0 * 2f64.sqrt() * n * self.sigma * henderson_g(self.phi(n)))
+    }
+    /// `2 n √(T/(2π m)) (T_line − 3T/2)`.
+    fn crossing_power(&self, n: f64, t: f64, t_line: f64) -> f64 {
+        2.0 * n * (t / (2.0 * PI * self.m)).sqrt() * (t_line - 1.5 * t)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,6 +6,7 @@
 
 pub mod compare;
 pub mod hydro;
+pub mod hydro3;
 pub mod kinetic;
 pub mod mixture;
 pub mod periodic;

@@ -2,7 +2,8 @@
 //! heights and temperatures (PHYSICS.md §9): the general solver behind `edmd theory`.
 //!
 //! The equations are those of [`super::kinetic`] — constant pressure `p = n T p*(φ)`,
-//! `dq/dz = −n T ζ + Σ_j W_j δ(z − z_j)`, `q = −K dT/dz` with the constant-pressure
+//! `dq/dz = −(d/2) n T ζ + Σ_j W_j δ(z − z_j)` (`d/2` = [`Gas::heat_capacity`]: 1 for
+//! disks, 3/2 for spheres), `q = −K dT/dz` with the constant-pressure
 //! conductivity [`Transport::conductivity_at_constant_p`] — but posed on the whole
 //! periodic box instead of a symmetric half-slab, so lines at different temperatures
 //! (the paper's Fig. 3) or at uneven spacing are solved too.
@@ -18,9 +19,8 @@
 //! `h²` (tested), and on a symmetric scene it matches the RK4 shooting of
 //! [`super::kinetic::LineGas`] (tested).
 
-use super::hydro::Transport;
+use super::hydro::{Gas, Transport};
 use super::kinetic::{KineticError, Source};
-use std::f64::consts::PI;
 
 /// One bath line: its height and what feeds the gas there.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,14 +31,16 @@ pub struct Line {
     pub source: Source,
 }
 
-/// One gas in a periodic box `l_x × l_y` with bath lines across it.
+/// One gas in a periodic box `l_x × l_y` with bath lines across it (disks), or with bath
+/// planes across a box of cross-section `l_x l_y` and height `l_z` (spheres: `lx` is then
+/// the cross-section's area and `ly` the height).
 #[derive(Clone, Debug, PartialEq)]
-pub struct PeriodicGas {
+pub struct PeriodicGas<G = Transport> {
     /// The gas's transport.
-    pub gas: Transport,
-    /// Number of disks.
+    pub gas: G,
+    /// Number of particles.
     pub n_disks: f64,
-    /// Box width (along the lines).
+    /// Box width along the lines (disks), or the planes' area (spheres).
     pub lx: f64,
     /// Box height (across the lines; the period).
     pub ly: f64,
@@ -72,7 +74,7 @@ struct Eval {
     powers: Vec<f64>,
 }
 
-impl PeriodicGas {
+impl<G: Gas> PeriodicGas<G> {
     /// For each line, the node below it and the weight of that node (the node above
     /// gets the rest).
     pub(crate) fn stencil(&self, m: usize) -> Vec<(usize, f64)> {
@@ -93,21 +95,22 @@ impl PeriodicGas {
         let m = x.len() - 1;
         let h = self.ly / m as f64;
         let g = &self.gas;
+        let c_v = g.heat_capacity();
         let p = x[m].exp();
         let t: Vec<f64> = x[..m].iter().map(|u| u.exp()).collect();
-        let n: Vec<f64> = t.iter().map(|&ti| g.density(p, ti)).collect();
+        let n: Vec<f64> = t.iter().map(|&ti| g.density_at(p, ti)).collect();
         // Face conductivities at the mean temperature of the face's two nodes.
         let k_face: Vec<f64> = (0..m)
             .map(|i| {
                 let tf = 0.5 * (t[i] + t[(i + 1) % m]);
-                g.conductivity_at_constant_p(g.density(p, tf), tf)
+                g.constant_p_conductivity(g.density_at(p, tf), tf)
             })
             .collect();
         let mut r: Vec<f64> = (0..m)
             .map(|i| {
                 let (ip, im) = ((i + 1) % m, (i + m - 1) % m);
                 let div = (k_face[i] * (t[ip] - t[i]) - k_face[im] * (t[i] - t[im])) / (h * h);
-                (div - n[i] * t[i] * g.zeta(n[i], t[i])) / scale
+                (div - c_v * n[i] * t[i] * g.cooling_rate(n[i], t[i])) / scale
             })
             .collect();
         let mut powers = Vec::with_capacity(lines.len());
@@ -117,7 +120,7 @@ impl PeriodicGas {
                 Source::Measured(pw) => pw,
                 Source::Modelled { t_line } => {
                     let (nl, tl) = (w * n[a] + (1.0 - w) * n[b], w * t[a] + (1.0 - w) * t[b]);
-                    2.0 * nl * (tl / (2.0 * PI * g.m)).sqrt() * (t_line - 1.5 * tl)
+                    g.crossing_power(nl, tl, t_line)
                 }
             };
             r[a] += power * w / h / scale;
@@ -141,7 +144,7 @@ impl PeriodicGas {
         let m = nodes;
         let g = &self.gas;
         let mean_n = self.n_disks / (self.lx * self.ly);
-        // A uniform first guess from the global balance `l_y n T ζ = Σ W`.
+        // A uniform first guess from the global balance `l_y (d/2) n T ζ = Σ W`.
         let measured: Vec<f64> = self
             .lines
             .iter()
@@ -158,23 +161,23 @@ impl PeriodicGas {
                 Source::Measured(_) => None,
             })
             .collect();
-        let zeta1 = g.zeta(mean_n, 1.0);
+        let zeta1 = g.cooling_rate(mean_n, 1.0);
         let t0 = if t_lines.is_empty() {
             let total: f64 = measured.iter().sum();
             if zeta1 <= 0.0 || total <= 0.0 {
                 return fail(format!(
                     "the measured powers (total {total:.3e} per unit length) cannot be balanced by this gas's cooling (r = {})",
-                    g.r
+                    g.restitution()
                 ));
             }
-            (total / (self.ly * mean_n * zeta1)).powf(2.0 / 3.0)
+            (total / (self.ly * mean_n * g.heat_capacity() * zeta1)).powf(2.0 / 3.0)
         } else {
             2.0 / 3.0 * t_lines.iter().sum::<f64>() / t_lines.len() as f64
         };
-        let p0 = mean_n * t0 * g.p_star(g.phi(mean_n));
+        let p0 = mean_n * t0 * g.reduced_pressure(g.packing(mean_n));
         let mut x: Vec<f64> = vec![t0.ln(); m];
         x.push(p0.ln());
-        let k0 = g.conductivity_at_constant_p(mean_n, t0);
+        let k0 = g.constant_p_conductivity(mean_n, t0);
         let scale = k0 * t0 / (self.ly * self.ly) + mean_n * t0 * zeta1 * t0.sqrt();
         let lines = self.stencil(m);
         let colours = colour_ring(m);
@@ -198,7 +201,7 @@ impl PeriodicGas {
         let p = x[m].exp();
         let face = |j: usize| {
             let tf = 0.5 * (t[j] + t[(j + 1) % m]);
-            -g.conductivity_at_constant_p(g.density(p, tf), tf) * (t[(j + 1) % m] - t[j]) / h
+            -g.constant_p_conductivity(g.density_at(p, tf), tf) * (t[(j + 1) % m] - t[j]) / h
         };
         let q = (0..m)
             .map(|i| 0.5 * (face(i) + face((i + m - 1) % m)))
@@ -254,15 +257,14 @@ impl PeriodicGas {
     }
 
     /// Knudsen number `λ/L_T` at node `i`: the Enskog mean free path
-    /// `λ = 1/(2√2 n σ χ)` over the temperature's gradient length `T/|dT/dz|`.
+    /// ([`Gas::mean_free_path`]: `1/(2√2 n σ χ)` for disks, `1/(√2 π n σ² χ)` for
+    /// spheres) over the temperature's gradient length `T/|dT/dz|`.
     pub fn knudsen(&self, sol: &Steady, i: usize) -> f64 {
         let m = sol.t.len();
         let h = self.ly / m as f64;
         let dt = (sol.t[(i + 1) % m] - sol.t[(i + m - 1) % m]) / (2.0 * h);
         let n = sol.n[i];
-        let lambda =
-            1.0 / (2.0 * 2f64.sqrt() * n * self.gas.sigma * super::henderson_g(self.gas.phi(n)));
-        lambda * dt.abs() / sol.t[i]
+        self.gas.mean_free_path(n) * dt.abs() / sol.t[i]
     }
 }
 

@@ -79,8 +79,8 @@ enum Cmd {
     /// Plot profiles (profiles.csv of runs, or a merged profiles.csv) like the paper's figures, time series (timeseries.csv) against collisions per particle, or one observer file: rdf.csv as g(r), velocities.csv as f(c) against the Maxwellian, msd.csv as the MSD with D(t)/D_E.
     Plot(plotcmd::PlotArgs),
     /// Kinetic theory of a scene's steady profiles between its bath lines (one species, or
-    /// the paper's two): profiles.csv in a run's columns and theory.json into
-    /// out/theory/NAME.
+    /// the paper's two; spheres: one species between bath planes): profiles.csv in a
+    /// run's columns and theory.json into out/theory/NAME.
     Theory(theorycmd::TheoryArgs),
     /// What accuracy costs in time: error and SE against run length, slices, sampling, checker, TC.
     Accuracy(accuracycmd::AccuracyArgs),

@@ -1,7 +1,10 @@
-//! `edmd theory`: the kinetic-theory prediction of a scene's steady profiles.
+//! `edmd theory`: the kinetic-theory prediction of a scene's steady profiles (disks,
+//! or spheres of one species).
 
 use anyhow::{Context, Result, bail};
 use granular_edmd::io::scene::Scene;
+use granular_edmd::theory::hydro::Gas;
+use granular_edmd::theory::periodic::Steady;
 use granular_edmd::theory::{compare, mixture, steady, tracer};
 use std::path::PathBuf;
 
@@ -9,7 +12,8 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 pub struct TheoryArgs {
     /// Scene file: a periodic box of smooth disks with bath lines, one species or two
-    /// (solved together, or the larger as tracers with `--model tracer`).
+    /// (solved together, or the larger as tracers with `--model tracer`); or of smooth
+    /// spheres of one species with bath planes (the 3D Navier–Stokes transport).
     pub scene: PathBuf,
     /// Output folder for profiles.csv and theory.json (default out/theory/NAME).
     #[arg(long)]
@@ -112,12 +116,6 @@ type Second = (Vec<f64>, Vec<f64>, f64);
 pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
     let scene = Scene::from_file(&a.scene)
         .with_context(|| format!("{}: scene is not valid", a.scene.display()))?;
-    if scene.dimension == 3 {
-        bail!(
-            "{}: the kinetic theory of the profiles is written for disks; a sphere scene (dimension = 3) has none in this build",
-            a.scene.display()
-        );
-    }
     let measured = match &a.source_from {
         None => None,
         Some(dir) => Some(measured_powers(dir, &scene)?),
@@ -125,9 +123,16 @@ pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
     if a.nodes < 12 {
         bail!("--nodes: at least 12 grid nodes, got {}", a.nodes);
     }
+    let failed = || format!("{}: the solver failed", a.scene.display());
+    if scene.dimension == 3 {
+        // Spheres: one species, the 3D transport; no tracers or mixture.
+        let th = steady::scene_theory3(&scene, measured.as_deref())
+            .map_err(|e| anyhow::anyhow!("{}: {e}", a.scene.display()))?;
+        let sol = th.host.solve(a.nodes).with_context(failed)?;
+        return report(&a, &scene, &th, measured.as_deref(), &sol, None);
+    }
     let th = steady::scene_theory(&scene, measured.as_deref())
         .map_err(|e| anyhow::anyhow!("{}: {e}", a.scene.display()))?;
-    let failed = || format!("{}: the solver failed", a.scene.display());
     // The small disks' profile, and the large disks' density, temperature and closure.
     let (sol, second): (_, Option<Second>) = match (&th.tracer, a.model) {
         (None, _) => (th.host.solve(a.nodes).with_context(failed)?, None),
@@ -146,15 +151,28 @@ pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
             (s.small, Some((s.n_large, s.t_large, s.closure)))
         }
     };
+    report(&a, &scene, &th, measured.as_deref(), &sol, second)
+}
+
+/// Writes the profiles, theory.json and, with `--compare`, the comparison, and prints
+/// the summary line: disks or spheres.
+fn report<G: Gas>(
+    a: &TheoryArgs,
+    scene: &Scene,
+    th: &steady::SceneTheory<G>,
+    measured: Option<&[f64]>,
+    sol: &Steady,
+    second: Option<Second>,
+) -> Result<()> {
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join("theory").join(&scene.name));
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
     let rows = steady::profile_rows(
-        &scene,
-        &th,
-        &sol,
+        scene,
+        th,
+        sol,
         second.as_ref().map(|(n, t, _)| (&n[..], &t[..])),
     );
     granular_edmd::io::output::write_atomic(
@@ -178,7 +196,7 @@ pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
     let node = |i: usize| {
         serde_json::json!({
             "z": sol.z[i], "n": sol.n[i], "temperature": sol.t[i],
-            "knudsen": th.host.knudsen(&sol, i),
+            "knudsen": th.host.knudsen(sol, i),
             "n_second": second.as_ref().map(|s| s.0[i]),
             "temperature_second": second.as_ref().map(|s| s.1[i]),
         })
@@ -219,7 +237,7 @@ pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
         }
         let kn = |d: f64| {
             let i = ((d + z0 - sol.z[0]).rem_euclid(ly) / (ly / m as f64)).round() as usize % m;
-            th.host.knudsen(&sol, i)
+            th.host.knudsen(sol, i)
         };
         let mut md = format!(
             "{} against {} (theory: {}; d = distance above the line at z = {z0}{})\n\n",
@@ -239,7 +257,7 @@ pub fn cmd_theory(a: TheoryArgs) -> Result<()> {
         write_atomic(&out.join("compare.md"), md.as_bytes())?;
         write_atomic(
             &out.join("summary-row.md"),
-            summary_row(&scene, &pts, &kn, th.tracer.is_some()).as_bytes(),
+            summary_row(scene, &pts, &kn, th.tracer.is_some()).as_bytes(),
         )?;
     }
     // Said wherever the powers are printed: the modelled power is a rough estimate
