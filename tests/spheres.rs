@@ -679,6 +679,53 @@ fn the_fast_engine_matches_the_reference_with_walls_and_gravity() {
     fast.check_all().unwrap();
 }
 
+/// The fast engine against the reference engine in a closed box: hard walls along x,
+/// thermal walls along y (each contact draws the normal speed flux-weighted and the x
+/// and z components Gaussian) and a vibrating floor under a hard ceiling along z,
+/// under gravity: event by event and bit for bit on the 27-sphere gas; every wall is met.
+#[test]
+fn the_fast_engine_matches_the_reference_with_walls_on_all_three_axes() {
+    use granular_edmd::core::seams::NoBaths;
+    use granular_edmd::core::system::System;
+    use granular_edmd::effects::{Constant, Gravity, Wall, WallPair, Walls, walls_rng};
+    let (p, l) = sphere_gas();
+    let hard = Wall::Hard { restitution: 1.0 };
+    let pair = |low, high| Some(WallPair { low, high });
+    let floor = Wall::Vibrating {
+        amplitude: 0.2,
+        frequency: 0.3,
+        phase: 0.0,
+        restitution: 0.9,
+    };
+    let walls = Walls::new(
+        [pair(hard, hard), pair(floor, hard)],
+        [l[0], l[2]],
+        walls_rng(4),
+    )
+    .with_y(
+        pair(
+            Wall::Thermal { temperature: 1.0 },
+            Wall::Thermal { temperature: 3.0 },
+        ),
+        l[1],
+    );
+    let g = Gravity {
+        g: [0.0, 0.0, -0.1],
+    };
+    let sys: System<Constant, NoBaths, Gravity<3>, Walls, 3> =
+        System::with_flight(p, l, vec![1.0], Constant(0.9), NoBaths, g, walls);
+    let (fast, _) = fast_against_reference(sys, 4000);
+    assert!(fast.sys.tally.boundary_contacts > 200);
+    fast.check_all().unwrap();
+    // Every sphere stays inside along y.
+    assert!(
+        fast.sys
+            .p
+            .iter()
+            .all(|q| q.x[1] >= q.radius - 1e-9 && q.x[1] <= l[1] - q.radius + 1e-9)
+    );
+}
+
 /// The fast and the reference engine of one sphere system.
 type Engines3<P, B, F, W> = (
     granular_edmd::core::engine::Engine<P, B, F, W, 3>,

@@ -228,36 +228,41 @@ pub fn walls_rng(seed: u64) -> ChaCha8Rng {
     r
 }
 
-/// The coordinate of wall axis `axis` (0: x, 1: the vertical, the last coordinate) in
-/// `D` dimensions.
+/// The coordinate of wall axis `axis` (0: x, 1: the vertical, the last coordinate; 2:
+/// y of spheres) in `D` dimensions.
 #[inline(always)]
 fn coord<const D: usize>(axis: usize) -> usize {
-    if axis == 0 { 0 } else { D - 1 }
+    match axis {
+        0 => 0,
+        1 => D - 1,
+        _ => 1,
+    }
 }
 
-/// The wall axis of coordinate `k` (`None`: an axis walls never bound, y of spheres).
+/// The wall axis of coordinate `k`: x is 0, the vertical 1, y of spheres 2.
 #[inline(always)]
-fn wall_axis<const D: usize>(k: usize) -> Option<usize> {
-    if D == 2 {
-        Some(k)
-    } else if k == 0 {
-        Some(0)
+fn wall_axis<const D: usize>(k: usize) -> usize {
+    if D == 2 || k == 0 {
+        k
     } else if k == D - 1 {
-        Some(1)
+        1
     } else {
-        None
+        2
     }
 }
 
 /// Walls along some axes, periodic along the others: walls may bound x and the vertical
-/// (the last axis), for disks and spheres alike; the y axis of spheres stays periodic.
+/// (the last axis), for disks and spheres alike, and y for spheres
+/// ([`Walls::with_y`]). Axis `D` loops run over the first `D` wall axes, so disks never
+/// look at the third.
 #[derive(Clone, Debug)]
 pub struct Walls {
-    axes: [Option<WallPair>; 2],
-    l: [f64; 2],
+    /// By wall axis: x, the vertical, y.
+    axes: [Option<WallPair>; 3],
+    l: [f64; 3],
     rng: ChaCha8Rng,
     /// The vibrating walls' motion, by wall index `2·axis + side`.
-    vib: [Option<Vibration>; 4],
+    vib: [Option<Vibration>; 6],
     /// TC model for wall contacts: `t_c` and each disk's last wall contact.
     tc: Option<(f64, Vec<f64>)>,
     /// Wall contacts the TC model made elastic.
@@ -267,7 +272,20 @@ pub struct Walls {
 impl Walls {
     /// Walls `axes[k]` along axis `k` (`None`: periodic) of a box `l`.
     pub fn new(axes: [Option<WallPair>; 2], l: [f64; 2], rng: ChaCha8Rng) -> Self {
-        let mut vib = [None; 4];
+        Self::with_axes([axes[0], axes[1], None], [l[0], l[1], 0.0], rng)
+    }
+
+    /// Spheres: walls `pair` along y too (`None`: y periodic), the box's side `ly` along it.
+    pub fn with_y(self, pair: Option<WallPair>, ly: f64) -> Self {
+        Self::with_axes(
+            [self.axes[0], self.axes[1], pair],
+            [self.l[0], self.l[1], ly],
+            self.rng,
+        )
+    }
+
+    fn with_axes(axes: [Option<WallPair>; 3], l: [f64; 3], rng: ChaCha8Rng) -> Self {
+        let mut vib = [None; 6];
         for (axis, p) in axes.iter().enumerate() {
             if let Some(p) = p {
                 for (side, w) in [p.low, p.high].iter().enumerate() {
@@ -326,9 +344,14 @@ impl Walls {
         }
     }
 
-    /// The walls of each axis.
+    /// The walls of x and the vertical.
     pub fn axes(&self) -> [Option<WallPair>; 2] {
-        self.axes
+        [self.axes[0], self.axes[1]]
+    }
+
+    /// The walls along y (spheres).
+    pub fn y_axis(&self) -> Option<WallPair> {
+        self.axes[2]
     }
 
     /// Uniform in (0, 1].
@@ -353,7 +376,7 @@ impl Walls {
         flight: &F,
     ) -> Option<(usize, usize)> {
         let mut best: Option<(f64, usize, usize)> = None;
-        for axis in 0..2 {
+        for axis in 0..D {
             if self.axes[axis].is_none() {
                 continue;
             }
@@ -396,7 +419,7 @@ impl Walls {
     /// Whether coordinate `k` is periodic (no walls bound it).
     #[inline(always)]
     fn open<const D: usize>(&self, k: usize) -> bool {
-        wall_axis::<D>(k).is_none_or(|a| self.axes[a].is_none())
+        self.axes[wall_axis::<D>(k)].is_none()
     }
 }
 
@@ -429,7 +452,7 @@ impl<const D: usize> Boundary<D> for Walls {
     #[inline]
     fn contact_time<F: Flight<D>>(&self, _i: usize, q: &Particle<D>, flight: &F) -> f64 {
         let mut t = f64::INFINITY;
-        for axis in 0..2 {
+        for axis in 0..D {
             if self.axes[axis].is_none() {
                 continue;
             }
@@ -539,7 +562,7 @@ impl<const D: usize> Boundary<D> for Walls {
     }
 
     fn violation(&self, x: [f64; D], radius: f64, t: f64, tol: f64) -> Option<String> {
-        for axis in 0..2 {
+        for axis in 0..D {
             let xa = x[coord::<D>(axis)];
             if self.axes[axis].is_some() {
                 let reach = |side: usize| self.vib[2 * axis + side].map_or(0.0, |v| v.face(t).0);

@@ -73,6 +73,23 @@ pub(crate) fn spheres_offer(tables: &[(&str, bool)]) -> Result<(), SceneError> {
 }
 
 impl Scene {
+    /// The walls bounding coordinate `k` in `D` dimensions: x, the vertical (the last
+    /// coordinate) or, for spheres, y (`None`: periodic).
+    pub fn walls_along<const D: usize>(&self, k: usize) -> Option<crate::effects::WallPair> {
+        if k == 0 {
+            self.walls[0]
+        } else if k == D - 1 {
+            self.walls[1]
+        } else {
+            self.walls_y
+        }
+    }
+
+    /// Whether any axis has walls.
+    pub fn has_walls(&self) -> bool {
+        self.walls.iter().any(Option::is_some) || self.walls_y.is_some()
+    }
+
     /// The uniform acceleration in `D` dimensions, the vertical last (`None`: free
     /// flight).
     pub fn gravity_vector<const D: usize>(&self) -> Option<[f64; D]> {

@@ -129,6 +129,8 @@ pub struct Scene {
     pub box_y: Option<f64>,
     /// Walls along x and z (`None`: periodic along that axis), at `0` and the box length.
     pub walls: [Option<WallPair>; 2],
+    /// Spheres: walls along y (`None`: periodic).
+    pub walls_y: Option<WallPair>,
     /// Uniform acceleration along x and the vertical, `[g_x, g_z]` (`None`: free flight);
     /// [`Scene::gravity_vector`] gives all components.
     pub gravity: Option<[f64; 2]>,
@@ -404,7 +406,7 @@ impl Scene {
                 t.insert("g".into(), toml::Value::Array(v));
                 toml::Value::Table(t)
             }),
-            walls: (self.walls.iter().any(Option::is_some)).then(|| {
+            walls: (self.walls.iter().any(Option::is_some) || self.walls_y.is_some()).then(|| {
                 let pair = |p: &Option<WallPair>| {
                     p.as_ref().map(|p| RawWallPair {
                         low: RawWall::from_wall(&p.low),
@@ -413,6 +415,7 @@ impl Scene {
                 };
                 RawWalls {
                     x: pair(&self.walls[0]),
+                    y: pair(&self.walls_y),
                     z: pair(&self.walls[1]),
                 }
             }),
@@ -613,45 +616,12 @@ impl Scene {
                 ));
             }
         }
-        let walls = match &raw.walls {
-            None => [None, None],
-            Some(w) => {
-                if w.x.is_none() && w.z.is_none() {
-                    return Err(SceneError::field(
-                        "walls",
-                        "a [walls] table needs [walls.x] or [walls.z] (an axis without walls is periodic)",
-                    ));
-                }
-                let mut out = [None, None];
-                for (axis, name, pair) in [(0, "x", &w.x), (1, "z", &w.z)] {
-                    if let Some(p) = pair {
-                        let l = [lx, ly][axis];
-                        if l <= 2.0 * rmax {
-                            return Err(SceneError::field(
-                                format!("walls.{name}"),
-                                format!(
-                                    "the walls are {l} apart, not more than the largest diameter {}",
-                                    2.0 * rmax
-                                ),
-                            ));
-                        }
-                        let pair = p.validate(name)?;
-                        let reach = pair.low.reach() + pair.high.reach();
-                        if reach > 0.0 && l - reach <= 2.0 * rmax {
-                            return Err(SceneError::field(
-                                format!("walls.{name}"),
-                                format!(
-                                    "the vibrating walls sweep {reach} of the {l} between them (twice each amplitude), leaving no more than the largest diameter {}",
-                                    2.0 * rmax
-                                ),
-                            ));
-                        }
-                        out[axis] = Some(pair);
-                    }
-                }
-                out
-            }
-        };
+        let (walls, walls_y) = crate::io::wall_keys::walls_key(
+            raw.walls.as_ref(),
+            [lx, ly],
+            box_y.filter(|_| dimension == 3),
+            rmax,
+        )?;
         if let Some(pair) = walls[1] {
             // Between z walls disk centres stay in [a, ly − a] (beyond a vibrating
             // wall's sweep, to be met by every disk at any phase); the slab the lines
@@ -752,6 +722,7 @@ impl Scene {
             dimension,
             box_l,
             box_y,
+            walls_y,
             walls,
             gravity,
             gravity_y,

@@ -1,4 +1,4 @@
-//! The `[walls.x]` / `[walls.z]` tables of a scene: each wall's kind and its keys,
+//! The `[walls.x]` / `[walls.y]` (spheres) / `[walls.z]` tables of a scene: each wall's kind and its keys,
 //! with field-named errors.
 
 use crate::effects::walls::{Wall, WallPair};
@@ -10,6 +10,7 @@ use serde::Deserialize;
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawWalls {
     pub(crate) x: Option<RawWallPair>,
+    pub(crate) y: Option<RawWallPair>,
     pub(crate) z: Option<RawWallPair>,
 }
 
@@ -175,4 +176,61 @@ impl RawWallPair {
             high: self.high.validate(&format!("walls.{axis}.high"))?,
         })
     }
+}
+
+/// `[walls.x]`, `[walls.z]` and (spheres, whose box has `ly`) `[walls.y]`: each pair
+/// validated, far enough apart for the largest diameter `2 rmax` at every phase of a
+/// vibrating wall. Returns the x and vertical pairs and the y pair.
+pub(crate) fn walls_key(
+    raw: Option<&RawWalls>,
+    [lx, lz]: [f64; 2],
+    ly: Option<f64>,
+    rmax: f64,
+) -> Result<([Option<WallPair>; 2], Option<WallPair>), SceneError> {
+    let Some(w) = raw else {
+        return Ok(([None, None], None));
+    };
+    if w.x.is_none() && w.z.is_none() && w.y.is_none() {
+        return Err(SceneError::field(
+            "walls",
+            "a [walls] table needs [walls.x], [walls.y] (spheres) or [walls.z] (an axis without walls is periodic)",
+        ));
+    }
+    if w.y.is_some() && ly.is_none() {
+        return Err(SceneError::field(
+            "walls.y",
+            "disks have no y axis: walls go along x ([walls.x]) or the vertical ([walls.z])",
+        ));
+    }
+    let mut out = [None, None, None];
+    for (axis, name, pair, l) in [
+        (0, "x", &w.x, lx),
+        (1, "z", &w.z, lz),
+        (2, "y", &w.y, ly.unwrap_or(0.0)),
+    ] {
+        if let Some(p) = pair {
+            if l <= 2.0 * rmax {
+                return Err(SceneError::field(
+                    format!("walls.{name}"),
+                    format!(
+                        "the walls are {l} apart, not more than the largest diameter {}",
+                        2.0 * rmax
+                    ),
+                ));
+            }
+            let pair = p.validate(name)?;
+            let reach = pair.low.reach() + pair.high.reach();
+            if reach > 0.0 && l - reach <= 2.0 * rmax {
+                return Err(SceneError::field(
+                    format!("walls.{name}"),
+                    format!(
+                        "the vibrating walls sweep {reach} of the {l} between them (twice each amplitude), leaving no more than the largest diameter {}",
+                        2.0 * rmax
+                    ),
+                ));
+            }
+            out[axis] = Some(pair);
+        }
+    }
+    Ok(([out[0], out[1]], out[2]))
 }

@@ -59,6 +59,9 @@ pub struct Pressure {
     walls: [f64; 4],
     /// Axes with walls (their pressures are reported).
     walled: [bool; 2],
+    /// Spheres with walls along y: `Σ |J_y|` of the low and high y wall since the
+    /// previous sample (their pressures sit after every other block).
+    walls_y: Option<[f64; 2]>,
     acc: BlockAccumulator,
     buf: Vec<f64>,
     /// `[P_xx, P_zz, P_xz]` of the interval the latest sample closed (NaN before).
@@ -163,6 +166,7 @@ impl Pressure {
             pairs: vec![0.0; ns * ns],
             walls: [0.0; 4],
             walled: [false; 2],
+            walls_y: None,
             acc: BlockAccumulator::new(dim, 16),
             buf: vec![0.0; dim],
             last_tensor: [f64::NAN; 3],
@@ -235,6 +239,20 @@ impl Pressure {
     pub fn with_walls(mut self, walled: [bool; 2]) -> Self {
         self.walled = walled;
         self
+    }
+
+    /// Spheres: also reports the pressure on the two walls along y (area `l_x l_z`).
+    pub fn with_y_walls(mut self) -> Self {
+        self.walls_y = Some([0.0; 2]);
+        let dim = self.buf.len() + 2;
+        self.acc = BlockAccumulator::new(dim, 16);
+        self.buf = vec![0.0; dim];
+        self
+    }
+
+    /// Where the y walls' pressures sit in a block: after the sphere components.
+    fn y_walls_base(&self) -> usize {
+        self.extra_base() + self.coll3.as_ref().map_or(0, |_| 6)
     }
 
     fn walls_base(&self) -> usize {
@@ -326,6 +344,12 @@ impl Pressure {
                     ),
                     pressure: self.component(|b| b[self.walls_base() + w]),
                 })
+                .chain(self.walls_y.iter().flat_map(|_| {
+                    (0..2).map(|side| WallPressure {
+                        wall: format!("y {}", if side == 0 { "low" } else { "high" }),
+                        pressure: self.component(|b| b[self.y_walls_base() + side]),
+                    })
+                }))
                 .collect(),
         }
     }
@@ -511,6 +535,13 @@ impl<const D: usize> Observer<D> for Pressure {
             self.buf[wb + w] = self.walls[w] / (self.l[1 - w / 2] * self.depth * dt);
         }
         self.walls = [0.0; 4];
+        let yb = self.y_walls_base();
+        if let Some(wy) = self.walls_y.as_mut() {
+            for (side, j) in wy.iter().enumerate() {
+                self.buf[yb + side] = j / (self.l[0] * self.l[1] * dt);
+            }
+            *wy = [0.0; 2];
+        }
         let xb = self.xz_base();
         if let Some((flux, planes)) = self.xz.as_mut() {
             for k in 0..s {
@@ -573,8 +604,14 @@ impl<const D: usize> Observer<D> for Pressure {
             i, impulse, wall, ..
         } = e
         {
-            // Walls `2·axis + side` with axis 0 (x) or 1 (the vertical).
-            let w = (wall as usize).min(3);
+            // Walls `2·axis + side` with axis 0 (x), 1 (the vertical) or 2 (y of spheres).
+            let w = wall as usize;
+            if w >= 4 {
+                if let Some(wy) = self.walls_y.as_mut() {
+                    wy[(w - 4).min(1)] += impulse[1].abs();
+                }
+                return;
+            }
             let axis = if w / 2 == 0 { 0 } else { D - 1 };
             self.walls[w] += impulse[axis].abs();
             if w / 2 == 1 {
@@ -658,6 +695,9 @@ impl Persist for Pressure {
         w.f64s(&self.flux);
         w.f64s(&self.pairs);
         w.f64s(&self.walls);
+        if let Some(wy) = &self.walls_y {
+            w.f64s(wy);
+        }
         if let Some(c) = &self.coll3 {
             w.f64s(c);
         }
@@ -683,6 +723,9 @@ impl Persist for Pressure {
         self.pairs = r.f64s("pair counts", Some(ns * ns))?;
         let w = r.f64s("wall impulses", Some(4))?;
         self.walls.copy_from_slice(&w);
+        if let Some(wy) = self.walls_y.as_mut() {
+            wy.copy_from_slice(&r.f64s("y wall impulses", Some(2))?);
+        }
         if let Some(c) = self.coll3.as_mut() {
             c.copy_from_slice(&r.f64s("sphere stress components", Some(5))?);
         }

@@ -56,7 +56,7 @@ impl Rules<3> for Spheres {
 }
 
 /// The effects of a sphere scene (`dimension = 3`) as static types: free flight or
-/// gravity, a periodic box or walls along x and z, elastic, constant `r`, the TC model or
+/// gravity, a periodic box or walls along x, y and z, elastic, constant `r`, the TC model or
 /// no collisions, smooth or rough, with or without bath planes (the scene refuses the
 /// rest by name).
 pub fn dispatch_spheres<V: WithEffects<3>>(scene: &Scene, v: V) -> V::Output {
@@ -85,10 +85,13 @@ fn with_flight<const D: usize, R: Rules<D>, V: WithEffects<D>, F: Flight<D>>(
     v: V,
     flight: F,
 ) -> V::Output {
-    if scene.walls.iter().all(Option::is_none) {
+    if !scene.has_walls() {
         with_boundary::<D, R, V, F, Periodic>(scene, v, flight, Periodic)
     } else {
         let mut walls = Walls::new(scene.walls, scene.box_l, walls_rng(scene.seed));
+        if let (Some(pair), Some(ly)) = (scene.walls_y, scene.box_y) {
+            walls = walls.with_y(Some(pair), ly);
+        }
         if let Some(tc) = scene.tc {
             walls = walls.with_tc(tc, scene.n());
         }

@@ -105,7 +105,7 @@ pub(super) fn finish<const D: usize, X: Extras<D>>(
         collision_frequency,
         pressure: prod
             .press
-            .summary(scene.lines.is_empty() && scene.walls.iter().all(Option::is_none)),
+            .summary(scene.lines.is_empty() && !scene.has_walls()),
         sim_time: end.sim_time,
         wall_seconds: wall,
         collisions_per_second: t.collisions as f64 / wall,

@@ -214,12 +214,7 @@ fn random_placement<const D: usize>(
     let w: [f64; D] = std::array::from_fn(|k| l[k] / nc[k] as f64);
     let mut grid: Vec<Vec<usize>> = vec![Vec::new(); nc.iter().product()];
     let mut placed: Vec<([f64; D], Disk)> = Vec::with_capacity(scene.n());
-    // Walls exist only along x and the vertical (disk scenes).
-    let wall_of = |axis: usize| match axis {
-        0 => scene.walls[0],
-        a if a == D - 1 => scene.walls[1],
-        _ => None,
-    };
+    let wall_of = |axis: usize| scene.walls_along::<D>(axis);
     for d in placement_order(scene) {
         let (r, s) = (d.radius, d.species);
         let mut ok = false;
@@ -311,21 +306,14 @@ fn cubic_placement<const D: usize>(
 ) -> Result<Vec<([f64; D], Disk)>, RunError> {
     let sides = scene.sides::<D>();
     let rmax = scene.max_radius();
-    // Between walls (x and the vertical) the lattice fills the band the largest centres
-    // can reach, beyond a vibrating wall's sweep, as the disks' lattice does.
-    let band = |k: usize| {
-        let walls = match k {
-            0 => scene.walls[0],
-            a if a == D - 1 => scene.walls[1],
-            _ => None,
-        };
-        match walls {
-            Some(p) => (
-                rmax + p.low.reach(),
-                sides[k] - 2.0 * rmax - p.low.reach() - p.high.reach(),
-            ),
-            None => (0.0, sides[k]),
-        }
+    // Between walls the lattice fills the band the largest centres can reach, beyond a
+    // vibrating wall's sweep, as the disks' lattice does.
+    let band = |k: usize| match scene.walls_along::<D>(k) {
+        Some(p) => (
+            rmax + p.low.reach(),
+            sides[k] - 2.0 * rmax - p.low.reach() - p.high.reach(),
+        ),
+        None => (0.0, sides[k]),
     };
     let origin: [f64; D] = std::array::from_fn(|k| band(k).0);
     let l: [f64; D] = std::array::from_fn(|k| band(k).1);

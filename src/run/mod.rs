@@ -171,9 +171,23 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
             }
         });
         e.push(if b.is_finite() {
-            format!("rough disks β = {b}")
+            format!(
+                "rough {} β = {b}",
+                if scene.dimension == 3 {
+                    "spheres"
+                } else {
+                    "disks"
+                }
+            )
         } else {
-            "rough disks, β by pair".into()
+            format!(
+                "rough {}, β by pair",
+                if scene.dimension == 3 {
+                    "spheres"
+                } else {
+                    "disks"
+                }
+            )
         });
     }
     if let Some(sh) = &scene.shear {
@@ -216,7 +230,12 @@ pub fn effect_names(scene: &Scene) -> Vec<String> {
             scene.reset_distance
         ));
     }
-    for (axis, w) in ["x", "z"].iter().zip(&scene.walls) {
+    let walled = [
+        ("x", &scene.walls[0]),
+        ("y", &scene.walls_y),
+        ("z", &scene.walls[1]),
+    ];
+    for (axis, w) in walled {
         if let Some(p) = w {
             let one = |w: &crate::effects::Wall| match *w {
                 crate::effects::Wall::Hard { restitution } => format!("hard r_w = {restitution}"),

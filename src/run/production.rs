@@ -389,9 +389,14 @@ fn new_pressure(scene: &Scene, start: f64) -> Pressure {
         Some(ly) => p.with_depth(ly),
         None => p,
     };
-    match scene.shear {
+    let p = match scene.shear {
         Some(sh) => p.with_shear(sh.rate),
         None => p,
+    };
+    if scene.walls_y.is_some() {
+        p.with_y_walls()
+    } else {
+        p
     }
 }
 

@@ -141,10 +141,7 @@ pub fn scene_theory3(
     if scene.lines.is_empty() {
         return Err("the kinetic theory needs at least one bath plane".into());
     }
-    if scene.walls.iter().any(Option::is_some)
-        || scene.gravity_vector::<3>().is_some()
-        || scene.rough.is_some()
-    {
+    if scene.has_walls() || scene.gravity_vector::<3>().is_some() || scene.rough.is_some() {
         return Err(
             "the kinetic theory takes a periodic box of smooth spheres without gravity".into(),
         );

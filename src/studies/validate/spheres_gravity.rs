@@ -1,7 +1,7 @@
 //! Walls and gravity for spheres (PHYSICS-3D.md §4): the floor carrying the weight, the
 //! barometric law and isothermal state of an ideal gas over a thermal floor, the
-//! hydrostatic profile of a dense gas against Carnahan–Starling, and the contact
-//! theorem at hard walls.
+//! hydrostatic profile of a dense gas against Carnahan–Starling, the contact
+//! theorem at hard walls, and a box closed by walls on all three axes.
 
 use super::spheres::{cube_for, sphere_engine_with, sphere_text};
 use super::walls::{barometric_fraction, run_for};
@@ -26,7 +26,54 @@ pub fn sphere_wall_checks(size: Size) -> Vec<Check> {
     ));
     out.push(hydrostatic_check3(size.wall_collisions / 2));
     out.extend(contact_theorem_checks3(size.wall_collisions / 2));
+    out.push(closed_box_check(size.wall_collisions / 4));
     out
+}
+
+/// A closed cube: 660 elastic spheres (φ = 0.2) between hard walls along all three axes
+/// of a cube of side 24 (seed 365), `collisions` after 10⁵: by the cube's symmetry every
+/// wall feels the same mean force, so the y and z walls' pressure equals the x walls'
+/// (exact), the largest |z| of the four deviations (each y or z wall against the mean of
+/// the two x walls, SEs in quadrature) against 4.5. A box that is not a cube does not
+/// have that symmetry: a wall's mean pressure is the bulk pressure minus the wall
+/// tension times its perimeter over its area (the first design, 24 × 20 × 28 at seed
+/// 364, gave y 1.1 % above and z 0.8 % below x at the quick length, in the order of
+/// those ratios), which is why the cube.
+pub fn closed_box_check(collisions: u64) -> Check {
+    let (lx, ly, lz) = (24.0, 24.0, 24.0);
+    let n = (0.2 * lx * ly * lz / (4.0 / 3.0 * std::f64::consts::PI)).round() as usize;
+    let hard = "low = { kind = \"hard\" }\nhigh = { kind = \"hard\" }\n";
+    let text = format!(
+        "version = 1\ndimension = 3\nseed = 365\n[box]\nlx = {lx}\nly = {ly}\nlz = {lz}\n[[species]]\nname = \"s\"\nradius = 1.0\ncount = {n}\n\
+         [walls.x]\n{hard}[walls.y]\n{hard}[walls.z]\n{hard}[run]\nwarmup_collisions = 100000\n"
+    );
+    let s = Scene::from_toml(&text, "closed-box-3d").expect("valid");
+    let run = run_for(&s, collisions);
+    let w = &run.summary.pressure.walls;
+    let px = MeanSe {
+        mean: 0.5 * (w[0].pressure.mean + w[1].pressure.mean),
+        se: 0.5 * w[0].pressure.se.hypot(w[1].pressure.se),
+    };
+    let others = &w[2..];
+    let zmax = others
+        .iter()
+        .map(|o| (o.pressure.mean - px.mean).abs() / o.pressure.se.hypot(px.se))
+        .fold(0.0, f64::max);
+    let names: Vec<String> = w
+        .iter()
+        .map(|o| format!("{} {:.5}", o.wall, o.pressure.mean))
+        .collect();
+    bound(
+        G,
+        "closed cube of spheres: the y and z walls' pressure against the x walls', largest |z|",
+        zmax,
+        K_SIGMA,
+        "the cube's symmetry (the mean force on every wall), exact",
+        format!(
+            "{n} elastic spheres, φ = 0.2, {lx} × {ly} × {lz}, hard walls on all three axes, seed 365, {collisions} collisions after 10⁵; walls: {}",
+            names.join(", ")
+        ),
+    )
 }
 
 /// The weight on the floor: 300 elastic spheres between hard walls along z in a
