@@ -21,6 +21,7 @@ mod seams;
 mod shear;
 mod sizes;
 mod spheres;
+mod spheres_walls;
 mod sweep;
 mod theory;
 mod transients;
