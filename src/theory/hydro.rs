@@ -119,6 +119,29 @@ impl Transport {
     }
 }
 
+/// The density at pressure `p` and temperature `t` of a gas whose particle covers
+/// `measure` (area or volume) and whose reduced pressure is `p_star(φ)`: `p = n T p*(φ)`
+/// solved for `φ = n · measure` by 64 bisections in `0 … phi_max`.
+pub(crate) fn density_at_pressure(
+    p: f64,
+    t: f64,
+    measure: f64,
+    phi_max: f64,
+    p_star: impl Fn(f64) -> f64,
+) -> f64 {
+    let f = |phi: f64| phi / measure * t * p_star(phi) - p;
+    let (mut lo, mut hi) = (0.0, phi_max);
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi) / measure
+}
+
 /// `∂_φ(φ p*)`, by a central difference (p* is smooth in φ).
 fn d_phi_p(gas: &Transport, phi: f64) -> f64 {
     let h = 1e-6 * phi.max(1e-3);
@@ -131,17 +154,7 @@ impl Transport {
     /// bisection in `0 … 0.9`.
     pub fn density(&self, p: f64, t: f64) -> f64 {
         let area = PI * self.sigma * self.sigma / 4.0;
-        let f = |phi: f64| phi / area * t * self.p_star(phi) - p;
-        let (mut lo, mut hi) = (0.0, 0.9);
-        for _ in 0..64 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid) > 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        0.5 * (lo + hi) / area
+        density_at_pressure(p, t, area, 0.9, |phi| self.p_star(phi))
     }
 
     /// Effective conductivity at constant pressure, `K = κ0 [κ* − μ* p*/∂_φ(φ p*)]`: with

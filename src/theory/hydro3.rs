@@ -69,19 +69,10 @@ impl Gas for Transport3 {
     }
     /// `p = n T p*(φ)` solved for `φ` by bisection in `0 … 0.6`.
     fn density_at(&self, p: f64, t: f64) -> f64 {
-        let v = PI / 6.0 * self.sigma.powi(3);
         let c = self.coefficients();
-        let f = |phi: f64| phi / v * t * c.p_star(phi) - p;
-        let (mut lo, mut hi) = (0.0, 0.6);
-        for _ in 0..64 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid) > 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        0.5 * (lo + hi) / v
+        super::hydro::density_at_pressure(p, t, PI / 6.0 * self.sigma.powi(3), 0.6, |phi| {
+            c.p_star(phi)
+        })
     }
     /// `ζ = ζ* ν0`, `ζ* = (5/12) χ (1 − r²)(1 + 3a2/16)`.
     fn cooling_rate(&self, n: f64, t: f64) -> f64 {

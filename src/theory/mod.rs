@@ -21,6 +21,15 @@ pub mod transients;
 
 use std::f64::consts::PI;
 
+/// One fourth-order Runge–Kutta step of `dy/dz = f(y)` from `y` over `h`.
+pub fn rk4_step(f: impl Fn(f64) -> f64, y: f64, h: f64) -> f64 {
+    let k1 = f(y);
+    let k2 = f(y + 0.5 * h * k1);
+    let k3 = f(y + 0.5 * h * k2);
+    let k4 = f(y + h * k3);
+    y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+}
+
 /// One classical RK4 step of the 2-component system `(x, y)' = f(x, y)` with step `h`.
 pub fn rk4_step2(f: impl Fn(f64, f64) -> (f64, f64), x: f64, y: f64, h: f64) -> (f64, f64) {
     let k1 = f(x, y);
@@ -292,11 +301,7 @@ pub fn hydrostatic_profile(
         let mut n = vec![n0];
         let mut y = n0;
         for _ in 0..steps {
-            let k1 = f(y);
-            let k2 = f(y + 0.5 * h * k1);
-            let k3 = f(y + 0.5 * h * k2);
-            let k4 = f(y + h * k3);
-            y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            y = rk4_step(f, y, h);
             n.push(y);
         }
         n

@@ -247,11 +247,7 @@ pub fn hydrostatic_profile3(
     let mut y = n0;
     out.push(y);
     for _ in 0..steps {
-        let k1 = f(y);
-        let k2 = f(y + 0.5 * h * k1);
-        let k3 = f(y + 0.5 * h * k2);
-        let k4 = f(y + h * k3);
-        y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        y = super::rk4_step(f, y, h);
         out.push(y);
     }
     out

@@ -52,12 +52,18 @@ pub const ROUGH_Q: f64 = 0.5;
 /// Collisions per particle from equipartition after which the mean-field ratio
 /// `T_rot/T_tr` is within 1 % of its asymptote (whole numbers; from the theory alone).
 pub fn settle(co: &RoughCooling) -> f64 {
-    let r = co.ratio();
+    settle_with(co.ratio(), |c| co.evolve(1.0, 1.0, c))
+}
+
+/// The first whole number of collisions per particle `c` at which `evolve(c)`, the
+/// mean-field `(T_tr, T_rot)` from equipartition, has its ratio within 1 % of the
+/// asymptote `ratio` (400 if none): disks and spheres alike.
+pub(super) fn settle_with(ratio: f64, evolve: impl Fn(f64) -> (f64, f64)) -> f64 {
     (1..400)
         .map(f64::from)
         .find(|&c| {
-            let (a, b) = co.evolve(1.0, 1.0, c);
-            (b / a / r - 1.0).abs() < 0.01
+            let (a, b) = evolve(c);
+            (b / a / ratio - 1.0).abs() < 0.01
         })
         .unwrap_or(400.0)
 }

@@ -8,7 +8,6 @@ use super::walls::{barometric_fraction, run_for};
 use super::*;
 use crate::core::seams::Flight;
 use crate::effects::{Gravity, Walls, walls_rng};
-use crate::observe::stats::extrapolation_weights;
 use crate::run::Effects;
 use crate::theory::spheres as th3;
 
@@ -318,44 +317,7 @@ pub fn contact_theorem_checks3(collisions: u64) -> Vec<Check> {
     let per = n / (l * l * dz);
     let a = 1.0;
     let t = 2.0 * out.summary.energy.r#final / (3.0 * n);
-    let near = |from_floor: bool| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-        let (mut x, mut y, mut e) = (vec![], vec![], vec![]);
-        for (k, r) in out.profiles.iter().enumerate() {
-            let (lo, hi) = (k as f64 * dz, (k + 1) as f64 * dz);
-            let (lo, hi) = if from_floor {
-                (lo, hi)
-            } else {
-                (l - hi, l - lo)
-            };
-            if lo >= a && hi <= a + 0.6 {
-                x.push(0.5 * (lo + hi));
-                y.push(r.density * per);
-                e.push(r.density_se * per);
-            }
-        }
-        (x, y, e)
-    };
-    let (mut nc, mut bias) = (vec![], vec![]);
-    for floor in [true, false] {
-        let (x, y, e) = near(floor);
-        let c2 = extrapolation_weights(&x, a, 2);
-        let c3 = extrapolation_weights(&x, a, 3);
-        let v2: f64 = c2.iter().zip(&y).map(|(c, y)| c * y).sum();
-        let v3: f64 = c3.iter().zip(&y).map(|(c, y)| c * y).sum();
-        let se = c2
-            .iter()
-            .zip(&e)
-            .map(|(c, e)| (c * e).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        nc.push(MeanSe { mean: v2, se });
-        bias.push((v3 - v2).abs());
-    }
-    let n_c = MeanSe {
-        mean: 0.5 * (nc[0].mean + nc[1].mean),
-        se: 0.5 * nc[0].se.hypot(nc[1].se),
-    };
-    let bias = 0.5 * (bias[0] + bias[1]);
+    let (n_c, bias) = super::wall_contacts::contact_density(&out.profiles, dz, per, l, a);
     let p = &out.summary.pressure;
     let (lo, hi) = (p.walls[0].pressure, p.walls[1].pressure);
     let pw = MeanSe {

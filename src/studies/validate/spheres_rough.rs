@@ -29,14 +29,7 @@ pub const ROUGH_SPHERE_SEED: u64 = 350;
 /// Collisions per sphere from equipartition after which the mean-field ratio is within
 /// 1 % of its asymptote (whole numbers; from the theory alone).
 pub fn settle3(co: &RoughCooling3) -> f64 {
-    let r = co.ratio();
-    (1..400)
-        .map(f64::from)
-        .find(|&c| {
-            let (a, b) = co.evolve(1.0, 1.0, c);
-            (b / a / r - 1.0).abs() < 0.01
-        })
-        .unwrap_or(400.0)
+    super::rough::settle_with(co.ratio(), |c| co.evolve(1.0, 1.0, c))
 }
 
 /// `L_c` of the rough-sphere gas `(r, β)` at volume fraction `phi` (unit radii): the

@@ -50,46 +50,7 @@ pub fn contact_theorem_checks_with(nu: f64, collisions: u64, r_w: f64) -> Vec<Ch
     let per = n / (s.box_l[0] * dz);
     let a = 1.0;
     let t = out.summary.energy.r#final / n;
-    // Slices wholly within [a, a + 0.6] from each wall, in the distance from the wall.
-    let near = |from_floor: bool| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-        let (mut x, mut y, mut e) = (vec![], vec![], vec![]);
-        for (k, r) in out.profiles.iter().enumerate() {
-            let (lo, hi) = (k as f64 * dz, (k + 1) as f64 * dz);
-            let (lo, hi) = if from_floor {
-                (lo, hi)
-            } else {
-                (s.box_l[1] - hi, s.box_l[1] - lo)
-            };
-            if lo >= a && hi <= a + 0.6 {
-                x.push(0.5 * (lo + hi));
-                y.push(r.density * per);
-                e.push(r.density_se * per);
-            }
-        }
-        (x, y, e)
-    };
-    let mut nc = Vec::new();
-    let mut bias = Vec::new();
-    for floor in [true, false] {
-        let (x, y, e) = near(floor);
-        let c2 = extrapolation_weights(&x, a, 2);
-        let c3 = extrapolation_weights(&x, a, 3);
-        let v2: f64 = c2.iter().zip(&y).map(|(c, y)| c * y).sum();
-        let v3: f64 = c3.iter().zip(&y).map(|(c, y)| c * y).sum();
-        let se = c2
-            .iter()
-            .zip(&e)
-            .map(|(c, e)| (c * e).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        nc.push(MeanSe { mean: v2, se });
-        bias.push((v3 - v2).abs());
-    }
-    let n_c = MeanSe {
-        mean: 0.5 * (nc[0].mean + nc[1].mean),
-        se: 0.5 * nc[0].se.hypot(nc[1].se),
-    };
-    let bias = 0.5 * (bias[0] + bias[1]);
+    let (n_c, bias) = contact_density(&out.profiles, dz, per, s.box_l[1], a);
     let p = &out.summary.pressure;
     let (lo, hi) = (p.walls[0].pressure, p.walls[1].pressure);
     let pw = MeanSe {
@@ -155,6 +116,61 @@ pub fn contact_theorem_checks_with(nu: f64, collisions: u64, r_w: f64) -> Vec<Ch
         format!("{note}; bulk ν = {nu_b:.5}"),
     ));
     checks
+}
+
+/// The contact density of centres at hard walls along the vertical (`0` and `l`), from
+/// slices of width `dz` (densities times `per` are number densities): at each wall the
+/// least-squares quadratic through the slices wholly within `[a, a + 0.6]` of it,
+/// extrapolated to contact `z = a`, and the mean of the two walls with its SE; also the
+/// mean |cubic − quadratic| of the two extrapolations (the fit's bias estimate). Disks
+/// and spheres alike.
+pub(super) fn contact_density(
+    profiles: &[crate::observe::ProfileRow],
+    dz: f64,
+    per: f64,
+    l: f64,
+    a: f64,
+) -> (MeanSe, f64) {
+    // Slices wholly within [a, a + 0.6] from each wall, in the distance from the wall.
+    let near = |from_floor: bool| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (mut x, mut y, mut e) = (vec![], vec![], vec![]);
+        for (k, r) in profiles.iter().enumerate() {
+            let (lo, hi) = (k as f64 * dz, (k + 1) as f64 * dz);
+            let (lo, hi) = if from_floor {
+                (lo, hi)
+            } else {
+                (l - hi, l - lo)
+            };
+            if lo >= a && hi <= a + 0.6 {
+                x.push(0.5 * (lo + hi));
+                y.push(r.density * per);
+                e.push(r.density_se * per);
+            }
+        }
+        (x, y, e)
+    };
+    let mut nc = Vec::new();
+    let mut bias = Vec::new();
+    for floor in [true, false] {
+        let (x, y, e) = near(floor);
+        let c2 = extrapolation_weights(&x, a, 2);
+        let c3 = extrapolation_weights(&x, a, 3);
+        let v2: f64 = c2.iter().zip(&y).map(|(c, y)| c * y).sum();
+        let v3: f64 = c3.iter().zip(&y).map(|(c, y)| c * y).sum();
+        let se = c2
+            .iter()
+            .zip(&e)
+            .map(|(c, e)| (c * e).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        nc.push(MeanSe { mean: v2, se });
+        bias.push((v3 - v2).abs());
+    }
+    let n_c = MeanSe {
+        mean: 0.5 * (nc[0].mean + nc[1].mean),
+        se: 0.5 * nc[0].se.hypot(nc[1].se),
+    };
+    (n_c, 0.5 * (bias[0] + bias[1]))
 }
 
 /// Peak speed `U = 2π f A` of the vibrating floor in the dilute energy-input check, in
