@@ -59,12 +59,20 @@ pub(crate) fn box_key(
 pub(crate) fn spheres_offer(tables: &[(&str, bool)]) -> Result<(), SceneError> {
     for &(key, present) in tables {
         if present {
+            // The time series itself is written for spheres; its table holds only the
+            // disks' flow modes.
+            let what = if key == "timeseries" {
+                "`[timeseries] flow_modes` (the flow-corrected temperatures) is not available for \
+                 spheres (dimension = 3) in this build; timeseries.csv is written without it"
+                    .to_string()
+            } else {
+                format!("`[{key}]` is not available for spheres (dimension = 3) in this build")
+            };
             return Err(SceneError::field(
                 key,
                 format!(
-                    "`[{key}]` is not available for spheres (dimension = 3) in this build: \
-                     sphere scenes have walls, gravity, elastic, constant-r or TC collisions, \
-                     rough spheres, bath planes and size distributions"
+                    "{what}: sphere scenes have walls, gravity, elastic, constant-r or TC \
+                     collisions, rough spheres, bath planes and size distributions"
                 ),
             ));
         }
