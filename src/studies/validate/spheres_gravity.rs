@@ -4,7 +4,7 @@
 //! theorem at hard walls, and a box closed by walls on all three axes.
 
 use super::spheres::{cube_for, sphere_engine_with, sphere_text};
-use super::walls::{barometric_fraction, run_for};
+use super::walls::run_for;
 use super::*;
 use crate::core::seams::Flight;
 use crate::effects::{Gravity, Walls, walls_rng};
@@ -154,17 +154,7 @@ pub fn barometric_checks3<F: Flight<3>>(flight: F, time: f64) -> Vec<Check> {
     let dz = lz / 20.0;
     // Profiles keep 16 to 32 blocks: 15 degrees of freedom is the conservative choice.
     let thr = crate::studies::golden::bonferroni_t(1e-4, 20, 15.0);
-    let (mut worst_d, mut worst_t, mut nt): (f64, f64, usize) = (0.0, 0.0, 0);
-    for (k, r) in rows.iter().enumerate() {
-        let want = barometric_fraction(k as f64 * dz, (k + 1) as f64 * dz, 1.0, lz, 1.0, g, tw);
-        if r.density_se > 0.0 {
-            worst_d = worst_d.max(((r.density - want) / r.density_se).abs());
-        }
-        if r.mean_count >= 5.0 && r.temperature_se > 0.0 {
-            worst_t = worst_t.max(((r.temperature - tw) / r.temperature_se).abs());
-            nt += 1;
-        }
-    }
+    let (worst_d, worst_t, nt) = super::walls::barometric_scan(&rows, dz, lz, g, tw);
     let note = format!(
         "400 spheres, collisions off, 30 × 30 × {lz}, thermal floor T = {tw}, hard ceiling, g = {g} (gravity length {}), seed 361, {time} τ after {warm} τ, 20 slices",
         tw / g
@@ -341,24 +331,7 @@ pub fn contact_theorem_checks3(collisions: u64) -> Vec<Check> {
         "contact theorem (PHYSICS-3D.md §4), exact; allowance: the extrapolation's bias",
         note.clone(),
     )];
-    let mid: Vec<_> = out
-        .profiles
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| {
-            let z = (*k as f64 + 0.5) * dz;
-            z > l / 4.0 && z < 3.0 * l / 4.0
-        })
-        .map(|(_, r)| r)
-        .collect();
-    let n_b = mid.iter().map(|r| r.density).sum::<f64>() * per / mid.len() as f64;
-    let n_b_se = mid
-        .iter()
-        .map(|r| r.density_se * r.density_se)
-        .sum::<f64>()
-        .sqrt()
-        * per
-        / mid.len() as f64;
+    let (n_b, n_b_se) = super::wall_contacts::bulk_density(&out.profiles, dz, per, l);
     let phi_of = |n: f64| std::f64::consts::PI / 6.0 * 8.0 * n;
     let p_cs = |n: f64| n * t * th3::cs_z(phi_of(n));
     let h = 1e-7;

@@ -74,25 +74,7 @@ pub fn contact_theorem_checks_with(nu: f64, collisions: u64, r_w: f64) -> Vec<Ch
         "contact theorem (PHYSICS.md §6.1), exact; allowance: the extrapolation's bias",
         note.clone(),
     )];
-    let mid: Vec<_> = out
-        .profiles
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| {
-            let z = (*k as f64 + 0.5) * dz;
-            z > s.box_l[1] / 4.0 && z < 3.0 * s.box_l[1] / 4.0
-        })
-        .map(|(_, r)| r)
-        .collect();
-    let n_b = mid.iter().map(|r| r.density).sum::<f64>() * per / mid.len() as f64;
-    // Thin slices: their errors taken as independent (n_c's SE dominates the ratio's).
-    let n_b_se = mid
-        .iter()
-        .map(|r| r.density_se * r.density_se)
-        .sum::<f64>()
-        .sqrt()
-        * per
-        / mid.len() as f64;
+    let (n_b, n_b_se) = bulk_density(&out.profiles, dz, per, s.box_l[1]);
     let nu_b = n_b * std::f64::consts::PI * a * a;
     let zh = theory::henderson_z(nu_b);
     let ph = n_b * t * zh;
@@ -116,6 +98,36 @@ pub fn contact_theorem_checks_with(nu: f64, collisions: u64, r_w: f64) -> Vec<Ch
         format!("{note}; bulk ν = {nu_b:.5}"),
     ));
     checks
+}
+
+/// The bulk number density of the middle half of a box of height `l` between walls,
+/// from slices of width `dz` (densities times `per`), with its SE: the slices' errors
+/// taken as independent (thin slices; the contact value's SE dominates the ratios it
+/// enters). Disks and spheres alike.
+pub(super) fn bulk_density(
+    profiles: &[crate::observe::ProfileRow],
+    dz: f64,
+    per: f64,
+    l: f64,
+) -> (f64, f64) {
+    let mid: Vec<_> = profiles
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| {
+            let z = (*k as f64 + 0.5) * dz;
+            z > l / 4.0 && z < 3.0 * l / 4.0
+        })
+        .map(|(_, r)| r)
+        .collect();
+    let n_b = mid.iter().map(|r| r.density).sum::<f64>() * per / mid.len() as f64;
+    let n_b_se = mid
+        .iter()
+        .map(|r| r.density_se * r.density_se)
+        .sum::<f64>()
+        .sqrt()
+        * per
+        / mid.len() as f64;
+    (n_b, n_b_se)
 }
 
 /// The contact density of centres at hard walls along the vertical (`0` and `l`), from

@@ -341,6 +341,34 @@ pub fn barometric_fraction(z0: f64, z1: f64, a: f64, l: f64, m: f64, g: f64, t: 
     part / whole
 }
 
+/// The barometric checks' scan of ideal-gas profile rows (unit radius and mass, `z`
+/// slices of width `dz` in a box of height `l`, field `g`, floor at `tw`): the largest
+/// |z| of a slice's share of the particles against [`barometric_fraction`], the largest
+/// |z| of a slice's temperature against `tw` where it holds at least 5 particles on
+/// average, and how many slices that was. Disks and spheres alike.
+pub(super) fn barometric_scan(
+    rows: &[crate::observe::ProfileRow],
+    dz: f64,
+    l: f64,
+    g: f64,
+    tw: f64,
+) -> (f64, f64, usize) {
+    let mut worst_d: f64 = 0.0;
+    let mut worst_t: f64 = 0.0;
+    let mut nt = 0;
+    for (k, r) in rows.iter().enumerate() {
+        let want = barometric_fraction(k as f64 * dz, (k + 1) as f64 * dz, 1.0, l, 1.0, g, tw);
+        if r.density_se > 0.0 {
+            worst_d = worst_d.max(((r.density - want) / r.density_se).abs());
+        }
+        if r.mean_count >= 5.0 && r.temperature_se > 0.0 {
+            worst_t = worst_t.max(((r.temperature - tw) / r.temperature_se).abs());
+            nt += 1;
+        }
+    }
+    (worst_d, worst_t, nt)
+}
+
 /// Barometric law: 500 disks without collisions above a thermal floor at `T = 1` under
 /// `g = 0.05` (gravity length 20), a hard elastic ceiling 100 up: every slice's share of
 /// the disks against the exact integral, and every slice's temperature against the
@@ -372,19 +400,7 @@ pub fn barometric_checks<F: crate::core::seams::Flight>(flight: F, time: f64) ->
     let dz = ly / 20.0;
     // Profiles keep 16 to 32 blocks: 15 degrees of freedom is the conservative choice.
     let thr = crate::studies::golden::bonferroni_t(1e-4, 20, 15.0);
-    let mut worst_d: f64 = 0.0;
-    let mut worst_t: f64 = 0.0;
-    let mut nt = 0;
-    for (k, r) in rows.iter().enumerate() {
-        let want = barometric_fraction(k as f64 * dz, (k + 1) as f64 * dz, 1.0, ly, 1.0, g, tw);
-        if r.density_se > 0.0 {
-            worst_d = worst_d.max(((r.density - want) / r.density_se).abs());
-        }
-        if r.mean_count >= 5.0 && r.temperature_se > 0.0 {
-            worst_t = worst_t.max(((r.temperature - tw) / r.temperature_se).abs());
-            nt += 1;
-        }
-    }
+    let (worst_d, worst_t, nt) = barometric_scan(&rows, dz, ly, g, tw);
     let note = format!(
         "500 disks, collisions off, 100 × {ly}, thermal floor T = {tw}, hard ceiling, g = {g} (gravity length {}), {time} τ after {warm} τ, 20 slices",
         tw / g
